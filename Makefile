@@ -1,0 +1,33 @@
+# toppath: two commands on a fresh machine.
+#   make demo   installs what is missing, builds, runs the main example
+#   make test   installs what is missing, builds, runs fmt, clippy and every test
+SHELL := /bin/bash
+APT_PACKAGES := coinor-libipopt-dev libclang-dev pkg-config
+SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
+
+.PHONY: deps demo test bench doc
+
+deps:
+	@missing=""; for p in $(APT_PACKAGES); do \
+	  dpkg-query -W -f='$${Status}' $$p 2>/dev/null | grep -q "install ok installed" || missing="$$missing $$p"; \
+	done; \
+	if [ -n "$$missing" ]; then \
+	  echo "make deps: installing$$missing"; \
+	  $(SUDO) apt-get update -qq && DEBIAN_FRONTEND=noninteractive $(SUDO) apt-get install -y -qq $$missing; \
+	else echo "make deps: system packages present ($(APT_PACKAGES))"; fi
+	@command -v cargo >/dev/null || { echo "make deps: cargo is missing; install Rust from https://rustup.rs"; exit 1; }
+
+demo: deps
+	cargo run --release --example hs071
+
+test: deps
+	cargo fmt --all -- --check
+	cargo clippy --all-targets -- -D warnings
+	cargo test --all-targets
+	cargo test --doc
+
+bench: deps
+	cargo run --release --example bench_nlp_callbacks
+
+doc: deps
+	RUSTDOCFLAGS="-D warnings" cargo doc --no-deps

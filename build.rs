@@ -1,0 +1,88 @@
+//! Build script: find the system Ipopt with pkg-config and generate the raw bindings of the
+//! project's own header `vendor-headers/toppath_ipopt.h` with bindgen.
+
+use std::env;
+use std::path::PathBuf;
+
+const INSTALL_HINT: &str = "install it with `make deps` (or `sudo apt-get install \
+coinor-libipopt-dev pkg-config libclang-dev`)";
+
+fn main() {
+    let header = "vendor-headers/toppath_ipopt.h";
+    println!("cargo:rerun-if-changed={header}");
+    println!("cargo:rerun-if-changed=build.rs");
+    println!("cargo:rerun-if-env-changed=IPOPT_LIB_DIR");
+
+    link_ipopt();
+
+    // bindgen loads libclang at run time and panics when it is missing: turn that into advice.
+    let generated = std::panic::catch_unwind(|| {
+        bindgen::Builder::default()
+            .header(header)
+            .allowlist_function(
+                "CreateIpoptProblem|FreeIpoptProblem|AddIpopt(Str|Num|Int)Option|\
+                 OpenIpoptOutputFile|SetIntermediateCallback|IpoptSolve",
+            )
+            .allowlist_type(
+                "ApplicationReturnStatus|AlgorithmMode|Eval_.*_CB|Intermediate_CB|IpoptProblem|\
+                 UserDataPtr|Number|Index|Int|Bool",
+            )
+            // A newtype, not a Rust enum: an unknown status value from C must not be UB.
+            .newtype_enum("ApplicationReturnStatus|AlgorithmMode")
+            .layout_tests(false)
+            .generate()
+    });
+    let bindings = match generated {
+        Ok(Ok(bindings)) => bindings,
+        Ok(Err(e)) => fail(&format!("bindgen could not process {header}: {e}")),
+        Err(_) => fail(&format!(
+            "bindgen could not load libclang to read {header}: {INSTALL_HINT}"
+        )),
+    };
+    let out = PathBuf::from(env::var("OUT_DIR").expect("cargo sets OUT_DIR"));
+    bindings
+        .write_to_file(out.join("ipopt_bindings.rs"))
+        .unwrap_or_else(|e| fail(&format!("cannot write the Ipopt bindings: {e}")));
+}
+
+/// Links `libipopt` alone: Debian's ipopt.pc names `-llapack -lblas`, whose development symlinks
+/// are usually absent, while libipopt.so already carries those dependencies.
+fn link_ipopt() {
+    if let Ok(dir) = env::var("IPOPT_LIB_DIR") {
+        println!("cargo:rustc-link-search=native={dir}");
+        println!("cargo:rustc-link-lib=dylib=ipopt");
+        return;
+    }
+    match pkg_config::Config::new()
+        .atleast_version("3.11")
+        .cargo_metadata(false)
+        .probe("ipopt")
+    {
+        Ok(lib) => {
+            for dir in &lib.link_paths {
+                println!("cargo:rustc-link-search=native={}", dir.display());
+            }
+            println!("cargo:rustc-link-lib=dylib=ipopt");
+        }
+        Err(e) => {
+            let what = if which("pkg-config") {
+                "pkg-config found no Ipopt >= 3.11 (ipopt.pc)"
+            } else {
+                "pkg-config is not installed"
+            };
+            fail(&format!("{what}: {INSTALL_HINT}.\n  detail: {e}"));
+        }
+    }
+}
+
+fn which(program: &str) -> bool {
+    env::var_os("PATH")
+        .map(|paths| env::split_paths(&paths).any(|p| p.join(program).is_file()))
+        .unwrap_or(false)
+}
+
+fn fail(message: &str) -> ! {
+    eprintln!("\nerror: toppath build: {message}\n");
+    println!("cargo:warning=toppath build: {message}");
+    std::process::exit(1);
+}

@@ -1,0 +1,21 @@
+#![warn(missing_docs)]
+//! # toppath
+//!
+//! Time-optimal path following for robot arms that avoid moving obstacles.
+//!
+//! A robot with `n` joints follows a given geometric path `q(s)`, `s ∈ [0, 1]`. With
+//! `b(s) = ṡ²` and `a(s) = s̈` the joint torques are linear in `(a, b)`:
+//! `τ(s) = m(s) a + c(s) b + g(s)`, and the motion time `T = ∫₀¹ b^{-1/2} ds` is convex
+//! (Verscheure et al., IEEE TAC 2009). Collision avoidance with moving convex obstacles adds the
+//! dual (separating-hyperplane) constraints of Debrouwere et al. (RoMoCo 2013), which make the
+//! problem a sparse nonconvex NLP.
+//!
+//! The crate is organised as data flows through it:
+//! - [`nlp`]: a solver-agnostic sparse NLP made of small blocks, with exact derivatives by
+//!   forward-mode automatic differentiation (num-dual);
+//! - [`solvers`]: solver backends behind one trait ([`nlp::NlpSolver`]); Ipopt is the first.
+//! - [`scalar`]: the scalar trait shared by every generic computation.
+
+pub mod nlp;
+pub mod scalar;
+pub mod solvers;

@@ -1,0 +1,1 @@
+//! A solver-agnostic sparse NLP built from small blocks, with AD derivatives.

@@ -1,0 +1,3 @@
+//! The Ipopt backend (system library, C interface).
+
+mod ffi;
