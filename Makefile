@@ -25,6 +25,7 @@ test: deps
 	cargo clippy --all-targets -- -D warnings
 	cargo test --all-targets
 	cargo test --doc
+	RUSTDOCFLAGS="-D warnings" cargo doc --no-deps
 
 bench: deps
 	cargo run --release --example bench_nlp_callbacks

@@ -10,8 +10,7 @@ use num_dual::DualNum;
 /// A real scalar usable both as `f64` and as a forward-mode dual number over `f64`.
 ///
 /// It is a nalgebra [`RealField`] (so vectors, rotations and isometries of it work) and a
-/// num-dual [`DualNum`] with `f64` primitives. [`Scalar::re`]-style access to the value part is
-/// given by [`num_dual::DualStruct::re`].
+/// num-dual [`DualNum`] with `f64` primitives; [`Scalar::value`] reads the value part.
 pub trait Scalar: RealField + DualNum<Primitive = f64> + Copy {
     /// Lifts a constant `f64` into the scalar type (zero derivative parts).
     fn cst(value: f64) -> Self {

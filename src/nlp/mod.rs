@@ -1,1 +1,34 @@
-//! A solver-agnostic sparse NLP built from small blocks, with AD derivatives.
+//! A solver-agnostic sparse NLP built from small blocks, with exact derivatives by forward-mode
+//! automatic differentiation.
+//!
+//! ```text
+//! minimise f(x)  subject to  g_L ≤ g(x) ≤ g_U,  x_L ≤ x ≤ x_U
+//! ```
+//!
+//! - [`NlpBuilder`] collects variables (grouped and named for diagnostics), constraint blocks,
+//!   objective blocks and linear rows; [`NlpBuilder::build`] derives the sparsity of the
+//!   constraint Jacobian and of the lower triangle of the Hessian of the Lagrangian once.
+//! - A [`Block`] owns a short list of variables and evaluates its outputs with one generic
+//!   function; [`Nlp`] evaluates it in `f64`, [`num_dual::Dual64`] and
+//!   [`num_dual::HyperDual64`] and scatters the dense block derivatives into triplets.
+//! - [`check_derivatives`] compares the AD derivatives with central finite differences.
+//! - [`NlpSolver`] is the backend interface; [`crate::solvers::ipopt::IpoptSolver`] implements it.
+
+mod ad;
+mod block;
+mod derivative_check;
+mod error;
+mod evaluate;
+mod problem;
+mod solver;
+pub mod test_problems;
+
+pub use block::Block;
+pub use derivative_check::{check_derivatives, CheckError, DerivativeReport, WorstEntry};
+pub use error::{EvalError, EvalKind, NlpBuildError};
+pub use evaluate::Workspace;
+pub use problem::{Group, Nlp, NlpBuilder};
+pub use solver::{
+    BackendStatus, CallbackTime, CancelToken, Control, IterationRecord, Multipliers, NlpSolution,
+    NlpSolver, NoMonitor, SolveError, SolveMonitor, SolveStatus, SolveTiming, StartPoint,
+};

@@ -1,3 +1,305 @@
-//! The Ipopt backend (system library, C interface).
+//! The Ipopt backend: the system Ipopt library (Debian's coinor-libipopt-dev, 3.11 or later)
+//! through its C interface.
+//!
+//! FFI is quarantined here: `ffi` holds the bindgen declarations of
+//! `vendor-headers/toppath_ipopt.h`, `callbacks` the `extern "C"` functions (all under
+//! `catch_unwind`), and [`IpoptSolver`] the safe entry point. Solves are serialised by a
+//! process-wide lock because MUMPS, Ipopt's linear solver here, is not thread-safe.
+//!
+//! # Example
+//! ```
+//! use toppath::nlp::{Block, NlpBuilder, NlpSolver};
+//! use toppath::scalar::Scalar;
+//! use toppath::solvers::ipopt::{IpoptOptions, IpoptSolver};
+//!
+//! /// (x0 - 1)^2 + (x1 - 2)^2
+//! struct Distance;
+//! impl Block for Distance {
+//!     fn num_inputs(&self) -> usize { 2 }
+//!     fn num_outputs(&self) -> usize { 1 }
+//!     fn eval<S: Scalar>(&self, x: &[S], out: &mut [S]) {
+//!         out[0] = (x[0] - 1.0).powi(2) + (x[1] - 2.0).powi(2);
+//!     }
+//! }
+//! let mut b = NlpBuilder::new();
+//! let x = b.add_variables("x", 2, -10.0, 10.0, 0.0).unwrap();
+//! b.add_objective_block("distance", Distance, &[x.at(0), x.at(1)]).unwrap();
+//! // x0 + x1 <= 1
+//! b.add_linear_constraint("budget", &[(x.at(0), 1.0), (x.at(1), 1.0)], f64::NEG_INFINITY, 1.0)
+//!     .unwrap();
+//! let nlp = b.build().unwrap();
+//! let solution = IpoptSolver::new(IpoptOptions::default()).unwrap().solve(&nlp).unwrap();
+//! assert!(solution.status.is_success());
+//! assert!((solution.x[0] - 0.0).abs() < 1e-6 && (solution.x[1] - 1.0).abs() < 1e-6);
+//! ```
 
+mod callbacks;
 mod ffi;
+mod options;
+mod status;
+
+use std::ffi::CString;
+use std::sync::Mutex;
+use std::time::Instant;
+
+pub use options::{HessianMode, IpoptOptions, LinearSolver, MuStrategy, OptionValue};
+pub use status::IpoptStatus;
+
+use crate::nlp::{
+    BackendStatus, Multipliers, Nlp, NlpSolution, NlpSolver, SolveError, SolveMonitor, SolveStatus,
+    SolveTiming, StartPoint,
+};
+use callbacks::CallbackContext;
+
+/// Serialises every Ipopt call of the process (MUMPS keeps global state).
+static IPOPT_LOCK: Mutex<()> = Mutex::new(());
+
+/// The Ipopt backend with its options.
+#[derive(Debug, Clone)]
+pub struct IpoptSolver {
+    options: IpoptOptions,
+}
+
+impl IpoptSolver {
+    /// A solver with validated options.
+    pub fn new(options: IpoptOptions) -> Result<Self, SolveError> {
+        options.validate()?;
+        Ok(Self { options })
+    }
+
+    /// The options in use.
+    pub fn options(&self) -> &IpoptOptions {
+        &self.options
+    }
+}
+
+/// Frees the Ipopt problem on every exit path.
+struct ProblemHandle(ffi::IpoptProblem);
+
+impl Drop for ProblemHandle {
+    fn drop(&mut self) {
+        // SAFETY: the handle came from CreateIpoptProblem and is freed once.
+        unsafe { ffi::FreeIpoptProblem(self.0) }
+    }
+}
+
+impl ProblemHandle {
+    fn add_option(&self, name: &str, value: &options::OptionValue) -> Result<(), SolveError> {
+        let invalid = |reason: &str| SolveError::InvalidOption {
+            name: name.to_string(),
+            value: value.to_string(),
+            reason: reason.to_string(),
+        };
+        let key = CString::new(name).map_err(|_| invalid("the name contains a NUL byte"))?;
+        // SAFETY: valid handle and NUL-terminated strings; Ipopt copies them.
+        let accepted = unsafe {
+            match value {
+                OptionValue::Str(v) => {
+                    let v = CString::new(v.as_str())
+                        .map_err(|_| invalid("the value contains a NUL byte"))?;
+                    ffi::AddIpoptStrOption(self.0, key.as_ptr() as *mut _, v.as_ptr() as *mut _)
+                }
+                OptionValue::Num(v) => ffi::AddIpoptNumOption(self.0, key.as_ptr() as *mut _, *v),
+                OptionValue::Int(v) => ffi::AddIpoptIntOption(self.0, key.as_ptr() as *mut _, *v),
+            }
+        };
+        if accepted == 0 {
+            return Err(invalid(
+                "Ipopt rejected it (unknown option, wrong type or value out of range; see the \
+                 Ipopt options reference)",
+            ));
+        }
+        Ok(())
+    }
+}
+
+fn index(what: &str, value: usize) -> Result<ffi::Index, SolveError> {
+    ffi::Index::try_from(value).map_err(|_| {
+        SolveError::Unsupported(format!(
+            "{what} = {value} exceeds Ipopt's 32-bit index range"
+        ))
+    })
+}
+
+impl NlpSolver for IpoptSolver {
+    fn solve_monitored(
+        &self,
+        nlp: &Nlp,
+        start: &StartPoint,
+        monitor: &mut dyn SolveMonitor,
+    ) -> Result<NlpSolution, SolveError> {
+        let (n, m) = (nlp.num_variables(), nlp.num_constraints());
+        let mut x = match &start.x {
+            Some(x) if x.len() != n => {
+                return Err(SolveError::InvalidStart(format!(
+                    "x has length {}, the problem has {n} variables",
+                    x.len()
+                )))
+            }
+            Some(x) => x.clone(),
+            None => nlp.initial_point().to_vec(),
+        };
+        if let Some(i) = x.iter().position(|v| !v.is_finite()) {
+            return Err(SolveError::InvalidStart(format!(
+                "x[{i}] ({}) is {}",
+                nlp.variable_label(i),
+                x[i]
+            )));
+        }
+        let mut mult = Multipliers {
+            constraints: vec![0.0; m],
+            lower_bounds: vec![0.0; n],
+            upper_bounds: vec![0.0; n],
+        };
+        if self.options.warm_start {
+            let Some(given) = &start.multipliers else {
+                return Err(SolveError::InvalidStart(
+                    "warm_start is on but the start point has no multipliers; pass the \
+                     multipliers of a previous solution or turn warm_start off"
+                        .to_string(),
+                ));
+            };
+            if given.constraints.len() != m
+                || given.lower_bounds.len() != n
+                || given.upper_bounds.len() != n
+            {
+                return Err(SolveError::InvalidStart(format!(
+                    "multipliers have lengths {}/{}/{}, expected m = {m} and n = {n}",
+                    given.constraints.len(),
+                    given.lower_bounds.len(),
+                    given.upper_bounds.len()
+                )));
+            }
+            mult = given.clone();
+        }
+        let (n_i, m_i) = (index("n", n)?, index("m", m)?);
+        let nnz_jac = index("Jacobian non-zeros", nlp.jacobian_nnz())?;
+        let nnz_hess = index("Hessian non-zeros", nlp.hessian_nnz())?;
+        let mut bounds = [
+            nlp.variable_lower().to_vec(),
+            nlp.variable_upper().to_vec(),
+            nlp.constraint_lower().to_vec(),
+            nlp.constraint_upper().to_vec(),
+        ];
+        let log_file =
+            match &self.options.log_file {
+                Some(path) => Some(CString::new(path.to_string_lossy().as_bytes()).map_err(
+                    |_| SolveError::InvalidOption {
+                        name: "log_file".to_string(),
+                        value: path.display().to_string(),
+                        reason: "the path contains a NUL byte".to_string(),
+                    },
+                )?),
+                None => None,
+            };
+
+        let _guard = IPOPT_LOCK
+            .lock()
+            .unwrap_or_else(|poisoned| poisoned.into_inner());
+        let started = Instant::now();
+        // SAFETY: the arrays have the declared sizes and are copied by Ipopt.
+        let raw = unsafe {
+            let [xl, xu, gl, gu] = &mut bounds;
+            ffi::CreateIpoptProblem(
+                n_i,
+                xl.as_mut_ptr(),
+                xu.as_mut_ptr(),
+                m_i,
+                gl.as_mut_ptr(),
+                gu.as_mut_ptr(),
+                nnz_jac,
+                nnz_hess,
+                0,
+                Some(callbacks::eval_f),
+                Some(callbacks::eval_g),
+                Some(callbacks::eval_grad_f),
+                Some(callbacks::eval_jac_g),
+                Some(callbacks::eval_h),
+            )
+        };
+        if raw.is_null() {
+            return Err(SolveError::Unsupported(
+                "CreateIpoptProblem returned null (the problem has no variables?)".to_string(),
+            ));
+        }
+        let problem = ProblemHandle(raw);
+        for (name, value) in self.options.to_ipopt() {
+            problem.add_option(&name, &value)?;
+        }
+        if let Some(file) = &log_file {
+            let level = self.options.print_level.max(5) as i32;
+            // SAFETY: valid handle and NUL-terminated path.
+            if unsafe { ffi::OpenIpoptOutputFile(problem.0, file.as_ptr() as *mut _, level) } == 0 {
+                return Err(SolveError::InvalidOption {
+                    name: "log_file".to_string(),
+                    value: file.to_string_lossy().into_owned(),
+                    reason: "Ipopt could not open the file for writing".to_string(),
+                });
+            }
+        }
+        // SAFETY: valid handle and a callback of the declared type.
+        unsafe { ffi::SetIntermediateCallback(problem.0, Some(callbacks::intermediate)) };
+
+        let mut ctx = CallbackContext {
+            nlp,
+            workspace: nlp.workspace(),
+            monitor,
+            failure: None,
+            log: Vec::with_capacity(64),
+            timing: SolveTiming::default(),
+            iterations: 0,
+            cancelled: false,
+        };
+        let mut g = vec![0.0; m];
+        let mut objective = f64::NAN;
+        // SAFETY: all arrays have the declared sizes; ctx outlives the call.
+        let raw_status = unsafe {
+            ffi::IpoptSolve(
+                problem.0,
+                x.as_mut_ptr(),
+                g.as_mut_ptr(),
+                &mut objective,
+                mult.constraints.as_mut_ptr(),
+                mult.lower_bounds.as_mut_ptr(),
+                mult.upper_bounds.as_mut_ptr(),
+                &mut ctx as *mut CallbackContext<'_> as ffi::UserDataPtr,
+            )
+        };
+        drop(problem);
+        let total = started.elapsed().as_secs_f64();
+
+        if let Some(failure) = ctx.failure {
+            return Err(SolveError::CallbackFailed {
+                callback: failure.callback,
+                reason: failure.reason,
+                iterations: ctx.iterations,
+            });
+        }
+        let ipopt_status = IpoptStatus::from_raw(raw_status);
+        if ipopt_status == IpoptStatus::InvalidOption {
+            return Err(SolveError::InvalidOption {
+                name: "(one of the options)".to_string(),
+                value: String::new(),
+                reason: "Ipopt reported Invalid_Option at solve time".to_string(),
+            });
+        }
+        let mut status = ipopt_status.to_solve_status();
+        if ctx.cancelled {
+            status = SolveStatus::Cancelled;
+        }
+        let mut timing = ctx.timing;
+        timing.total_seconds = total;
+        timing.backend_seconds = (total - timing.callback_seconds).max(0.0);
+        Ok(NlpSolution {
+            status,
+            backend_status: BackendStatus::Ipopt(ipopt_status),
+            x,
+            objective,
+            constraints: g,
+            multipliers: mult,
+            iterations: ctx.iterations,
+            log: ctx.log,
+            timing,
+        })
+    }
+}

@@ -1,0 +1,273 @@
+//! The solver interface: one trait that every backend implements, and the backend-neutral
+//! result types (status, solution, multipliers, iteration log, timing).
+
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
+use std::time::Duration;
+
+use super::error::EvalKind;
+use super::problem::Nlp;
+
+/// Where a solve starts: primal point and, for warm starts, multipliers.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct StartPoint {
+    /// Initial primal point (length `n`); `None` uses [`Nlp::initial_point`].
+    pub x: Option<Vec<f64>>,
+    /// Initial multipliers; used by backends when their warm-start option is on.
+    pub multipliers: Option<Multipliers>,
+}
+
+/// Lagrange multipliers of a solution (Ipopt's sign convention: the Lagrangian is
+/// `f + λᵀg - z_Lᵀ(x - x_L) + z_Uᵀ(x - x_U)` with `z_L, z_U ≥ 0`).
+#[derive(Debug, Clone, Default, PartialEq, serde::Serialize)]
+pub struct Multipliers {
+    /// Constraint multipliers `λ`, length `m`.
+    pub constraints: Vec<f64>,
+    /// Lower-bound multipliers `z_L ≥ 0`, length `n`.
+    pub lower_bounds: Vec<f64>,
+    /// Upper-bound multipliers `z_U ≥ 0`, length `n`.
+    pub upper_bounds: Vec<f64>,
+}
+
+/// How a solve ended, in backend-neutral terms.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize)]
+pub enum SolveStatus {
+    /// Converged to the requested tolerance.
+    Optimal,
+    /// Converged to the backend's looser "acceptable" tolerance.
+    Acceptable,
+    /// The problem was found (locally) infeasible.
+    Infeasible,
+    /// The iterates diverged (unbounded problem or bad scaling).
+    Diverging,
+    /// The iteration limit was reached.
+    IterationLimit,
+    /// The time limit was reached.
+    TimeLimit,
+    /// The caller stopped the solve through a [`SolveMonitor`].
+    Cancelled,
+    /// The backend failed numerically (restoration failure, step computation error, too small
+    /// search direction, invalid numbers).
+    NumericalFailure,
+    /// The problem or options were rejected by the backend, or it failed internally.
+    BackendError,
+}
+
+impl SolveStatus {
+    /// `true` for [`SolveStatus::Optimal`] and [`SolveStatus::Acceptable`].
+    pub fn is_success(self) -> bool {
+        matches!(self, SolveStatus::Optimal | SolveStatus::Acceptable)
+    }
+}
+
+/// One iteration as the backend reports it.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct IterationRecord {
+    /// Iteration number (0 is the starting point).
+    pub iteration: usize,
+    /// Objective value (of the original problem, unscaled).
+    pub objective: f64,
+    /// Primal infeasibility (max constraint violation).
+    pub primal_infeasibility: f64,
+    /// Dual infeasibility (max gradient-of-Lagrangian entry).
+    pub dual_infeasibility: f64,
+    /// Barrier parameter `μ`.
+    pub mu: f64,
+    /// Infinity norm of the primal step.
+    pub step_norm: f64,
+    /// Hessian regularisation added (`δ_w`), 0 when none.
+    pub regularization: f64,
+    /// Dual step size.
+    pub alpha_dual: f64,
+    /// Primal step size.
+    pub alpha_primal: f64,
+    /// Number of line-search trials.
+    pub line_search_trials: usize,
+    /// `true` while in the restoration phase.
+    pub restoration: bool,
+}
+
+/// What to do after an iteration.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Control {
+    /// Keep iterating.
+    Continue,
+    /// Stop the solve; it ends with [`SolveStatus::Cancelled`].
+    Stop,
+}
+
+/// Observes iterations and may stop a solve.
+pub trait SolveMonitor {
+    /// Called once per iteration (also for iteration 0).
+    fn on_iteration(&mut self, record: &IterationRecord) -> Control;
+}
+
+/// A monitor that does nothing.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct NoMonitor;
+
+impl SolveMonitor for NoMonitor {
+    fn on_iteration(&mut self, _record: &IterationRecord) -> Control {
+        Control::Continue
+    }
+}
+
+/// A cancellation flag that another thread can set; as a monitor it stops the solve at the next
+/// iteration after [`CancelToken::cancel`].
+#[derive(Debug, Clone, Default)]
+pub struct CancelToken(Arc<AtomicBool>);
+
+impl CancelToken {
+    /// A token that is not cancelled.
+    pub fn new() -> Self {
+        Self::default()
+    }
+    /// Requests cancellation.
+    pub fn cancel(&self) {
+        self.0.store(true, Ordering::SeqCst)
+    }
+    /// `true` once [`CancelToken::cancel`] was called.
+    pub fn is_cancelled(&self) -> bool {
+        self.0.load(Ordering::SeqCst)
+    }
+}
+
+impl SolveMonitor for CancelToken {
+    fn on_iteration(&mut self, _record: &IterationRecord) -> Control {
+        if self.is_cancelled() {
+            Control::Stop
+        } else {
+            Control::Continue
+        }
+    }
+}
+
+impl<F: FnMut(&IterationRecord) -> Control> SolveMonitor for F {
+    fn on_iteration(&mut self, record: &IterationRecord) -> Control {
+        self(record)
+    }
+}
+
+/// Count and total wall time of one kind of callback.
+#[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize)]
+pub struct CallbackTime {
+    /// Number of calls.
+    pub calls: usize,
+    /// Total wall time in these calls (s).
+    pub seconds: f64,
+}
+
+/// Where the time of a solve went.
+#[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize)]
+pub struct SolveTiming {
+    /// Wall time of the whole solve (s).
+    pub total_seconds: f64,
+    /// Wall time inside the backend itself: total minus callbacks (s).
+    pub backend_seconds: f64,
+    /// Wall time in our evaluation callbacks (s), the sum of the five below.
+    pub callback_seconds: f64,
+    /// Objective evaluations.
+    pub objective: CallbackTime,
+    /// Gradient evaluations.
+    pub gradient: CallbackTime,
+    /// Constraint evaluations.
+    pub constraints: CallbackTime,
+    /// Jacobian evaluations (values and structure).
+    pub jacobian: CallbackTime,
+    /// Hessian evaluations (values and structure).
+    pub hessian: CallbackTime,
+}
+
+impl SolveTiming {
+    /// Adds one callback call of `kind` that took `elapsed`.
+    pub fn record(&mut self, kind: EvalKind, elapsed: Duration) {
+        let slot = match kind {
+            EvalKind::Objective => &mut self.objective,
+            EvalKind::Gradient => &mut self.gradient,
+            EvalKind::Constraints => &mut self.constraints,
+            EvalKind::Jacobian => &mut self.jacobian,
+            EvalKind::Hessian => &mut self.hessian,
+        };
+        slot.calls += 1;
+        slot.seconds += elapsed.as_secs_f64();
+        self.callback_seconds += elapsed.as_secs_f64();
+    }
+}
+
+/// The result of a solve that ran to an end (whatever the status).
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct NlpSolution {
+    /// Backend-neutral status.
+    pub status: SolveStatus,
+    /// The backend's own status code, e.g. Ipopt's `ApplicationReturnStatus`.
+    pub backend_status: BackendStatus,
+    /// Final primal point, length `n`.
+    pub x: Vec<f64>,
+    /// Objective value at `x`.
+    pub objective: f64,
+    /// Constraint values at `x`, length `m`.
+    pub constraints: Vec<f64>,
+    /// Final multipliers.
+    pub multipliers: Multipliers,
+    /// Number of iterations performed.
+    pub iterations: usize,
+    /// Per-iteration records, in order.
+    pub log: Vec<IterationRecord>,
+    /// Time split between the backend and our callbacks.
+    pub timing: SolveTiming,
+}
+
+/// A backend's own status code.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[non_exhaustive]
+pub enum BackendStatus {
+    /// Ipopt's return status.
+    Ipopt(crate::solvers::ipopt::IpoptStatus),
+}
+
+/// A solve that could not run or whose result cannot be trusted.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum SolveError {
+    /// An option was rejected (by our validation or by the backend).
+    #[error("invalid solver option '{name}' = {value}: {reason}")]
+    InvalidOption {
+        /// Option name.
+        name: String,
+        /// Value given, as text.
+        value: String,
+        /// Why it was rejected and what to do.
+        reason: String,
+    },
+    /// The start point has the wrong size or non-finite entries.
+    #[error("invalid start point: {0}")]
+    InvalidStart(String),
+    /// The problem is too large or malformed for the backend.
+    #[error("the backend cannot take this problem: {0}")]
+    Unsupported(String),
+    /// One of our callbacks panicked or produced a non-finite value; the solve was stopped.
+    #[error("solve failed in the {callback} callback after {iterations} iterations: {reason}")]
+    CallbackFailed {
+        /// Which callback (`objective`, `constraints`, ..., `intermediate`).
+        callback: String,
+        /// The panic message or the non-finite value found.
+        reason: String,
+        /// Iterations performed before the failure.
+        iterations: usize,
+    },
+}
+
+/// A solver backend. Backends take any [`Nlp`] and return a solution with a status.
+pub trait NlpSolver {
+    /// Solves `nlp` from `start`, calling `monitor` once per iteration.
+    fn solve_monitored(
+        &self,
+        nlp: &Nlp,
+        start: &StartPoint,
+        monitor: &mut dyn SolveMonitor,
+    ) -> Result<NlpSolution, SolveError>;
+
+    /// Solves `nlp` from its initial point without a monitor.
+    fn solve(&self, nlp: &Nlp) -> Result<NlpSolution, SolveError> {
+        self.solve_monitored(nlp, &StartPoint::default(), &mut NoMonitor)
+    }
+}
