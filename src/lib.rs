@@ -14,8 +14,15 @@
 //! - [`nlp`]: a solver-agnostic sparse NLP made of small blocks, with exact derivatives by
 //!   forward-mode automatic differentiation (num-dual);
 //! - [`solvers`]: solver backends behind one trait ([`nlp::NlpSolver`]); Ipopt is the first.
-//! - [`scalar`]: the scalar trait shared by every generic computation.
+//! - [`scalar`]: the scalar trait shared by every generic computation;
+//! - [`spatial`]: placements and rigid-body inertias;
+//! - [`robot`]: the immutable robot model and its URDF loader;
+//! - [`algorithm`]: forward kinematics, frame Jacobians, RNEA and the mass matrix, generic over
+//!   the scalar, on a model and a separate workspace.
 
+pub mod algorithm;
 pub mod nlp;
+pub mod robot;
 pub mod scalar;
 pub mod solvers;
+pub mod spatial;

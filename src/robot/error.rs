@@ -1,0 +1,181 @@
+//! Errors of loading and validating a robot description.
+
+use thiserror::Error;
+
+/// Why a robot description was rejected. Every variant names the file (or `<string>` for text
+/// given directly) and the offending link, joint or value, and says what to do.
+#[derive(Debug, Error, Clone, PartialEq)]
+pub enum ModelError {
+    /// The file could not be read.
+    #[error("cannot read the robot description {file}: {reason}")]
+    Read {
+        /// File path.
+        file: String,
+        /// The operating system's reason.
+        reason: String,
+    },
+    /// The text is not a URDF document urdf-rs can parse (XML syntax, missing required
+    /// attribute such as a joint's `type` or a limit's `velocity`, a malformed number).
+    #[error("{file}: not a valid URDF document: {reason}")]
+    Parse {
+        /// File path.
+        file: String,
+        /// The parser's reason.
+        reason: String,
+    },
+    /// Two links or two joints have the same name.
+    #[error("{file}: the {kind} name `{name}` is used twice; names must be unique")]
+    DuplicateName {
+        /// File path.
+        file: String,
+        /// `"link"` or `"joint"`.
+        kind: &'static str,
+        /// The repeated name.
+        name: String,
+    },
+    /// A link named by a joint or by the options does not exist.
+    #[error("{file}: {role} `{link}` is not a link of the description; check the spelling")]
+    UnknownLink {
+        /// File path.
+        file: String,
+        /// The missing link name.
+        link: String,
+        /// Where the name came from, e.g. "the base link" or "the parent of joint `j2`".
+        role: String,
+    },
+    /// A joint named by the options does not exist.
+    #[error("{file}: joint `{joint}` named in the {role} does not exist in the description")]
+    UnknownJoint {
+        /// File path.
+        file: String,
+        /// The missing joint name.
+        joint: String,
+        /// Which option named it ("locked joints", "limit overrides").
+        role: String,
+    },
+    /// A link is the child of more than one joint, or the parent relation has a cycle.
+    #[error("{file}: link `{link}` closes a kinematic loop ({detail}); URDF must be a tree")]
+    Loop {
+        /// File path.
+        file: String,
+        /// A link on the loop.
+        link: String,
+        /// Which joints form it.
+        detail: String,
+    },
+    /// A link is not connected to the tree of the others (more than one root).
+    #[error(
+        "{file}: link `{link}` is not connected to the tree rooted at `{root}`; \
+         add a joint that attaches it or remove it"
+    )]
+    Disconnected {
+        /// File path.
+        file: String,
+        /// The disconnected link (root of its own tree).
+        link: String,
+        /// The root of the tree that holds the base link.
+        root: String,
+    },
+    /// The tip link is not a descendant of the base link.
+    #[error("{file}: tip link `{tip}` is not below base link `{base}`; swap or fix them")]
+    TipNotBelowBase {
+        /// File path.
+        file: String,
+        /// Base link.
+        base: String,
+        /// Tip link.
+        tip: String,
+    },
+    /// The chain from base to tip has no movable joint left.
+    #[error("{file}: the chain from `{base}` to `{tip}` has no movable (unlocked) joint")]
+    NoMovingJoint {
+        /// File path.
+        file: String,
+        /// Base link.
+        base: String,
+        /// Tip link.
+        tip: String,
+    },
+    /// A joint type the chain cannot represent (floating, planar, spherical).
+    #[error(
+        "{file}: joint `{joint}` has type {kind}, which toppath does not support below the \
+         base; use revolute, continuous, prismatic or fixed"
+    )]
+    UnsupportedJoint {
+        /// File path.
+        file: String,
+        /// Joint name.
+        joint: String,
+        /// The URDF type.
+        kind: String,
+    },
+    /// A movable joint has a zero or non-finite axis.
+    #[error("{file}: joint `{joint}` has axis {axis:?}, which is not a usable direction")]
+    BadAxis {
+        /// File path.
+        file: String,
+        /// Joint name.
+        joint: String,
+        /// The axis as written.
+        axis: [f64; 3],
+    },
+    /// A moving body has no `<inertial>` in any of its lumped links.
+    #[error(
+        "{file}: link `{link}` moves with joint `{joint}` but has no <inertial> (neither do the \
+         links rigidly attached to it); add mass, origin and inertia"
+    )]
+    MissingInertial {
+        /// File path.
+        file: String,
+        /// The link moved by the joint.
+        link: String,
+        /// The joint that moves it.
+        joint: String,
+    },
+    /// An inertia is not physical (negative or zero mass on a moving body, inertia not positive
+    /// definite, triangle inequality violated).
+    #[error("{file}: link `{link}` has a non-physical inertia: {reason}")]
+    NonPhysicalInertia {
+        /// File path.
+        file: String,
+        /// The link (for a moving body: the link moved by the joint, lumped links included).
+        link: String,
+        /// What is wrong, with values.
+        reason: String,
+    },
+    /// A limit the chain needs is not given (urdf-rs would silently use 0).
+    #[error(
+        "{file}: joint `{joint}` has no {what}; write it in the <limit> element or override it \
+         with UrdfOptions::limit_override"
+    )]
+    MissingLimit {
+        /// File path.
+        file: String,
+        /// Joint name.
+        joint: String,
+        /// What is missing (e.g. "`<limit>` element", "effort limit").
+        what: String,
+    },
+    /// A limit is given but unusable (lower > upper, velocity or effort not positive).
+    #[error("{file}: joint `{joint}` has an unusable limit: {reason}")]
+    InvalidLimit {
+        /// File path.
+        file: String,
+        /// Joint name.
+        joint: String,
+        /// What is wrong, with values.
+        reason: String,
+    },
+    /// A number in the description or in the options is NaN or infinite.
+    #[error("{file}: {element} has the non-finite value {value} in {field}")]
+    NonFinite {
+        /// File path.
+        file: String,
+        /// The element, e.g. "joint `j1`" or "link `l2`".
+        element: String,
+        /// The field, e.g. "origin xyz".
+        field: String,
+        /// The value.
+        value: f64,
+    },
+}
