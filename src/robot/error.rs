@@ -34,7 +34,7 @@ pub enum ModelError {
         name: String,
     },
     /// A link named by a joint or by the options does not exist.
-    #[error("{file}: {role} `{link}` is not a link of the description; check the spelling")]
+    #[error("{file}: link `{link}` ({role}) is not a link of the description; check the spelling")]
     UnknownLink {
         /// File path.
         file: String,

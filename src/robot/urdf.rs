@@ -211,7 +211,7 @@ fn load(text: &str, file: &str, options: &UrdfOptions) -> Result<RobotModel, Mod
         file: file.into(),
         reason,
     };
-    let raw = raw_xml::inspect(text).map_err(parse_err)?;
+    let raw = raw_xml::inspect(text).map_err(|e| parse_err(format!("XML: {e}")))?;
     check_raw(file, &raw)?;
     let robot = urdf_rs::read_from_string(text).map_err(|e| parse_err(e.to_string()))?;
 

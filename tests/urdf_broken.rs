@@ -1,0 +1,178 @@
+//! The malformed-URDF suite: every file in tests/urdf_broken/ is broken in one way and must be
+//! rejected with its specific error (naming the link, joint or value), never with a panic.
+
+mod common;
+
+use std::panic::{catch_unwind, AssertUnwindSafe};
+use toppath::robot::{ModelError, RobotModel, UrdfOptions};
+
+fn load(file: &str, base: &str, tip: &str) -> Result<RobotModel, ModelError> {
+    let path = common::repo_path(&format!("tests/urdf_broken/{file}"));
+    let options = UrdfOptions::new(base, tip);
+    catch_unwind(AssertUnwindSafe(|| {
+        RobotModel::from_urdf_file(&path, &options)
+    }))
+    .unwrap_or_else(|_| panic!("loading {file} panicked"))
+}
+
+fn err(file: &str) -> ModelError {
+    match load(file, "base", "l2") {
+        Ok(_) => panic!("{file} loaded although it is broken"),
+        Err(e) => {
+            let msg = e.to_string();
+            assert!(msg.contains(file), "the message must name the file: {msg}");
+            println!("{file}: {msg}");
+            e
+        }
+    }
+}
+
+#[test]
+fn the_reference_file_is_valid() {
+    let m = load("valid_reference.urdf", "base", "l2").expect("the reference loads");
+    assert_eq!(m.dof(), 2);
+}
+
+#[test]
+fn every_broken_file_gets_its_specific_error() {
+    use ModelError as E;
+    let mut checked = 0;
+    let mut case = |file: &str, ok: &dyn Fn(&ModelError) -> bool| {
+        let e = err(file);
+        assert!(ok(&e), "{file}: unexpected error {e:?}");
+        checked += 1;
+    };
+    case(
+        "missing_inertial.urdf",
+        &|e| matches!(e, E::MissingInertial { link, joint, .. } if link == "l2" && joint == "j2"),
+    );
+    case(
+        "zero_mass.urdf",
+        &|e| matches!(e, E::NonPhysicalInertia { link, reason, .. } if link == "l2" && reason.contains("mass 0")),
+    );
+    case(
+        "negative_mass.urdf",
+        &|e| matches!(e, E::NonPhysicalInertia { link, reason, .. } if link == "l2" && reason.contains("negative")),
+    );
+    case(
+        "inertia_not_positive_definite.urdf",
+        &|e| matches!(e, E::NonPhysicalInertia { link, reason, .. } if link == "l2" && reason.contains("principal moment")),
+    );
+    case(
+        "inertia_triangle.urdf",
+        &|e| matches!(e, E::NonPhysicalInertia { link, reason, .. } if link == "l2" && reason.contains("triangle")),
+    );
+    case(
+        "inertial_without_mass.urdf",
+        &|e| matches!(e, E::NonPhysicalInertia { link, reason, .. } if link == "l2" && reason.contains("<mass>")),
+    );
+    case(
+        "missing_limit.urdf",
+        &|e| matches!(e, E::MissingLimit { joint, what, .. } if joint == "j2" && what.contains("<limit>")),
+    );
+    case(
+        "missing_effort.urdf",
+        &|e| matches!(e, E::MissingLimit { joint, what, .. } if joint == "j2" && what.contains("effort")),
+    );
+    case(
+        "missing_velocity.urdf",
+        &|e| matches!(e, E::MissingLimit { joint, what, .. } if joint == "j2" && what.contains("velocity")),
+    );
+    case(
+        "missing_position_limits.urdf",
+        &|e| matches!(e, E::MissingLimit { joint, what, .. } if joint == "j2" && what.contains("lower")),
+    );
+    case(
+        "inverted_limits.urdf",
+        &|e| matches!(e, E::InvalidLimit { joint, reason, .. } if joint == "j2" && reason.contains("above")),
+    );
+    case(
+        "zero_velocity_limit.urdf",
+        &|e| matches!(e, E::InvalidLimit { joint, reason, .. } if joint == "j2" && reason.contains("velocity")),
+    );
+    case(
+        "unknown_parent_link.urdf",
+        &|e| matches!(e, E::UnknownLink { link, role, .. } if link == "l9" && role.contains("j2")),
+    );
+    case(
+        "two_parents.urdf",
+        &|e| matches!(e, E::Loop { link, detail, .. } if link == "l2" && detail.contains("j3")),
+    );
+    case(
+        "cycle.urdf",
+        &|e| matches!(e, E::Loop { link, .. } if link == "l3" || link == "l4"),
+    );
+    case(
+        "disconnected_link.urdf",
+        &|e| matches!(e, E::Disconnected { link, root, .. } if link == "orphan" && root == "base"),
+    );
+    case(
+        "nan_origin.urdf",
+        &|e| matches!(e, E::NonFinite { element, field, value, .. } if element.contains("j2") && field == "origin xyz" && value.is_nan()),
+    );
+    case(
+        "infinite_inertia.urdf",
+        &|e| matches!(e, E::NonFinite { element, field, value, .. } if element.contains("l2") && field == "inertia" && value.is_infinite()),
+    );
+    case(
+        "zero_axis.urdf",
+        &|e| matches!(e, E::BadAxis { joint, .. } if joint == "j2"),
+    );
+    case(
+        "floating_joint.urdf",
+        &|e| matches!(e, E::UnsupportedJoint { joint, kind, .. } if joint == "j2" && kind == "floating"),
+    );
+    case(
+        "duplicate_link.urdf",
+        &|e| matches!(e, E::DuplicateName { kind: "link", name, .. } if name == "l1"),
+    );
+    case("truncated_xml.urdf", &|e| matches!(e, E::Parse { .. }));
+    case(
+        "not_a_robot.urdf",
+        &|e| matches!(e, E::Parse { reason, .. } if reason.contains("<robot>")),
+    );
+    assert!(checked >= 10);
+    println!("{checked} broken files rejected with their specific errors");
+}
+
+#[test]
+fn wrong_options_are_reported() {
+    use ModelError as E;
+    let e = load("valid_reference.urdf", "basis", "l2").unwrap_err();
+    assert!(
+        matches!(&e, E::UnknownLink { link, role, .. } if link == "basis" && role == "the base link")
+    );
+    let e = load("valid_reference.urdf", "l2", "l1").unwrap_err();
+    assert!(matches!(&e, E::TipNotBelowBase { base, tip, .. } if base == "l2" && tip == "l1"));
+    let e = load("valid_reference.urdf", "l2", "l2").unwrap_err();
+    assert!(matches!(&e, E::NoMovingJoint { .. }));
+    let e = load("does_not_exist.urdf", "base", "l2").unwrap_err();
+    assert!(matches!(&e, E::Read { file, .. } if file.ends_with("does_not_exist.urdf")));
+    let path = common::repo_path("tests/urdf_broken/valid_reference.urdf");
+    let e = RobotModel::from_urdf_file(&path, &UrdfOptions::new("base", "l2").lock("j7", 0.0))
+        .unwrap_err();
+    assert!(matches!(&e, E::UnknownJoint { joint, .. } if joint == "j7"));
+    let e = RobotModel::from_urdf_file(
+        &path,
+        &UrdfOptions::new("base", "l2").gravity(nalgebra::Vector3::new(0.0, f64::NAN, 0.0)),
+    )
+    .unwrap_err();
+    assert!(matches!(&e, E::NonFinite { field, .. } if field == "gravity"));
+}
+
+#[test]
+fn a_missing_limit_can_be_supplied_by_an_override() {
+    let path = common::repo_path("tests/urdf_broken/missing_effort.urdf");
+    let m = RobotModel::from_urdf_file(
+        &path,
+        &UrdfOptions::new("base", "l2").limit_override(
+            "j2",
+            toppath::robot::LimitOverride {
+                effort: Some(5.0),
+                ..Default::default()
+            },
+        ),
+    )
+    .expect("the override supplies the effort limit");
+    assert_eq!(m.joints()[1].limits().effort, 5.0);
+}
