@@ -18,10 +18,14 @@
 //! - [`spatial`]: placements and rigid-body inertias;
 //! - [`robot`]: the immutable robot model and its URDF loader;
 //! - [`algorithm`]: forward kinematics, frame Jacobians, RNEA and the mass matrix, generic over
-//!   the scalar, on a model and a separate workspace.
+//!   the scalar, on a model and a separate workspace;
+//! - [`path`]: geometric paths `q(s)`, `s ∈ [0, 1]`, in joint space and in Cartesian space;
+//! - [`path_dynamics`]: the projected dynamics `m(s)`, `c(s)`, `g(s)` of a robot on a path.
 
 pub mod algorithm;
 pub mod nlp;
+pub mod path;
+pub mod path_dynamics;
 pub mod robot;
 pub mod scalar;
 pub mod solvers;

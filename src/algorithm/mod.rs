@@ -19,7 +19,9 @@ mod rnea;
 
 pub use crba::mass_matrix;
 pub use data::{AlgorithmError, RobotData};
+pub(crate) use kinematics::update_placements;
 pub use kinematics::{
     attached_frame_pose, forward_kinematics, frame_jacobian, frame_pose, frame_poses, AttachedFrame,
 };
 pub use rnea::{rnea, rnea_without_gravity};
+pub(crate) use rnea::{rnea_passes, Gravity};
