@@ -14,8 +14,19 @@
 //! - [`nlp`]: a solver-agnostic sparse NLP made of small blocks, with exact derivatives by
 //!   forward-mode automatic differentiation (num-dual);
 //! - [`solvers`]: solver backends behind one trait ([`nlp::NlpSolver`]); Ipopt is the first.
-//! - [`scalar`]: the scalar trait shared by every generic computation.
+//! - [`scalar`]: the scalar trait shared by every generic computation;
+//! - [`spatial`]: placements and rigid-body inertias;
+//! - [`robot`]: the immutable robot model and its URDF loader;
+//! - [`algorithm`]: forward kinematics, frame Jacobians, RNEA and the mass matrix, generic over
+//!   the scalar, on a model and a separate workspace;
+//! - [`path`]: geometric paths `q(s)`, `s ∈ [0, 1]`, in joint space and in Cartesian space;
+//! - [`path_dynamics`]: the projected dynamics `m(s)`, `c(s)`, `g(s)` of a robot on a path.
 
+pub mod algorithm;
 pub mod nlp;
+pub mod path;
+pub mod path_dynamics;
+pub mod robot;
 pub mod scalar;
 pub mod solvers;
+pub mod spatial;
