@@ -19,6 +19,7 @@ deps:
 
 demo: deps
 	cargo run --release --example hs071
+	cargo run --release --example free_space -- --n 400 --json out/free_space.json --csv out/free_space.csv
 
 test: deps
 	cargo fmt --all -- --check
@@ -29,6 +30,8 @@ test: deps
 
 bench: deps
 	cargo run --release --example bench_nlp_callbacks
+	cargo run --release --example bench_dynamics
+	cargo run --release --example bench_free_space
 
 doc: deps
 	RUSTDOCFLAGS="-D warnings" cargo doc --no-deps

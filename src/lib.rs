@@ -20,7 +20,10 @@
 //! - [`algorithm`]: forward kinematics, frame Jacobians, RNEA and the mass matrix, generic over
 //!   the scalar, on a model and a separate workspace;
 //! - [`path`]: geometric paths `q(s)`, `s ∈ [0, 1]`, in joint space and in Cartesian space;
-//! - [`path_dynamics`]: the projected dynamics `m(s)`, `c(s)`, `g(s)` of a robot on a path.
+//! - [`path_dynamics`]: the projected dynamics `m(s)`, `c(s)`, `g(s)` of a robot on a path;
+//! - [`topp`]: free-space time-optimal path following (problem 5): transcription, solve,
+//!   trajectories and the independent checker;
+//! - [`scenarios`]: the paper's reference scenarios, shared by examples, tests and benchmarks.
 
 pub mod algorithm;
 pub mod nlp;
@@ -28,5 +31,7 @@ pub mod path;
 pub mod path_dynamics;
 pub mod robot;
 pub mod scalar;
+pub mod scenarios;
 pub mod solvers;
 pub mod spatial;
+pub mod topp;

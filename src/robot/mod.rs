@@ -8,6 +8,7 @@
 //!
 //! The algorithms that evaluate the model live in [`crate::algorithm`]; they never see URDF.
 
+pub mod builtin;
 mod error;
 mod model;
 mod raw_xml;

@@ -1,0 +1,73 @@
+//! Benchmark of the free-space problem (5) on the box_conveyor path: median over repeated solves
+//! for N = 50 … 1000, Ipopt iterations and time per iteration.
+//!
+//! `cargo run --release --example bench_free_space [-- --repeats R]`
+
+use toppath::scenarios::box_conveyor;
+use toppath::topp::{solve_free_space, FreeSpaceSettings};
+
+fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(|a, b| a.total_cmp(b));
+    let n = v.len();
+    if n % 2 == 1 {
+        v[n / 2]
+    } else {
+        0.5 * (v[n / 2 - 1] + v[n / 2])
+    }
+}
+
+fn main() {
+    let args: Vec<String> = std::env::args().collect();
+    let repeats: usize = match args.iter().position(|a| a == "--repeats") {
+        Some(i) => args
+            .get(i + 1)
+            .and_then(|v| v.parse().ok())
+            .unwrap_or_else(|| {
+                eprintln!("error: --repeats needs a positive integer");
+                std::process::exit(2)
+            }),
+        None => 9,
+    };
+    let model = match box_conveyor::robot() {
+        Ok(m) => m,
+        Err(e) => {
+            eprintln!("error: {e}");
+            std::process::exit(2)
+        }
+    };
+    let path = box_conveyor::path();
+    let limits = box_conveyor::limits(&model);
+    println!("box_conveyor free space (problem 5), Ipopt, median of {repeats} solves");
+    println!(
+        "{:>6} {:>10} {:>6} {:>12} {:>12} {:>12} {:>14} {:>10}",
+        "N", "T [s]", "iter", "solve [ms]", "ms/iter", "Ipopt [ms]", "pipeline [ms]", "certified"
+    );
+    for n in [50, 100, 200, 500, 1000] {
+        let settings = FreeSpaceSettings::with_intervals(n);
+        let runs: Vec<_> = (0..repeats)
+            .map(|_| {
+                solve_free_space(&model, &path, &limits, &settings)
+                    .unwrap_or_else(|e| panic!("N = {n}: {e}"))
+            })
+            .collect();
+        let solve = median(runs.iter().map(|r| r.solve_timing.total_seconds).collect());
+        let backend = median(
+            runs.iter()
+                .map(|r| r.solve_timing.backend_seconds)
+                .collect(),
+        );
+        let pipeline = median(runs.iter().map(|r| r.total_seconds).collect());
+        let iterations = runs[0].iterations;
+        println!(
+            "{:>6} {:>10.6} {:>6} {:>12.2} {:>12.3} {:>12.2} {:>14.2} {:>10}",
+            n,
+            runs[0].duration,
+            iterations,
+            1e3 * solve,
+            1e3 * solve / iterations.max(1) as f64,
+            1e3 * backend,
+            1e3 * pipeline,
+            runs.iter().all(|r| r.is_certified())
+        );
+    }
+}

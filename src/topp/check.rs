@@ -1,0 +1,221 @@
+//! The independent checker: samples a motion densely in time and measures every limit from
+//! scratch (RNEA torques, path velocities and accelerations, frame speeds), with no use of the
+//! transcription's projected dynamics or constraint rows.
+//!
+//! For a value `v` with limits `[lo, hi]` the *relative excess* is
+//! `max(v − hi, lo − v) / max(|lo|, |hi|)`: negative inside the limits (its magnitude is the
+//! margin left), zero on a limit, positive when violated. The report keeps the largest excess of
+//! each kind of limit, with where it happened.
+
+use super::error::ToppError;
+use super::limits::Limits;
+use super::trajectory::{controller_times, MotionEvaluator, Timing};
+use super::transcription::LimitKind;
+use crate::algorithm::{frame_jacobian, AttachedFrame, RobotData};
+use crate::path::GeometricPath;
+use crate::robot::RobotModel;
+
+/// How densely the checker samples.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct CheckSettings {
+    /// Controller rate (Hz); every tick is checked. Default 1000.
+    pub rate_hz: f64,
+    /// At least this many equally spaced samples per grid interval, ends included. Default 10.
+    pub samples_per_interval: usize,
+}
+
+impl Default for CheckSettings {
+    fn default() -> Self {
+        Self {
+            rate_hz: 1000.0,
+            samples_per_interval: 10,
+        }
+    }
+}
+
+/// The worst sample of one kind of limit.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct WorstSample {
+    /// Kind of limit.
+    pub kind: LimitKind,
+    /// Relative excess (see the module documentation): < 0 inside, > 0 violated.
+    pub relative_excess: f64,
+    /// Value at the worst sample (N m, rad/s, rad/s², m/s).
+    pub value: f64,
+    /// The limit it came closest to or crossed.
+    pub limit: f64,
+    /// Joint index (or Cartesian limit index).
+    pub index: usize,
+    /// Time (s).
+    pub t: f64,
+    /// Path parameter.
+    pub s: f64,
+}
+
+impl WorstSample {
+    /// The violation: `max(0, relative_excess)`.
+    pub fn violation(&self) -> f64 {
+        self.relative_excess.max(0.0)
+    }
+}
+
+/// Result of [`check_trajectory`].
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct CheckReport {
+    /// Number of time samples checked.
+    pub samples: usize,
+    /// Worst torque sample.
+    pub torque: WorstSample,
+    /// Worst velocity sample.
+    pub velocity: WorstSample,
+    /// Worst acceleration sample, when acceleration limits are set.
+    pub acceleration: Option<WorstSample>,
+    /// Worst sample of each Cartesian speed limit.
+    pub cartesian_speed: Vec<WorstSample>,
+}
+
+impl CheckReport {
+    /// The largest violation over all kinds (0 when every limit holds).
+    pub fn max_violation(&self) -> f64 {
+        let mut v = self.torque.violation().max(self.velocity.violation());
+        if let Some(a) = &self.acceleration {
+            v = v.max(a.violation());
+        }
+        self.cartesian_speed
+            .iter()
+            .fold(v, |v, c| v.max(c.violation()))
+    }
+
+    /// `true` when no limit is exceeded by more than `tolerance` (relative).
+    pub fn holds(&self, tolerance: f64) -> bool {
+        self.max_violation() <= tolerance
+    }
+}
+
+fn excess(value: f64, lo: f64, hi: f64) -> (f64, f64) {
+    let scale = lo.abs().max(hi.abs()).max(f64::MIN_POSITIVE);
+    if value - hi >= lo - value {
+        ((value - hi) / scale, hi)
+    } else {
+        ((lo - value) / scale, lo)
+    }
+}
+
+struct Tracker(Option<WorstSample>);
+
+impl Tracker {
+    fn offer(
+        &mut self,
+        kind: LimitKind,
+        index: usize,
+        value: f64,
+        (lo, hi): (f64, f64),
+        (t, s): (f64, f64),
+    ) {
+        let (e, limit) = excess(value, lo, hi);
+        let e = if e.is_nan() { f64::INFINITY } else { e };
+        if self.0.is_none_or(|w| e > w.relative_excess) {
+            self.0 = Some(WorstSample {
+                kind,
+                relative_excess: e,
+                value,
+                limit,
+                index,
+                t,
+                s,
+            });
+        }
+    }
+}
+
+/// Samples the motion at every controller tick and at `samples_per_interval` points per grid
+/// interval, and measures every limit of `limits`.
+pub fn check_trajectory(
+    model: &RobotModel,
+    path: &dyn GeometricPath,
+    timing: &Timing,
+    limits: &Limits,
+    settings: &CheckSettings,
+) -> Result<CheckReport, ToppError> {
+    if !(settings.rate_hz.is_finite() && settings.rate_hz > 0.0) {
+        return Err(ToppError::InvalidSetting {
+            field: "check.rate_hz".to_string(),
+            reason: format!("{} must be a positive number", settings.rate_hz),
+        });
+    }
+    let mut times = controller_times(timing.duration(), settings.rate_hz);
+    let per = settings.samples_per_interval.max(2);
+    for k in 0..timing.intervals() {
+        let (t0, t1) = (timing.t[k], timing.t[k + 1]);
+        times.extend((0..per).map(|j| t0 + (t1 - t0) * j as f64 / (per - 1) as f64));
+    }
+    times.sort_by(|a, b| a.total_cmp(b));
+
+    let frames: Vec<AttachedFrame> = limits
+        .cartesian_speed
+        .iter()
+        .enumerate()
+        .map(|(k, c)| {
+            model
+                .frame_id(&c.frame)
+                .map(AttachedFrame::at)
+                .ok_or_else(|| ToppError::InvalidSetting {
+                    field: format!("limits.cartesian_speed[{k}].frame"),
+                    reason: format!("no frame named '{}' in robot '{}'", c.frame, model.name()),
+                })
+        })
+        .collect::<Result<_, _>>()?;
+
+    let mut evaluator = MotionEvaluator::new(model, path);
+    let mut data = RobotData::new(model);
+    let mut torque = Tracker(None);
+    let mut velocity = Tracker(None);
+    let mut acceleration = Tracker(None);
+    let mut cartesian: Vec<Tracker> = frames.iter().map(|_| Tracker(None)).collect();
+    for &t in &times {
+        let js = evaluator.joint_state(timing.state_at(t))?;
+        let (t, s) = (js.path.t, js.path.s);
+        for i in 0..model.dof() {
+            torque.offer(
+                LimitKind::Torque,
+                i,
+                js.tau[i],
+                (limits.torque_lower[i], limits.torque_upper[i]),
+                (t, s),
+            );
+            let v = limits.velocity[i];
+            velocity.offer(LimitKind::Velocity, i, js.qdot[i], (-v, v), (t, s));
+            if let Some((lo, hi)) = &limits.acceleration {
+                acceleration.offer(
+                    LimitKind::Acceleration,
+                    i,
+                    js.qddot[i],
+                    (lo[i], hi[i]),
+                    (t, s),
+                );
+            }
+        }
+        for (k, frame) in frames.iter().enumerate() {
+            let jac = frame_jacobian(model, &mut data, js.q.as_slice(), frame).map_err(|e| {
+                ToppError::Evaluation {
+                    s,
+                    reason: e.to_string(),
+                }
+            })?;
+            let v = (jac.fixed_rows::<3>(0) * &js.qdot).norm();
+            let max = limits.cartesian_speed[k].max_speed;
+            cartesian[k].offer(LimitKind::CartesianSpeed, k, v, (-max, max), (t, s));
+        }
+    }
+    let some = |t: Tracker| t.0.expect("at least one sample is checked");
+    Ok(CheckReport {
+        samples: times.len(),
+        torque: some(torque),
+        velocity: some(velocity),
+        acceleration: limits
+            .acceleration
+            .as_ref()
+            .map(|_| acceleration.0.expect("samples")),
+        cartesian_speed: cartesian.into_iter().map(some).collect(),
+    })
+}

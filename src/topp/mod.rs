@@ -1,0 +1,46 @@
+//! Free-space time-optimal path following: problem (5) of Debrouwere et al. (2013), the convex
+//! problem of Verscheure et al. (2009).
+//!
+//! ```text
+//! minimise    T = ∫₀¹ b(s)^(-1/2) ds
+//! subject to  b' = 2a,  b ≥ 0,  b(0) = ṡ₀²,  b(1) = ṡ₁²
+//!             τ_lo ≤ m(s) a + c(s) b + g(s) ≤ τ_hi           (torques)
+//!             q'(s)² b ≤ q̇_max²                              (velocities)
+//!             q̈_lo ≤ q'(s) a + q''(s) b ≤ q̈_hi               (accelerations, optional)
+//!             ‖J(q) q'‖² b ≤ v_max²                           (frame speeds, optional)
+//! ```
+//!
+//! Data flow: [`sample_path`] evaluates the path and its projected dynamics on a [`Grid`];
+//! [`lower_limits`] lowers every limit to the canonical rows of [`IntervalRow`];
+//! [`check_admissible`] rejects impossible points and boundary speeds before solving;
+//! [`build_free_space_nlp`] transcribes (see [`transcription`] for the discretisation and why
+//! limits are enforced at three points per interval); [`solve_free_space`] runs it all and the
+//! independent [`check_trajectory`] measures the motion at 1 kHz; [`Timing`] and
+//! [`MotionEvaluator`] evaluate the motion at any time and export it ([`write_csv`]).
+
+mod check;
+mod error;
+mod feasibility;
+mod free_space;
+mod grid;
+mod limits;
+pub mod presolve;
+mod samples;
+mod sampling;
+mod trajectory;
+pub mod transcription;
+
+pub use check::{check_trajectory, CheckReport, CheckSettings, WorstSample};
+pub use error::ToppError;
+pub use feasibility::{check_admissible, start_profile};
+pub use free_space::{
+    solve_free_space, solve_free_space_with, FreeSpaceSettings, FreeSpaceSolution, GridSpec,
+};
+pub use grid::Grid;
+pub use limits::{CartesianSpeedLimit, Limits};
+pub use samples::{PathSamples, PointSample};
+pub use sampling::sample_path;
+pub use trajectory::{controller_times, write_csv, JointState, MotionEvaluator, PathState, Timing};
+pub use transcription::{
+    build_free_space_nlp, lower_limits, FreeSpaceNlp, IntervalRow, LimitKind, LoweredLimits,
+};

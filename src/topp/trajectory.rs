@@ -1,0 +1,235 @@
+//! The time-parametrised motion: exact evaluation at any time, sampling and export.
+//!
+//! On interval `k` the path acceleration `a_k` is constant, so with `τ = t − t_k`:
+//! `ṡ = √b_k + a_k τ`, `s = s_k + √b_k τ + a_k τ²/2`, and the interval lasts
+//! `Δt_k = 2 Δs_k / (√b_k + √b_{k+1})`. Joint quantities follow from the path:
+//! `q = q(s)`, `q̇ = q'(s) ṡ`, `q̈ = q''(s) ṡ² + q'(s) s̈`, and torques from RNEA at that state.
+
+use std::io::Write;
+
+use nalgebra::DVector;
+
+use super::error::ToppError;
+use super::grid::Grid;
+use crate::algorithm::{rnea, RobotData};
+use crate::path::{GeometricPath, PathPoint};
+use crate::robot::{JointKind, RobotModel};
+
+/// Path state at one time.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct PathState {
+    /// Time (s).
+    pub t: f64,
+    /// Path parameter.
+    pub s: f64,
+    /// Path speed `ṡ` (1/s).
+    pub sdot: f64,
+    /// Path acceleration `s̈` (1/s²).
+    pub sddot: f64,
+    /// Interval of the grid the time falls in.
+    pub interval: usize,
+}
+
+/// Joint state at one time (vectors of length `n`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct JointState {
+    /// Path state.
+    pub path: PathState,
+    /// Positions (rad or m).
+    pub q: DVector<f64>,
+    /// Velocities (rad/s or m/s).
+    pub qdot: DVector<f64>,
+    /// Accelerations (rad/s² or m/s²).
+    pub qddot: DVector<f64>,
+    /// Torques from RNEA (N m or N).
+    pub tau: DVector<f64>,
+}
+
+/// A time parametrisation `s(t)` on a grid: piecewise constant path acceleration.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct Timing {
+    /// Grid nodes `s_k` (`N + 1`).
+    pub s: Vec<f64>,
+    /// `b_k = ṡ²` at the nodes (1/s²), `N + 1`.
+    pub b: Vec<f64>,
+    /// Path acceleration per interval `a_k = (b_{k+1} − b_k) / (2 Δs_k)` (1/s²), `N`.
+    pub a: Vec<f64>,
+    /// Time at each node (s), `N + 1`, `t_0 = 0`.
+    pub t: Vec<f64>,
+}
+
+impl Timing {
+    /// The timing of node values `b` (length `N + 1`; tiny negative values from the solver are
+    /// clamped to 0). The accelerations are recomputed from `b`, so that the motion is exactly
+    /// consistent. Fails if an interval has zero speed at both ends (infinite time).
+    pub fn new(grid: &Grid, b: &[f64]) -> Result<Self, ToppError> {
+        let n = grid.intervals();
+        if b.len() != n + 1 {
+            return Err(ToppError::InvalidSetting {
+                field: "b".to_string(),
+                reason: format!("{} values for {} nodes", b.len(), n + 1),
+            });
+        }
+        let b: Vec<f64> = b.iter().map(|v| v.max(0.0)).collect();
+        let mut t = vec![0.0; n + 1];
+        let mut a = vec![0.0; n];
+        for k in 0..n {
+            let ds = grid.step(k);
+            let speed = b[k].sqrt() + b[k + 1].sqrt();
+            if speed.is_nan() || speed <= 0.0 || !speed.is_finite() {
+                return Err(ToppError::InvalidSetting {
+                    field: format!("b[{k}..={}]", k + 1),
+                    reason: "the path speed is zero at both ends of an interval (infinite time)"
+                        .to_string(),
+                });
+            }
+            a[k] = (b[k + 1] - b[k]) / (2.0 * ds);
+            t[k + 1] = t[k] + 2.0 * ds / speed;
+        }
+        Ok(Self {
+            s: grid.nodes().to_vec(),
+            b,
+            a,
+            t,
+        })
+    }
+
+    /// Total duration `T` (s).
+    pub fn duration(&self) -> f64 {
+        self.t[self.t.len() - 1]
+    }
+
+    /// Number of intervals.
+    pub fn intervals(&self) -> usize {
+        self.a.len()
+    }
+
+    /// The path state at time `t` (clamped to `[0, T]`).
+    pub fn state_at(&self, t: f64) -> PathState {
+        let t = t.clamp(0.0, self.duration());
+        let n = self.intervals();
+        let k = match self.t.binary_search_by(|v| v.total_cmp(&t)) {
+            Ok(k) => k.min(n - 1),
+            Err(k) => k.saturating_sub(1).min(n - 1),
+        };
+        self.state_in(k, t - self.t[k])
+    }
+
+    /// The path state `tau` seconds after the start of interval `k`.
+    pub fn state_in(&self, k: usize, tau: f64) -> PathState {
+        let e = self.b[k].sqrt();
+        let a = self.a[k];
+        let tau = tau.clamp(0.0, self.t[k + 1] - self.t[k]);
+        let s = (self.s[k] + e * tau + 0.5 * a * tau * tau).clamp(self.s[k], self.s[k + 1]);
+        let sdot = (e + a * tau).max(0.0);
+        PathState {
+            t: self.t[k] + tau,
+            s,
+            sdot,
+            sddot: a,
+            interval: k,
+        }
+    }
+}
+
+/// Evaluates joint states along a timing: the path and the robot model together.
+pub struct MotionEvaluator<'a> {
+    model: &'a RobotModel,
+    path: &'a dyn GeometricPath,
+    data: RobotData<f64>,
+    point: PathPoint<f64>,
+}
+
+impl<'a> MotionEvaluator<'a> {
+    /// An evaluator with its own workspace.
+    pub fn new(model: &'a RobotModel, path: &'a dyn GeometricPath) -> Self {
+        Self {
+            model,
+            path,
+            data: RobotData::new(model),
+            point: PathPoint::zeros(model.dof()),
+        }
+    }
+
+    /// Joint positions, velocities, accelerations and RNEA torques at a path state.
+    pub fn joint_state(&mut self, state: PathState) -> Result<JointState, ToppError> {
+        let fail = |reason: String| ToppError::Evaluation { s: state.s, reason };
+        self.path
+            .evaluate_into(state.s, &mut self.point)
+            .map_err(|e| fail(e.to_string()))?;
+        let p = &self.point;
+        let qdot = &p.dq * state.sdot;
+        let qddot = &p.ddq * (state.sdot * state.sdot) + &p.dq * state.sddot;
+        let tau = rnea(
+            self.model,
+            &mut self.data,
+            p.q.as_slice(),
+            qdot.as_slice(),
+            qddot.as_slice(),
+        )
+        .map_err(|e| fail(e.to_string()))?
+        .clone();
+        Ok(JointState {
+            path: state,
+            q: p.q.clone(),
+            qdot,
+            qddot,
+            tau,
+        })
+    }
+}
+
+/// Times of a sampling at `rate_hz` from 0 to `T` (the end included).
+pub fn controller_times(duration: f64, rate_hz: f64) -> Vec<f64> {
+    let dt = 1.0 / rate_hz;
+    let count = (duration / dt).floor() as usize;
+    let mut times: Vec<f64> = (0..=count).map(|i| i as f64 * dt).collect();
+    if duration - times[times.len() - 1] > 1e-12 {
+        times.push(duration);
+    }
+    times
+}
+
+/// Writes the motion sampled at `rate_hz` as CSV: `t [s], s [-], sdot [1/s]`, then per joint
+/// `q`, `qdot`, `qddot`, `tau` with units in the header.
+pub fn write_csv(
+    out: &mut dyn Write,
+    timing: &Timing,
+    evaluator: &mut MotionEvaluator<'_>,
+    rate_hz: f64,
+) -> Result<(), ToppError> {
+    let io = |e: std::io::Error| ToppError::InvalidSetting {
+        field: "csv output".to_string(),
+        reason: e.to_string(),
+    };
+    let model = evaluator.model;
+    let mut header = vec![
+        "t [s]".to_string(),
+        "s [-]".to_string(),
+        "sdot [1/s]".to_string(),
+    ];
+    let units: Vec<(&str, &str, &str, &str)> = model
+        .joints()
+        .iter()
+        .map(|j| match j.kind() {
+            JointKind::Prismatic => ("m", "m/s", "m/s^2", "N"),
+            _ => ("rad", "rad/s", "rad/s^2", "N m"),
+        })
+        .collect();
+    for (prefix, which) in [("q", 0), ("qdot", 1), ("qddot", 2), ("tau", 3)] {
+        for (j, u) in model.joints().iter().zip(&units) {
+            let unit = [u.0, u.1, u.2, u.3][which];
+            header.push(format!("{prefix}_{} [{unit}]", j.name()));
+        }
+    }
+    writeln!(out, "{}", header.join(",")).map_err(io)?;
+    for t in controller_times(timing.duration(), rate_hz) {
+        let js = evaluator.joint_state(timing.state_at(t))?;
+        let mut line = format!("{:.6},{:.9},{:.9}", js.path.t, js.path.s, js.path.sdot);
+        for v in js.q.iter().chain(&js.qdot).chain(&js.qddot).chain(&js.tau) {
+            line.push_str(&format!(",{v:.9}"));
+        }
+        writeln!(out, "{line}").map_err(io)?;
+    }
+    Ok(())
+}
