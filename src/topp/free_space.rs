@@ -44,8 +44,12 @@ pub struct FreeSpaceSettings {
 }
 
 impl FreeSpaceSettings {
-    /// Ipopt options tuned for problem (5): `tol = 1e-9`, `bound_relax_factor = 0` (iterates stay
-    /// inside `b ≥ 0`), adaptive barrier update, and MUMPS without its own matrix scaling
+    /// Ipopt options tuned for problem (5), which is convex: Mehrotra's predictor-corrector
+    /// (`mehrotra_algorithm = yes`, 8–10 iterations for N = 50…1000 instead of 14–21),
+    /// `tol = 1e-9`, `bound_relax_factor = 0` (iterates stay inside `b ≥ 0`), adaptive barrier
+    /// update, no automatic NLP scaling (the transcription scales
+    /// rows and objective itself; Ipopt's gradient-based scaling made it stop 7e-6 short of the
+    /// optimum at N = 1000), and MUMPS without its own matrix scaling
     /// (`mumps_scaling = 0`, `mumps_permuting_scaling = 0`; the rows are already scaled to O(1),
     /// and MUMPS's scaling cost more than half of each iteration at N = 1000, measured with
     /// `examples/bench_free_space.rs`).
@@ -56,6 +60,8 @@ impl FreeSpaceSettings {
             mu_strategy: crate::solvers::ipopt::MuStrategy::Adaptive,
             ..IpoptOptions::default()
         }
+        .with_option("nlp_scaling_method", OptionValue::Str("none".to_string()))
+        .with_option("mehrotra_algorithm", OptionValue::Str("yes".to_string()))
         .with_option("mumps_scaling", OptionValue::Int(0))
         .with_option("mumps_permuting_scaling", OptionValue::Int(0))
     }

@@ -1,9 +1,9 @@
 //! Transcription of the free-space problem (5) into an NLP.
 //!
-//! Variables on a grid of `N` intervals: `b_k = ṡ²(s_k)` and `e_k = ṡ(s_k)` at the nodes,
-//! `a_k = s̈` constant on interval `k`. Constraints:
+//! Variables on a grid of `N` intervals: `b_k = ṡ²(s_k)` at the nodes; the path acceleration
+//! `a_k = s̈` is constant on interval `k` and follows from `b_{k+1} − b_k = 2 a_k Δs_k`, so it is
+//! eliminated. Constraints:
 //!
-//! - continuity `b_{k+1} − b_k = 2 a_k Δs_k` (linear rows);
 //! - every limit lowered to the canonical form `lower ≤ α a_k + β b(s) + γ ≤ upper` at three
 //!   points of each interval: `s_k`, the midpoint and `s_{k+1}`, with `b(s)` the linear
 //!   interpolation of `b_k` and `b_{k+1}` (exact, since `b' = 2a` is constant on the interval):
@@ -12,14 +12,13 @@
 //! - velocity limits `b ≤ min_i (v_i / |q'_i|)²` (and Cartesian speed limits
 //!   `b ≤ (v_max / ‖J q'‖)²`) as bounds at the nodes, and as rows at midpoints where the node
 //!   bounds do not imply them;
-//! - `e_k² ≤ b_k` (convex), with `e_0`, `e_N` fixed to the boundary speeds.
+//! - `b_0`, `b_N` fixed to the squared boundary speeds.
 //!
 //! Rows implied by the other rows of the same point are dropped exactly before transcription
 //! (see [`super::presolve`]); they cannot change the feasible set.
 //!
-//! Objective: `T = Σ_k 2 Δs_k / (e_k + e_{k+1})`, the exact time of an interval of constant
-//! acceleration. Since `T` decreases in every `e_k`, `e_k = √b_k` at the optimum, and the
-//! problem is convex (Verscheure et al. 2009) without the `√b` singularity at rest.
+//! Objective: `T = Σ_k 2 Δs_k / (√b_k + √b_{k+1})`, the exact time of an interval of constant
+//! acceleration, convex in `b` (Verscheure et al. 2009); all constraints are linear in `b`.
 //!
 //! Why three points per interval: torques only at the midpoints are not a guarantee between
 //! grid points, where the robot actually is. With the nodes included the torque is enforced at
@@ -201,51 +200,47 @@ pub fn lower_limits(grid: &Grid, samples: &PathSamples, limits: &Limits) -> Lowe
 pub struct FreeSpaceNlp {
     /// The problem.
     pub nlp: Nlp,
-    /// `b_0 … b_N`.
+    /// `b_0 … b_N` (the only variables: `a_k` is eliminated).
     pub b: Group,
-    /// `a_0 … a_{N−1}`.
-    pub a: Group,
-    /// `e_0 … e_N`.
-    pub e: Group,
 }
 
-/// `2 Δs / (e_k + e_{k+1})`: the time of one interval of constant acceleration.
+/// `2 Δs / (√b_k + √b_{k+1})`, the exact time of one interval of constant acceleration.
+/// A node whose `b` is fixed enters as the constant `√b` (`fixed_lo`/`fixed_hi`), so that
+/// `√b` is never differentiated at a fixed `b = 0`.
 struct IntervalTime {
     ds: f64,
+    /// Objective scaling: the NLP minimises `weight · T`.
+    weight: f64,
+    fixed_lo: Option<f64>,
+    fixed_hi: Option<f64>,
 }
 
 impl Block for IntervalTime {
     fn num_inputs(&self) -> usize {
-        2
+        2 - usize::from(self.fixed_lo.is_some()) - usize::from(self.fixed_hi.is_some())
     }
     fn num_outputs(&self) -> usize {
         1
     }
     fn eval<S: Scalar>(&self, x: &[S], out: &mut [S]) {
-        out[0] = (x[0] + x[1]).recip() * (2.0 * self.ds);
-    }
-}
-
-/// `e² − b` (constrained ≤ 0).
-struct SpeedSquare;
-
-impl Block for SpeedSquare {
-    fn num_inputs(&self) -> usize {
-        2
-    }
-    fn num_outputs(&self) -> usize {
-        1
-    }
-    fn eval<S: Scalar>(&self, x: &[S], out: &mut [S]) {
-        out[0] = x[0] * x[0] - x[1];
-    }
-    fn hessian_pairs(&self) -> Option<Vec<(usize, usize)>> {
-        Some(vec![(0, 0)])
+        let mut inputs = x.iter();
+        let mut speed = |fixed: Option<f64>| match fixed {
+            Some(e) => S::cst(e),
+            None => inputs.next().expect("one input per free node").sqrt(),
+        };
+        let (lo, hi) = (speed(self.fixed_lo), speed(self.fixed_hi));
+        out[0] = (lo + hi).recip() * (2.0 * self.ds * self.weight);
     }
 }
 
 /// Builds the NLP of problem (5) with boundary speeds `sdot_start`, `sdot_end` (1/s) and the
-/// start point `b_start` (length `N + 1`, feasible or nearly so).
+/// start point `b_start` (length `N + 1`).
+///
+/// The only variables are `b_0 … b_N` (`b_0`, `b_N` fixed): `a_k = (b_{k+1} − b_k) / (2Δs_k)` is
+/// substituted into every row, which leaves one variable per node and only inequality rows, the
+/// smallest KKT system for Ipopt. The objective `Σ 2Δs_k / (√b_k + √b_{k+1})` is evaluated at
+/// `b > 0` only: interior nodes stay strictly positive under the barrier
+/// (`bound_relax_factor = 0`), fixed nodes enter as constants.
 pub fn build_free_space_nlp(
     grid: &Grid,
     lowered: &LoweredLimits,
@@ -256,44 +251,35 @@ pub fn build_free_space_nlp(
     let n = grid.intervals();
     let mut builder = NlpBuilder::new();
     let b = builder.add_variables("b", n + 1, 0.0, f64::INFINITY, 0.0)?;
-    let a = builder.add_variables("a", n, f64::NEG_INFINITY, f64::INFINITY, 0.0)?;
-    let e = builder.add_variables("e", n + 1, 0.0, f64::INFINITY, 0.0)?;
     for (k, (&cap, &b0)) in lowered.b_max.iter().zip(b_start).enumerate() {
         builder.set_variable_bounds(b.at(k), 0.0, cap)?;
-        builder.set_variable_bounds(e.at(k), 0.0, cap.sqrt())?;
-        builder.set_initial_value(b.at(k), b0.clamp(0.0, cap))?;
-        // Slightly inside e² ≤ b so that the start is interior.
-        builder.set_initial_value(e.at(k), 0.99 * b0.clamp(0.0, cap).sqrt())?;
+        // Strictly inside (0, cap] so that √b is differentiable at the start.
+        let floor = 1e-6 * cap.min(1.0);
+        builder.set_initial_value(b.at(k), b0.clamp(floor, cap))?;
     }
     for (k, v) in [(0, sdot_start), (n, sdot_end)] {
         builder.set_variable_bounds(b.at(k), v * v, v * v)?;
         builder.set_initial_value(b.at(k), v * v)?;
-        builder.set_variable_bounds(e.at(k), v, v)?;
-        builder.set_initial_value(e.at(k), v)?;
     }
     for k in 0..n {
-        let ds = grid.step(k);
-        builder.set_initial_value(a.at(k), (b_start[k + 1] - b_start[k]) / (2.0 * ds))?;
-        builder.add_linear_constraint(
-            "continuity",
-            &[(b.at(k + 1), 1.0), (b.at(k), -1.0), (a.at(k), -2.0 * ds)],
-            0.0,
-            0.0,
-        )?;
-        builder.add_objective_block(
-            "interval_time",
-            IntervalTime { ds },
-            &[e.at(k), e.at(k + 1)],
-        )?;
-    }
-    for k in 1..n {
-        builder.add_constraint_block(
-            "speed_square",
-            SpeedSquare,
-            &[e.at(k), b.at(k)],
-            &[f64::NEG_INFINITY],
-            &[0.0],
-        )?;
+        let fixed_lo = (k == 0).then_some(sdot_start);
+        let fixed_hi = (k + 1 == n).then_some(sdot_end);
+        let mut vars = Vec::with_capacity(2);
+        if fixed_lo.is_none() {
+            vars.push(b.at(k));
+        }
+        if fixed_hi.is_none() {
+            vars.push(b.at(k + 1));
+        }
+        // The NLP minimises N·T: the gradient of T with respect to one b_k is O(Δs), which
+        // would let Ipopt's dual-infeasibility test stop 5e-5 short of the optimum at N = 1000.
+        let block = IntervalTime {
+            ds: grid.step(k),
+            weight: n as f64,
+            fixed_lo,
+            fixed_hi,
+        };
+        builder.add_objective_block("interval_time", block, &vars)?;
     }
     for row in &lowered.rows {
         // Rows are scaled to O(1) by their limit magnitude.
@@ -304,15 +290,15 @@ pub fn build_free_space_nlp(
             .fold(0.0, f64::max)
             .max(1e-9);
         let k = row.interval;
-        let mut terms = Vec::with_capacity(3);
-        if row.alpha != 0.0 {
-            terms.push((a.at(k), row.alpha / scale));
+        // α a_k with a_k = (b_{k+1} − b_k) / (2Δs_k).
+        let da = row.alpha / (2.0 * grid.step(k));
+        let (c_lo, c_hi) = ((row.beta_lo - da) / scale, (row.beta_hi + da) / scale);
+        let mut terms = Vec::with_capacity(2);
+        if c_lo != 0.0 {
+            terms.push((b.at(k), c_lo));
         }
-        if row.beta_lo != 0.0 {
-            terms.push((b.at(k), row.beta_lo / scale));
-        }
-        if row.beta_hi != 0.0 {
-            terms.push((b.at(k + 1), row.beta_hi / scale));
+        if c_hi != 0.0 {
+            terms.push((b.at(k + 1), c_hi));
         }
         if terms.is_empty() {
             continue; // constant rows are checked before solving
@@ -332,7 +318,5 @@ pub fn build_free_space_nlp(
     Ok(FreeSpaceNlp {
         nlp: builder.build()?,
         b,
-        a,
-        e,
     })
 }
