@@ -18,6 +18,7 @@ deps:
 	@command -v cargo >/dev/null || { echo "make deps: cargo is missing; install Rust from https://rustup.rs"; exit 1; }
 
 demo: deps
+	@mkdir -p out
 	cargo run --release --example hs071
 	cargo run --release --example free_space -- --n 400 --json out/free_space.json --csv out/free_space.csv
 

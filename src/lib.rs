@@ -10,6 +10,28 @@
 //! dual (separating-hyperplane) constraints of Debrouwere et al. (RoMoCo 2013), which make the
 //! problem a sparse nonconvex NLP.
 //!
+//! # Quick start
+//!
+//! ```
+//! use toppath::path::JointLine;
+//! use toppath::robot::builtin;
+//! use toppath::topp::{solve_free_space, FreeSpaceSettings, Limits};
+//!
+//! // 1. the robot (the project's Panda, chain panda_link0 -> panda_link7)
+//! let model = builtin::panda().unwrap();
+//! // 2. the path q(s), s in [0, 1]
+//! let qa = [-0.9, 0.2, 0.0, -1.8, 0.0, 2.0, 0.785];
+//! let qb = [0.9, 0.2, 0.0, -1.8, 0.0, 2.0, 0.785];
+//! let path = JointLine::new(&qa, &qb).unwrap();
+//! // 3. the limits (URDF torques and velocities; override, scale or add acceleration limits)
+//! let limits = Limits::from_model(&model);
+//! // 4. solve on 200 intervals; the result carries the independent 1 kHz check
+//! let settings = FreeSpaceSettings::with_intervals(200);
+//! let solution = solve_free_space(&model, &path, &limits, &settings).unwrap();
+//! assert!(solution.is_certified());
+//! assert!((solution.duration - 0.8736).abs() < 1e-3);
+//! ```
+//!
 //! The crate is organised as data flows through it:
 //! - [`nlp`]: a solver-agnostic sparse NLP made of small blocks, with exact derivatives by
 //!   forward-mode automatic differentiation (num-dual);
