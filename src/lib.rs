@@ -45,12 +45,14 @@
 //! - [`path_dynamics`]: the projected dynamics `m(s)`, `c(s)`, `g(s)` of a robot on a path;
 //! - [`topp`]: free-space time-optimal path following (problem 5): transcription, solve,
 //!   trajectories and the independent checker;
+//! - [`plot`]: SVG line plots for reports;
 //! - [`scenarios`]: the paper's reference scenarios, shared by examples, tests and benchmarks.
 
 pub mod algorithm;
 pub mod nlp;
 pub mod path;
 pub mod path_dynamics;
+pub mod plot;
 pub mod robot;
 pub mod scalar;
 pub mod scenarios;

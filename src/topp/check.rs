@@ -128,6 +128,19 @@ impl Tracker {
     }
 }
 
+/// The checker's sample times: every controller tick from 0 to `T` and `samples_per_interval`
+/// equally spaced times (ends included) in every grid interval, sorted (s).
+pub fn check_times(timing: &Timing, settings: &CheckSettings) -> Vec<f64> {
+    let mut times = controller_times(timing.duration(), settings.rate_hz);
+    let per = settings.samples_per_interval.max(2);
+    for k in 0..timing.intervals() {
+        let (t0, t1) = (timing.t[k], timing.t[k + 1]);
+        times.extend((0..per).map(|j| t0 + (t1 - t0) * j as f64 / (per - 1) as f64));
+    }
+    times.sort_by(|a, b| a.total_cmp(b));
+    times
+}
+
 /// Samples the motion at every controller tick and at `samples_per_interval` points per grid
 /// interval, and measures every limit of `limits`.
 pub fn check_trajectory(
@@ -143,13 +156,7 @@ pub fn check_trajectory(
             reason: format!("{} must be a positive number", settings.rate_hz),
         });
     }
-    let mut times = controller_times(timing.duration(), settings.rate_hz);
-    let per = settings.samples_per_interval.max(2);
-    for k in 0..timing.intervals() {
-        let (t0, t1) = (timing.t[k], timing.t[k + 1]);
-        times.extend((0..per).map(|j| t0 + (t1 - t0) * j as f64 / (per - 1) as f64));
-    }
-    times.sort_by(|a, b| a.total_cmp(b));
+    let times = check_times(timing, settings);
 
     let frames: Vec<AttachedFrame> = limits
         .cartesian_speed

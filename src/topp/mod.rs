@@ -30,7 +30,7 @@ mod sampling;
 mod trajectory;
 pub mod transcription;
 
-pub use check::{check_trajectory, CheckReport, CheckSettings, WorstSample};
+pub use check::{check_times, check_trajectory, CheckReport, CheckSettings, WorstSample};
 pub use error::ToppError;
 pub use feasibility::{check_admissible, start_profile};
 pub use free_space::{
@@ -42,5 +42,6 @@ pub use samples::{PathSamples, PointSample};
 pub use sampling::sample_path;
 pub use trajectory::{controller_times, write_csv, JointState, MotionEvaluator, PathState, Timing};
 pub use transcription::{
-    build_free_space_nlp, lower_limits, FreeSpaceNlp, IntervalRow, LimitKind, LoweredLimits,
+    add_limit_rows, build_free_space_nlp, lower_limits, FreeSpaceNlp, IntervalRow, LimitKind,
+    LoweredLimits,
 };

@@ -281,6 +281,22 @@ pub fn build_free_space_nlp(
         };
         builder.add_objective_block("interval_time", block, &vars)?;
     }
+    add_limit_rows(&mut builder, grid, lowered, &b)?;
+    Ok(FreeSpaceNlp {
+        nlp: builder.build()?,
+        b,
+    })
+}
+
+/// Adds every canonical row of `lowered` as a linear row in `b` (group `b`, `N + 1` nodes):
+/// `a_k = (b_{k+1} − b_k) / (2Δs_k)` is substituted, rows are scaled to O(1) by their limit
+/// magnitude, and constant rows (checked before solving) are skipped.
+pub fn add_limit_rows(
+    builder: &mut NlpBuilder,
+    grid: &Grid,
+    lowered: &LoweredLimits,
+    b: &Group,
+) -> Result<(), ToppError> {
     for row in &lowered.rows {
         // Rows are scaled to O(1) by their limit magnitude.
         let scale = [row.lower, row.upper]
@@ -315,8 +331,5 @@ pub fn build_free_space_nlp(
             (row.upper - row.gamma) / scale,
         )?;
     }
-    Ok(FreeSpaceNlp {
-        nlp: builder.build()?,
-        b,
-    })
+    Ok(())
 }
