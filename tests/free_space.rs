@@ -286,3 +286,71 @@ fn invalid_settings_name_the_field() {
     .unwrap_err();
     assert!(err.to_string().contains("6 joints"), "{err}");
 }
+
+#[test]
+fn cartesian_speed_limit_of_the_flange_is_respected() {
+    let free = solve(
+        &box_conveyor::limits(model()),
+        &FreeSpaceSettings::with_intervals(100),
+    )
+    .unwrap();
+    let limits = box_conveyor::limits(model()).with_cartesian_speed("panda_link7", 0.4);
+    let sol = solve(&limits, &FreeSpaceSettings::with_intervals(100)).unwrap();
+    assert_eq!(sol.status, SolveStatus::Optimal);
+    let speed = sol.check.cartesian_speed[0];
+    assert!(speed.violation() <= 1e-4, "{speed:?}");
+    assert!(
+        speed.relative_excess > -1e-3,
+        "the speed limit binds: {speed:?}"
+    );
+    assert!(
+        sol.duration > free.duration * 1.05,
+        "{} vs {}",
+        sol.duration,
+        free.duration
+    );
+    assert!(sol.is_certified());
+    // An unknown frame is named in the error.
+    let bad = box_conveyor::limits(model()).with_cartesian_speed("no_such_link", 0.4);
+    let err = solve(&bad, &FreeSpaceSettings::with_intervals(20)).unwrap_err();
+    assert!(err.to_string().contains("no_such_link"), "{err}");
+}
+
+#[test]
+fn csv_at_the_controller_rate_and_json_of_the_solution() {
+    use toppath::topp::{write_csv, MotionEvaluator};
+    let sol = solve(
+        &box_conveyor::limits(model()),
+        &FreeSpaceSettings::with_intervals(50),
+    )
+    .unwrap();
+    let path = box_conveyor::path();
+    let mut evaluator = MotionEvaluator::new(model(), &path);
+    let mut csv = Vec::new();
+    write_csv(&mut csv, &sol.timing, &mut evaluator, 1000.0).unwrap();
+    let text = String::from_utf8(csv).unwrap();
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    assert_eq!(header.len(), 3 + 4 * 7);
+    assert_eq!(header[0], "t [s]");
+    assert_eq!(header[3], "q_panda_joint1 [rad]");
+    assert_eq!(header[3 + 21], "tau_panda_joint1 [N m]");
+    let rows: Vec<Vec<f64>> = lines
+        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+        .collect();
+    // One row per millisecond, the end included.
+    assert_eq!(
+        rows.len(),
+        (sol.duration * 1000.0).floor() as usize
+            + 1
+            + usize::from(sol.duration * 1000.0 % 1.0 > 1e-9)
+    );
+    assert!((rows[1][0] - 0.001).abs() < 1e-12);
+    let last = rows.last().unwrap();
+    assert!((last[0] - sol.duration).abs() < 1e-6 && (last[1] - 1.0).abs() < 1e-9);
+    // Positions follow the path: q1 goes from -0.9 to 0.9.
+    assert!((rows[0][3] + 0.9).abs() < 1e-9 && (last[3] - 0.9).abs() < 1e-6);
+    let json = serde_json::to_value(&sol).unwrap();
+    assert!(json["timing"]["b"].as_array().unwrap().len() == 51);
+    assert!(json["check"]["torque"]["relative_excess"].is_number());
+}
