@@ -41,6 +41,9 @@
 //! - [`robot`]: the immutable robot model and its URDF loader;
 //! - [`algorithm`]: forward kinematics, frame Jacobians, RNEA and the mass matrix, generic over
 //!   the scalar, on a model and a separate workspace;
+//! - [`geometry`]: convex polyhedra in H-form, robot bodies and moving obstacles, GJK
+//!   distances (parry) and the dual separation certificates of eq. (12);
+//! - [`collision`]: collision avoidance with moving obstacles (problem 13) and Algorithm I;
 //! - [`path`]: geometric paths `q(s)`, `s ∈ [0, 1]`, in joint space and in Cartesian space;
 //! - [`path_dynamics`]: the projected dynamics `m(s)`, `c(s)`, `g(s)` of a robot on a path;
 //! - [`topp`]: free-space time-optimal path following (problem 5): transcription, solve,
@@ -49,6 +52,8 @@
 //! - [`scenarios`]: the paper's reference scenarios, shared by examples, tests and benchmarks.
 
 pub mod algorithm;
+pub mod collision;
+pub mod geometry;
 pub mod nlp;
 pub mod path;
 pub mod path_dynamics;

@@ -1,0 +1,32 @@
+//! Errors of the collision-avoidance problem. A motion that cannot be certified is a status of
+//! the result, not an error; these are problems found before or around the solve.
+
+use thiserror::Error;
+
+use crate::nlp::{NlpBuildError, SolveError};
+use crate::topp::ToppError;
+
+/// Why a collision-avoidance problem could not be set up or solved.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum CollisionError {
+    /// A setting or scene entry is out of range; `field` names it.
+    #[error("invalid setting {field}: {reason}")]
+    InvalidSetting {
+        /// The field, e.g. `scene.pairs[2].eps`.
+        field: String,
+        /// What is wrong and what to do.
+        reason: String,
+    },
+    /// The free-space part (sampling, limits, free-space solve) failed.
+    #[error(transparent)]
+    FreeSpace(#[from] ToppError),
+    /// Kinematics or geometry could not be evaluated.
+    #[error("evaluation failed: {0}")]
+    Evaluation(String),
+    /// The NLP could not be built (an internal inconsistency; please report it).
+    #[error("internal: the NLP could not be built: {0}")]
+    Nlp(#[from] NlpBuildError),
+    /// The solver could not run.
+    #[error(transparent)]
+    Solver(#[from] SolveError),
+}

@@ -1,0 +1,608 @@
+//! Algorithm I: free-space solve, collision intervals, collision solve from a collision-free
+//! timing, and certification on a fine time grid with local tightening until certified.
+
+use std::sync::Arc;
+use std::time::Instant;
+
+use crate::algorithm::RobotData;
+use crate::geometry::{distance, separating_duals_placed, Motion};
+use crate::nlp::{NlpSolver, NoMonitor, SolveMonitor, SolveStatus, StartPoint};
+use crate::path::{GeometricPath, PathPoint};
+use crate::robot::RobotModel;
+use crate::solvers::ipopt::{IpoptOptions, IpoptSolver, MuStrategy};
+use crate::topp::{
+    check_admissible, check_times, check_trajectory, lower_limits, sample_path, solve_free_space_with, CheckReport,
+    CheckSettings, FreeSpaceSettings, Grid, GridSpec, Limits, Timing,
+};
+
+use super::clearance::{scan_clearance, ClearanceEvaluator, ClearanceScan, PairClearance};
+use super::error::CollisionError;
+use super::scene::CollisionScene;
+use super::transcription::{build_collision_nlp, ActiveConstraint, CollisionProblemData};
+
+/// Settings of the collision-avoidance problem. Every field documents its default.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CollisionSettings {
+    /// The grid. Default 50 uniform intervals.
+    pub grid: GridSpec,
+    /// Weight `γ_t` of the cumulative time. Default 0.
+    pub gamma_t: f64,
+    /// Weight `γ_E` of the energy. Default 0.
+    pub gamma_e: f64,
+    /// Path speed at `s = 0` and `s = 1` (1/s). Default 0 (rest to rest).
+    pub start_speed: f64,
+    /// See `start_speed`.
+    pub end_speed: f64,
+    /// Use collision intervals (Algorithm I); `false` constrains every pair at every node.
+    /// Default `true`.
+    pub use_intervals: bool,
+    /// Coarse grid of the interval search (intervals in `s`). Default 10.
+    pub coarse_intervals: usize,
+    /// A pair is critical where its distance at the free-space timing is below `ε + margin`
+    /// (m). Default 0.1.
+    pub interval_margin: f64,
+    /// Certification tolerance: a motion is certified when every pair keeps `ε − tolerance`
+    /// (m) on the fine time grid. Default 1e-4.
+    pub clearance_tolerance: f64,
+    /// Largest relative limit violation accepted by the limit checker. Default 1e-4.
+    pub limit_tolerance: f64,
+    /// The fine time grid of certification and limit checks. Default 1 kHz, 10 per interval.
+    pub check: CheckSettings,
+    /// Largest number of solve–certify rounds. Default 8.
+    pub max_rounds: usize,
+    /// Ipopt options of the collision solve. Default [`CollisionSettings::default_ipopt`].
+    pub ipopt: IpoptOptions,
+}
+
+impl CollisionSettings {
+    /// Ipopt options for problem (13): `tol = 1e-8`, `bound_relax_factor = 0` (b, e ≥ 0 kept
+    /// exactly; DESIGN.md §4), adaptive barrier, 1000 iterations at most.
+    pub fn default_ipopt() -> IpoptOptions {
+        IpoptOptions {
+            tolerance: 1e-8,
+            bound_relax_factor: 0.0,
+            mu_strategy: MuStrategy::Adaptive,
+            max_iterations: 1000,
+            ..IpoptOptions::default()
+        }
+    }
+}
+
+impl Default for CollisionSettings {
+    fn default() -> Self {
+        Self {
+            grid: GridSpec::Uniform(50),
+            gamma_t: 0.0,
+            gamma_e: 0.0,
+            start_speed: 0.0,
+            end_speed: 0.0,
+            use_intervals: true,
+            coarse_intervals: 10,
+            interval_margin: 0.1,
+            clearance_tolerance: 1e-4,
+            limit_tolerance: 1e-4,
+            check: CheckSettings::default(),
+            max_rounds: 8,
+            ipopt: Self::default_ipopt(),
+        }
+    }
+}
+
+/// How a collision solve ended.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub enum CollisionStatus {
+    /// The solver converged and the fine check certifies every clearance and limit.
+    Certified,
+    /// The solver failed in a round (its status is attached).
+    SolverFailed(SolveStatus),
+    /// The rounds ran out before the fine check certified the motion.
+    NotCertified,
+    /// No timing keeps a pair apart: a static obstacle overlaps the path.
+    CannotBeAvoided,
+}
+
+/// One solve–certify round.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct RoundReport {
+    /// Ipopt status.
+    pub status: SolveStatus,
+    /// Iterations.
+    pub iterations: usize,
+    /// Solve wall time (s).
+    pub solve_seconds: f64,
+    /// Number of constrained (pair, node) combinations.
+    pub active_constraints: usize,
+    /// Smallest margin `distance − ε` on the fine grid after the round (m).
+    pub worst_margin: f64,
+}
+
+/// The result of [`solve_collision`].
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct CollisionSolution {
+    /// How it ended.
+    pub status: CollisionStatus,
+    /// What is missing when not certified (pair, where, by how much), empty otherwise.
+    pub message: String,
+    /// Motion time `T` (s).
+    pub duration: f64,
+    /// Energy `Σ_k Σ_i (τ_ik / τ_max,i)² Δt_k` at the interval midpoints (s).
+    pub energy: f64,
+    /// The timing (grid values).
+    pub timing: Timing,
+    /// Free-space time `T` of the same grid and limits (s).
+    pub free_space_duration: f64,
+    /// Iterations over all rounds (collision solves only).
+    pub iterations: usize,
+    /// Iterations of the free-space solve.
+    pub free_space_iterations: usize,
+    /// Wall time of the collision solves (s).
+    pub solve_seconds: f64,
+    /// Wall time of everything (s).
+    pub total_seconds: f64,
+    /// Per round.
+    pub rounds: Vec<RoundReport>,
+    /// Smallest clearance of each pair on the fine grid, and where.
+    pub clearances: Vec<PairClearance>,
+    /// The limit check of the final motion.
+    pub check: CheckReport,
+    /// Slowdown factor of the collision-free start timing (1 = the free-space timing).
+    pub start_slowdown: f64,
+}
+
+impl CollisionSolution {
+    /// `true` only when certified: the solver succeeded and every clearance and limit holds on
+    /// the fine grid.
+    pub fn is_certified(&self) -> bool {
+        self.status == CollisionStatus::Certified
+    }
+
+    /// The smallest clearance over all pairs (m).
+    pub fn min_clearance(&self) -> f64 {
+        self.clearances.iter().map(|c| c.min_distance).fold(f64::INFINITY, f64::min)
+    }
+}
+
+/// Solves problem (13) with Ipopt by Algorithm I (see [`solve_collision_with`]).
+pub fn solve_collision(
+    model: &RobotModel,
+    path: &dyn GeometricPath,
+    limits: &Limits,
+    scene: &CollisionScene,
+    settings: &CollisionSettings,
+) -> Result<CollisionSolution, CollisionError> {
+    let solver = IpoptSolver::new(settings.ipopt.clone())?;
+    solve_collision_with(&solver, model, path, limits, scene, settings, &mut NoMonitor)
+}
+
+/// The time-scaled copy of `timing`: `b / α²` (the same path `α` times slower).
+fn slowed(grid: &Grid, timing: &Timing, factor: f64) -> Result<Timing, CollisionError> {
+    let b: Vec<f64> = timing.b.iter().map(|b| b / (factor * factor)).collect();
+    Ok(Timing::new(grid, &b)?)
+}
+
+/// Algorithm I with any solver.
+pub fn solve_collision_with(
+    solver: &dyn NlpSolver,
+    model: &RobotModel,
+    path: &dyn GeometricPath,
+    limits: &Limits,
+    scene: &CollisionScene,
+    settings: &CollisionSettings,
+    monitor: &mut dyn SolveMonitor,
+) -> Result<CollisionSolution, CollisionError> {
+    let started = Instant::now();
+    scene.validate(model)?;
+    validate(settings)?;
+    let grid = match &settings.grid {
+        GridSpec::Uniform(n) => Grid::uniform(*n)?,
+        GridSpec::Nodes(nodes) => Grid::from_nodes(nodes.clone())?,
+    };
+    let n = grid.intervals();
+
+    // 1. Free-space solve on the same grid.
+    let fs_settings = FreeSpaceSettings {
+        grid: settings.grid.clone(),
+        start_speed: settings.start_speed,
+        end_speed: settings.end_speed,
+        check: settings.check,
+        tolerance: settings.limit_tolerance,
+        ..FreeSpaceSettings::default()
+    };
+    let fs_solver = IpoptSolver::new(fs_settings.ipopt.clone())?;
+    let free = solve_free_space_with(&fs_solver, model, path, limits, &fs_settings, &mut NoMonitor)?;
+    if !free.status.is_success() {
+        return Err(CollisionError::InvalidSetting {
+            field: "limits".to_string(),
+            reason: format!("the free-space problem itself was not solved ({:?})", free.status),
+        });
+    }
+    let samples = sample_path(model, path, &grid, limits)?;
+    let lowered = lower_limits(&grid, &samples, limits);
+    check_admissible(&grid, &lowered, settings.start_speed, settings.end_speed)?;
+
+    // Robot part H-forms at every node (constants of the NLP).
+    let mut data = RobotData::new(model);
+    let mut point = PathPoint::zeros(model.dof());
+    let mut node_poses = Vec::with_capacity(n + 1);
+    for &s in grid.nodes() {
+        path.evaluate_into(s, &mut point)
+            .map_err(|e| CollisionError::Evaluation(format!("path at s = {s}: {e}")))?;
+        node_poses.push(scene.body_poses(model, &mut data, point.q.as_slice())?);
+    }
+
+    // A static obstacle overlapping the path at some s cannot be avoided by any timing.
+    for (i, p) in scene.pairs.iter().enumerate() {
+        let obstacle = &scene.obstacles[p.obstacle];
+        if !matches!(obstacle.motion(), Motion::Static(_)) {
+            continue;
+        }
+        let pose = obstacle.motion().pose_at(0.0);
+        for (k, poses) in node_poses.iter().enumerate() {
+            let d = distance(scene.robot_part(p), &poses[p.body], scene.obstacle_part(p), &pose).distance;
+            if d < p.eps - settings.clearance_tolerance {
+                return Ok(cannot_be_avoided(&free, &scene.pairs[i].name, grid.nodes()[k], d, p.eps, started));
+            }
+        }
+    }
+
+    // 2–3. Collision intervals from the free-space timing on a coarse grid.
+    let mut active = vec![vec![false; n + 1]; scene.pairs.len()];
+    if settings.use_intervals {
+        let coarse: Vec<f64> =
+            (0..=settings.coarse_intervals).map(|j| j as f64 / settings.coarse_intervals as f64).collect();
+        let mut distances = Vec::new();
+        let mut evaluator = ClearanceEvaluator::new(model, path, scene);
+        for (j, &s) in coarse.iter().enumerate() {
+            evaluator.distances_at(&free.timing, time_at_s(&free.timing, s), &mut distances)?;
+            for (i, p) in scene.pairs.iter().enumerate() {
+                if distances[i] < p.eps + settings.interval_margin {
+                    let lo = coarse[j.saturating_sub(1)];
+                    let hi = coarse[(j + 1).min(settings.coarse_intervals)];
+                    for (k, &s) in grid.nodes().iter().enumerate() {
+                        if s >= lo && s <= hi {
+                            active[i][k] = true;
+                        }
+                    }
+                }
+            }
+        }
+    } else {
+        for row in active.iter_mut() {
+            row.iter_mut().for_each(|a| *a = true);
+        }
+    }
+
+    // A collision-free start: the free-space timing, slowed until the fine check is clear.
+    let mut start_slowdown = f64::NAN;
+    let mut start = free.timing.clone();
+    for factor in [1.0, 1.1, 1.2, 1.35, 1.5, 1.75, 2.0, 2.25, 2.5, 3.0, 3.5, 4.0, 5.0, 6.0, 8.0] {
+        let candidate = slowed(&grid, &free.timing, factor)?;
+        let scan = scan_clearance(model, path, &candidate, scene, &check_times(&candidate, &settings.check))?;
+        if scan.worst_margin() >= 0.0 {
+            start = candidate;
+            start_slowdown = factor;
+            break;
+        }
+    }
+    if start_slowdown.is_nan() {
+        // No slowed timing clears: start from a slow one and let the solver try.
+        start = slowed(&grid, &free.timing, 3.0)?;
+        start_slowdown = 3.0;
+    }
+
+    let torque_scale: Vec<f64> =
+        (0..model.dof()).map(|i| limits.torque_lower[i].abs().max(limits.torque_upper[i].abs())).collect();
+    let problem_data = CollisionProblemData {
+        grid: &grid,
+        samples: &samples,
+        lowered: &lowered,
+        torque_scale: &torque_scale,
+        sdot_start: settings.start_speed,
+        sdot_end: settings.end_speed,
+        gamma_t: settings.gamma_t,
+        gamma_e: settings.gamma_e,
+    };
+    let mut extra_eps = vec![vec![0.0; n + 1]; scene.pairs.len()];
+    let mut current = start;
+    let mut rounds = Vec::new();
+    let mut iterations = 0;
+    let mut solve_seconds = 0.0;
+    let mut last_duals: std::collections::HashMap<(usize, usize), (Vec<f64>, Vec<f64>)> = Default::default();
+    let obstacle_of = |pair: usize| {
+        let p = &scene.pairs[pair];
+        (Arc::new(scene.obstacle_part(p).clone()), Arc::new(scene.obstacles[p.obstacle].motion().clone()))
+    };
+    for _round in 0..settings.max_rounds {
+        // Active constraints with initial duals at the current timing.
+        let mut constraints = Vec::new();
+        for (i, p) in scene.pairs.iter().enumerate() {
+            for k in 0..=n {
+                if !active[i][k] {
+                    continue;
+                }
+                let robot_part = scene.robot_part(p);
+                let robot_pose = &node_poses[k][p.body];
+                let robot = robot_part.transformed(robot_pose);
+                let obstacle_pose = scene.obstacles[p.obstacle].motion().pose_at(current.t[k]);
+                let obstacle_part = scene.obstacle_part(p);
+                let (lambda0, mu0) = match last_duals.get(&(i, k)) {
+                    Some(d) => d.clone(),
+                    None => match separating_duals_placed(robot_part, robot_pose, obstacle_part, &obstacle_pose) {
+                        Some(c) => (c.lambda, c.mu),
+                        None => (vec![0.0; robot.num_faces()], vec![0.0; obstacle_part.num_faces()]),
+                    },
+                };
+                constraints.push(ActiveConstraint {
+                    pair: i,
+                    node: k,
+                    eps: p.eps + extra_eps[i][k],
+                    robot_normals: robot.normals().to_vec(),
+                    robot_offsets: robot.offsets().to_vec(),
+                    lambda0,
+                    mu0,
+                });
+            }
+        }
+        let problem = build_collision_nlp(&problem_data, &current.b, &current.t, &constraints, &obstacle_of)?;
+        let solution = solver.solve_monitored(&problem.nlp, &StartPoint::default(), monitor)?;
+        iterations += solution.iterations;
+        solve_seconds += solution.timing.total_seconds;
+        let b: Vec<f64> = problem.b.indices().map(|i| solution.x[i]).collect();
+        let timing = Timing::new(&grid, &b);
+        let Ok(timing) = timing else {
+            rounds.push(RoundReport {
+                status: solution.status,
+                iterations: solution.iterations,
+                solve_seconds: solution.timing.total_seconds,
+                active_constraints: constraints.len(),
+                worst_margin: f64::NEG_INFINITY,
+            });
+            return finish(
+                CollisionStatus::SolverFailed(solution.status),
+                "the solver returned a timing with zero speed over an interval".to_string(),
+                current,
+                model,
+                path,
+                limits,
+                scene,
+                settings,
+                &free,
+                (iterations, solve_seconds, rounds, start_slowdown, started),
+            );
+        };
+        for (c, (lambda, mu)) in constraints.iter().zip(&problem.duals) {
+            let l: Vec<f64> = lambda.indices().map(|i| solution.x[i]).collect();
+            let m: Vec<f64> = mu.indices().map(|i| solution.x[i]).collect();
+            last_duals.insert((c.pair, c.node), (l, m));
+        }
+        let scan = scan_clearance(model, path, &timing, scene, &check_times(&timing, &settings.check))?;
+        rounds.push(RoundReport {
+            status: solution.status,
+            iterations: solution.iterations,
+            solve_seconds: solution.timing.total_seconds,
+            active_constraints: constraints.len(),
+            worst_margin: scan.worst_margin(),
+        });
+        if !solution.status.is_success() {
+            return finish(
+                CollisionStatus::SolverFailed(solution.status),
+                format!("Ipopt ended with {:?} ({:?})", solution.status, solution.backend_status),
+                timing,
+                model,
+                path,
+                limits,
+                scene,
+                settings,
+                &free,
+                (iterations, solve_seconds, rounds, start_slowdown, started),
+            );
+        }
+        current = timing;
+        if !tighten(&scan, scene, settings, &mut active, &mut extra_eps) {
+            return finish(
+                CollisionStatus::Certified,
+                String::new(),
+                current,
+                model,
+                path,
+                limits,
+                scene,
+                settings,
+                &free,
+                (iterations, solve_seconds, rounds, start_slowdown, started),
+            );
+        }
+    }
+    finish(
+        CollisionStatus::NotCertified,
+        format!("not certified after {} rounds", settings.max_rounds),
+        current,
+        model,
+        path,
+        limits,
+        scene,
+        settings,
+        &free,
+        (iterations, solve_seconds, rounds, start_slowdown, started),
+    )
+}
+
+/// Adds or tightens constraints where the fine scan falls short; returns `false` when nothing
+/// falls short (certified clearances).
+fn tighten(
+    scan: &ClearanceScan,
+    scene: &CollisionScene,
+    settings: &CollisionSettings,
+    active: &mut [Vec<bool>],
+    extra_eps: &mut [Vec<f64>],
+) -> bool {
+    let mut changed = false;
+    for (i, p) in scene.pairs.iter().enumerate() {
+        for (k, &d) in scan.per_interval[i].iter().enumerate() {
+            let shortfall = p.eps - settings.clearance_tolerance - d;
+            if shortfall <= 0.0 {
+                continue;
+            }
+            changed = true;
+            for node in [k, k + 1] {
+                if active[i][node] {
+                    // Constrained at the nodes but short between them: ask for more at the nodes.
+                    extra_eps[i][node] += shortfall + 2.0 * settings.clearance_tolerance;
+                } else {
+                    active[i][node] = true;
+                }
+            }
+            // Neighbours too, so that the motion cannot slip through next to the interval.
+            for node in [k.saturating_sub(1), (k + 2).min(active[i].len() - 1)] {
+                active[i][node] = true;
+            }
+        }
+    }
+    changed
+}
+
+/// Time at which `timing` reaches path parameter `s`.
+fn time_at_s(timing: &Timing, s: f64) -> f64 {
+    let n = timing.intervals();
+    let k = match timing.s.binary_search_by(|v| v.total_cmp(&s)) {
+        Ok(k) => return timing.t[k],
+        Err(k) => k.saturating_sub(1).min(n - 1),
+    };
+    // s = s_k + e τ + a τ²/2 on interval k.
+    let (e, a, ds) = (timing.b[k].sqrt(), timing.a[k], s - timing.s[k]);
+    let tau = if a.abs() < 1e-12 { ds / e.max(1e-12) } else { (-e + (e * e + 2.0 * a * ds).max(0.0).sqrt()) / a };
+    timing.t[k] + tau.clamp(0.0, timing.t[k + 1] - timing.t[k])
+}
+
+fn validate(settings: &CollisionSettings) -> Result<(), CollisionError> {
+    let bad = |field: &str, reason: String| Err(CollisionError::InvalidSetting { field: field.to_string(), reason });
+    for (field, v) in [("gamma_t", settings.gamma_t), ("gamma_e", settings.gamma_e)] {
+        if !(v.is_finite() && v >= 0.0) {
+            return bad(field, format!("{v} must be a finite weight >= 0"));
+        }
+    }
+    if settings.coarse_intervals < 1 {
+        return bad("coarse_intervals", "must be at least 1".to_string());
+    }
+    if !(settings.interval_margin.is_finite() && settings.interval_margin >= 0.0) {
+        return bad("interval_margin", format!("{} must be a distance >= 0 m", settings.interval_margin));
+    }
+    if !(settings.clearance_tolerance.is_finite() && settings.clearance_tolerance >= 0.0) {
+        return bad("clearance_tolerance", format!("{} must be >= 0 m", settings.clearance_tolerance));
+    }
+    if settings.max_rounds < 1 {
+        return bad("max_rounds", "must be at least 1".to_string());
+    }
+    Ok(())
+}
+
+fn cannot_be_avoided(
+    free: &crate::topp::FreeSpaceSolution,
+    pair: &str,
+    s: f64,
+    d: f64,
+    eps: f64,
+    started: Instant,
+) -> CollisionSolution {
+    CollisionSolution {
+        status: CollisionStatus::CannotBeAvoided,
+        message: format!(
+            "pair {pair} cannot be avoided: a static obstacle is {d:.4} m from the robot at s = {s:.4} \
+             (needs {eps} m) whatever the timing; change the path or the obstacle"
+        ),
+        duration: f64::NAN,
+        energy: f64::NAN,
+        timing: free.timing.clone(),
+        free_space_duration: free.duration,
+        iterations: 0,
+        free_space_iterations: free.iterations,
+        solve_seconds: 0.0,
+        total_seconds: started.elapsed().as_secs_f64(),
+        rounds: Vec::new(),
+        clearances: Vec::new(),
+        check: free.check.clone(),
+        start_slowdown: f64::NAN,
+    }
+}
+
+#[allow(clippy::too_many_arguments)]
+fn finish(
+    status: CollisionStatus,
+    message: String,
+    timing: Timing,
+    model: &RobotModel,
+    path: &dyn GeometricPath,
+    limits: &Limits,
+    scene: &CollisionScene,
+    settings: &CollisionSettings,
+    free: &crate::topp::FreeSpaceSolution,
+    (iterations, solve_seconds, rounds, start_slowdown, started): (usize, f64, Vec<RoundReport>, f64, Instant),
+) -> Result<CollisionSolution, CollisionError> {
+    let scan = scan_clearance(model, path, &timing, scene, &check_times(&timing, &settings.check))?;
+    let check = check_trajectory(model, path, &timing, limits, &settings.check)?;
+    let mut status = status;
+    let mut message = message;
+    if status == CollisionStatus::Certified && !check.holds(settings.limit_tolerance) {
+        status = CollisionStatus::NotCertified;
+        message = format!("a limit is exceeded by {:.2e} (relative) on the fine grid", check.max_violation());
+    }
+    if status != CollisionStatus::Certified && message.is_empty() {
+        message = "not certified".to_string();
+    }
+    if status != CollisionStatus::Certified {
+        if let Some(worst) = scan.pairs.iter().min_by(|a, b| (a.min_distance - a.eps).total_cmp(&(b.min_distance - b.eps))) {
+            if worst.min_distance < worst.eps - settings.clearance_tolerance {
+                message.push_str(&format!(
+                    "; pair {} comes to {:.5} m at t = {:.4} s, s = {:.4} ({:.5} m short of eps = {} m)",
+                    worst.name,
+                    worst.min_distance,
+                    worst.t,
+                    worst.s,
+                    worst.eps - worst.min_distance,
+                    worst.eps
+                ));
+            }
+        }
+    }
+    let energy = energy_of(&timing, model, path, limits)?;
+    Ok(CollisionSolution {
+        status,
+        message,
+        duration: timing.duration(),
+        energy,
+        timing,
+        free_space_duration: free.duration,
+        iterations,
+        free_space_iterations: free.iterations,
+        solve_seconds,
+        total_seconds: started.elapsed().as_secs_f64(),
+        rounds,
+        clearances: scan.pairs,
+        check,
+        start_slowdown,
+    })
+}
+
+/// `Σ_k Σ_i (τ_ik / τ_max,i)² Δt_k` with the torques at the interval midpoints.
+pub fn energy_of(
+    timing: &Timing,
+    model: &RobotModel,
+    path: &dyn GeometricPath,
+    limits: &Limits,
+) -> Result<f64, CollisionError> {
+    let mut data = RobotData::new(model);
+    let mut energy = 0.0;
+    for k in 0..timing.intervals() {
+        let s = 0.5 * (timing.s[k] + timing.s[k + 1]);
+        let d = crate::path_dynamics::path_dynamics_at(model, &mut data, path, s)
+            .map_err(|e| CollisionError::Evaluation(e.to_string()))?;
+        let b_mid = 0.5 * (timing.b[k] + timing.b[k + 1]);
+        let dt = timing.t[k + 1] - timing.t[k];
+        for i in 0..model.dof() {
+            let tau = d.m[i] * timing.a[k] + d.c[i] * b_mid + d.g[i];
+            let scale = limits.torque_lower[i].abs().max(limits.torque_upper[i].abs());
+            energy += (tau / scale).powi(2) * dt;
+        }
+    }
+    Ok(energy)
+}

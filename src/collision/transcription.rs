@@ -1,0 +1,334 @@
+//! Transcription of the collision-avoidance problem (13) into an NLP.
+//!
+//! Variables: `b_k = ṡ²`, `e_k = ṡ` and the node times `t_k` (`k = 0 … N`), and for every
+//! constrained (pair, node) the dual variables `λ ≥ 0` (one per face of the robot part) and
+//! `μ ≥ 0` (one per face of the obstacle part).
+//!
+//! - Time: `(t_{k+1} − t_k)(e_k + e_{k+1}) = 2Δs_k` and `e_k² = b_k`, the lifted form of the
+//!   exact interval time (banded, and not singular where the robot nearly stops; DESIGN.md §4),
+//!   `t_0 = 0`.
+//! - Limits: the canonical rows of the free-space problem, linear in `b`
+//!   ([`crate::topp::add_limit_rows`]), and the velocity bounds on `b`.
+//! - Collision (eq. 12) at node `k`, with the robot part's world H-form `(A_r, b_r)` at `q(s_k)`
+//!   (constants: the path is known) and the obstacle part's `(A_o(t_k), b_o(t_k))` at the time
+//!   variable `t_k` (through the obstacle's motion, differentiated by AD):
+//!   `−b_rᵀλ − b_oᵀμ ≥ ε`, `A_rᵀλ + A_oᵀμ = 0`, `‖A_rᵀλ‖² ≤ 1`.
+//! - Objective: `t_N + γ_t Δs Σ_k t_k + γ_E Σ_k Σ_i (τ_ik / τ_max,i)² (t_{k+1} − t_k)` with the
+//!   torques at interval midpoints.
+
+use std::sync::Arc;
+
+use nalgebra::Vector3;
+
+use crate::geometry::{ConvexPolyhedron, Motion};
+use crate::nlp::{Block, Group, Nlp, NlpBuilder};
+use crate::scalar::Scalar;
+use crate::spatial::Pose;
+use crate::topp::{add_limit_rows, Grid, LoweredLimits, PathSamples};
+
+use super::error::CollisionError;
+
+/// `(t_{k+1} − t_k)(e_k + e_{k+1}) − 2Δs` on inputs `(t_k, t_{k+1}, e_k, e_{k+1})`.
+struct IntervalTime {
+    ds: f64,
+}
+
+impl Block for IntervalTime {
+    fn num_inputs(&self) -> usize {
+        4
+    }
+    fn num_outputs(&self) -> usize {
+        1
+    }
+    fn eval<S: Scalar>(&self, x: &[S], out: &mut [S]) {
+        out[0] = (x[1] - x[0]) * (x[2] + x[3]) - 2.0 * self.ds;
+    }
+    fn hessian_pairs(&self) -> Option<Vec<(usize, usize)>> {
+        Some(vec![(2, 0), (3, 0), (2, 1), (3, 1)])
+    }
+}
+
+/// `e² − b` on inputs `(e, b)`.
+struct SpeedRoot;
+
+impl Block for SpeedRoot {
+    fn num_inputs(&self) -> usize {
+        2
+    }
+    fn num_outputs(&self) -> usize {
+        1
+    }
+    fn eval<S: Scalar>(&self, x: &[S], out: &mut [S]) {
+        out[0] = x[0] * x[0] - x[1];
+    }
+    fn hessian_pairs(&self) -> Option<Vec<(usize, usize)>> {
+        Some(vec![(0, 0)])
+    }
+}
+
+/// Energy of interval `k`: `γ_E Σ_i ((m_i a + c_i b_mid + g_i) / τ_max,i)² (t_{k+1} − t_k)` on
+/// inputs `(b_k, b_{k+1}, t_k, t_{k+1})`, `a = (b_{k+1} − b_k)/(2Δs)`.
+struct IntervalEnergy {
+    weight: f64,
+    ds: f64,
+    /// Per joint: (m, c, g) at the midpoint, divided by τ_max.
+    coefficients: Vec<(f64, f64, f64)>,
+}
+
+impl Block for IntervalEnergy {
+    fn num_inputs(&self) -> usize {
+        4
+    }
+    fn num_outputs(&self) -> usize {
+        1
+    }
+    fn eval<S: Scalar>(&self, x: &[S], out: &mut [S]) {
+        let a = (x[1] - x[0]) * (0.5 / self.ds);
+        let b_mid = (x[0] + x[1]) * 0.5;
+        let mut sum = S::zero();
+        for &(m, c, g) in &self.coefficients {
+            let tau = a * m + b_mid * c + g;
+            sum += tau * tau;
+        }
+        out[0] = sum * (x[3] - x[2]) * self.weight;
+    }
+}
+
+/// The dual constraints of eq. (12) without the norm: outputs
+/// `(−b_rᵀλ − b_o(t)ᵀμ, A_rᵀλ + A_o(t)ᵀμ)` (4 values) on inputs `(λ, μ, t)`.
+pub(crate) struct DualSeparation {
+    /// World normals of the robot part at this node (rows of `A_r`).
+    pub robot_normals: Vec<Vector3<f64>>,
+    /// World offsets `b_r`.
+    pub robot_offsets: Vec<f64>,
+    /// The obstacle part in its own frame.
+    pub obstacle: Arc<ConvexPolyhedron>,
+    /// The obstacle's motion (pose in time).
+    pub motion: Arc<Motion>,
+}
+
+impl Block for DualSeparation {
+    fn num_inputs(&self) -> usize {
+        self.robot_normals.len() + self.obstacle.num_faces() + 1
+    }
+    fn num_outputs(&self) -> usize {
+        4
+    }
+    fn eval<S: Scalar>(&self, x: &[S], out: &mut [S]) {
+        let (mr, mo) = (self.robot_normals.len(), self.obstacle.num_faces());
+        let (lambda, rest) = x.split_at(mr);
+        let (mu, t) = rest.split_at(mo);
+        let pose: Pose<S> = self.motion.pose_at(t[0]);
+        let mut bound = S::zero();
+        let mut normal = Vector3::<S>::zeros();
+        for ((n, &b), &l) in self.robot_normals.iter().zip(&self.robot_offsets).zip(lambda) {
+            bound -= l * b;
+            normal += Vector3::new(S::cst(n.x), S::cst(n.y), S::cst(n.z)) * l;
+        }
+        for ((n, &b), &m) in self.obstacle.normals().iter().zip(self.obstacle.offsets()).zip(mu) {
+            // World face: n_w = R n, b_w = b + n_w · r.
+            let nw = pose.rotation * Vector3::new(S::cst(n.x), S::cst(n.y), S::cst(n.z));
+            let bw = nw.dot(&pose.translation) + b;
+            bound -= m * bw;
+            normal += nw * m;
+        }
+        out[0] = bound;
+        out[1] = normal.x;
+        out[2] = normal.y;
+        out[3] = normal.z;
+    }
+    fn hessian_pairs(&self) -> Option<Vec<(usize, usize)>> {
+        // λ enters linearly; μ multiplies functions of t.
+        let (mr, mo) = (self.robot_normals.len(), self.obstacle.num_faces());
+        let t = mr + mo;
+        let mut pairs: Vec<(usize, usize)> = (mr..mr + mo).map(|j| (t, j)).collect();
+        pairs.push((t, t));
+        Some(pairs)
+    }
+}
+
+/// `‖A_rᵀλ‖²` on inputs `λ`.
+struct DualNorm {
+    robot_normals: Vec<Vector3<f64>>,
+}
+
+impl Block for DualNorm {
+    fn num_inputs(&self) -> usize {
+        self.robot_normals.len()
+    }
+    fn num_outputs(&self) -> usize {
+        1
+    }
+    fn eval<S: Scalar>(&self, x: &[S], out: &mut [S]) {
+        let mut v = Vector3::<S>::zeros();
+        for (n, &l) in self.robot_normals.iter().zip(x) {
+            v += Vector3::new(S::cst(n.x), S::cst(n.y), S::cst(n.z)) * l;
+        }
+        out[0] = v.norm_squared();
+    }
+}
+
+/// One constrained (pair, node) of the NLP.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ActiveConstraint {
+    /// Pair index.
+    pub pair: usize,
+    /// Node index.
+    pub node: usize,
+    /// Required distance at this node (m): the pair's `ε` plus any tightening.
+    pub eps: f64,
+    /// World H-form of the robot part at the node.
+    pub robot_normals: Vec<Vector3<f64>>,
+    /// World offsets of the robot part at the node.
+    pub robot_offsets: Vec<f64>,
+    /// Initial `λ`.
+    pub lambda0: Vec<f64>,
+    /// Initial `μ`.
+    pub mu0: Vec<f64>,
+}
+
+/// Everything the transcription needs beyond the free-space data.
+pub struct CollisionProblemData<'a> {
+    /// The grid.
+    pub grid: &'a Grid,
+    /// Path samples (for the energy term).
+    pub samples: &'a PathSamples,
+    /// Lowered limits (torques, accelerations, speed bounds).
+    pub lowered: &'a LoweredLimits,
+    /// Torque normalisation `τ_max,i` of the energy term (N m).
+    pub torque_scale: &'a [f64],
+    /// Boundary speeds (1/s).
+    pub sdot_start: f64,
+    /// Boundary speeds (1/s).
+    pub sdot_end: f64,
+    /// `γ_t`.
+    pub gamma_t: f64,
+    /// `γ_E`.
+    pub gamma_e: f64,
+}
+
+/// The NLP of problem (13) and where its variables are.
+pub struct CollisionNlp {
+    /// The problem.
+    pub nlp: Nlp,
+    /// `b_0 … b_N`.
+    pub b: Group,
+    /// `e_0 … e_N`.
+    pub e: Group,
+    /// `t_0 … t_N`.
+    pub t: Group,
+    /// `(λ, μ)` variable groups per active constraint, in the order given.
+    pub duals: Vec<(Group, Group)>,
+}
+
+/// Builds problem (13) from a start `(b, t)` (length `N + 1` each) and the active collision
+/// constraints with their obstacle parts and motions.
+pub fn build_collision_nlp(
+    data: &CollisionProblemData<'_>,
+    b_start: &[f64],
+    t_start: &[f64],
+    active: &[ActiveConstraint],
+    obstacle_of: &dyn Fn(usize) -> (Arc<ConvexPolyhedron>, Arc<Motion>),
+) -> Result<CollisionNlp, CollisionError> {
+    let grid = data.grid;
+    let n = grid.intervals();
+    let mut builder = NlpBuilder::new();
+    let inf = f64::INFINITY;
+    let b = builder.add_variables("b", n + 1, 0.0, inf, 0.0)?;
+    let e = builder.add_variables("e", n + 1, 0.0, inf, 0.0)?;
+    let t = builder.add_variables("t", n + 1, 0.0, inf, 0.0)?;
+    for k in 0..=n {
+        let cap = data.lowered.b_max[k];
+        builder.set_variable_bounds(b.at(k), 0.0, cap)?;
+        builder.set_variable_bounds(e.at(k), 0.0, cap.sqrt())?;
+        let b0 = b_start[k].clamp(0.0, cap);
+        builder.set_initial_value(b.at(k), b0)?;
+        builder.set_initial_value(e.at(k), b0.sqrt())?;
+        builder.set_initial_value(t.at(k), t_start[k])?;
+    }
+    for (k, v) in [(0, data.sdot_start), (n, data.sdot_end)] {
+        builder.set_variable_bounds(b.at(k), v * v, v * v)?;
+        builder.set_variable_bounds(e.at(k), v, v)?;
+        builder.set_initial_value(b.at(k), v * v)?;
+        builder.set_initial_value(e.at(k), v)?;
+    }
+    builder.set_variable_bounds(t.at(0), 0.0, 0.0)?;
+    builder.set_initial_value(t.at(0), 0.0)?;
+
+    for k in 0..n {
+        let vars = [t.at(k), t.at(k + 1), e.at(k), e.at(k + 1)];
+        builder.add_constraint_block("interval_time", IntervalTime { ds: grid.step(k) }, &vars, &[0.0], &[0.0])?;
+    }
+    for k in 1..n {
+        builder.add_constraint_block("speed_root", SpeedRoot, &[e.at(k), b.at(k)], &[0.0], &[0.0])?;
+    }
+    add_limit_rows(&mut builder, grid, data.lowered, &b)?;
+
+    // Objective.
+    let mut linear = vec![(t.at(n), 1.0)];
+    if data.gamma_t != 0.0 {
+        // T_cum = Δs Σ_k t_k (the scenario's definition; Δs of the node's interval).
+        for k in 0..=n {
+            let ds = grid.step(k.min(n - 1));
+            if k == n {
+                linear[0].1 += data.gamma_t * ds;
+            } else {
+                linear.push((t.at(k), data.gamma_t * ds));
+            }
+        }
+    }
+    builder.add_linear_objective("time", &linear)?;
+    if data.gamma_e != 0.0 {
+        for k in 0..n {
+            let p = &data.samples.midpoints[k];
+            let coefficients = (0..p.m.len())
+                .map(|i| {
+                    let s = data.torque_scale[i];
+                    (p.m[i] / s, p.c[i] / s, p.g[i] / s)
+                })
+                .collect();
+            let block = IntervalEnergy { weight: data.gamma_e, ds: grid.step(k), coefficients };
+            builder.add_objective_block("energy", block, &[b.at(k), b.at(k + 1), t.at(k), t.at(k + 1)])?;
+        }
+    }
+
+    // Collision constraints.
+    let mut duals = Vec::with_capacity(active.len());
+    for c in active {
+        let (part, motion) = obstacle_of(c.pair);
+        let label = format!("pair{}_node{}", c.pair, c.node);
+        let lambda = builder.add_variables(&format!("lambda[{label}]"), c.robot_normals.len(), 0.0, inf, 0.0)?;
+        let mu = builder.add_variables(&format!("mu[{label}]"), part.num_faces(), 0.0, inf, 0.0)?;
+        for (i, &v) in c.lambda0.iter().enumerate() {
+            builder.set_initial_value(lambda.at(i), v.max(0.0))?;
+        }
+        for (j, &v) in c.mu0.iter().enumerate() {
+            builder.set_initial_value(mu.at(j), v.max(0.0))?;
+        }
+        let mut vars: Vec<usize> = lambda.indices().chain(mu.indices()).collect();
+        vars.push(t.at(c.node));
+        let block = DualSeparation {
+            robot_normals: c.robot_normals.clone(),
+            robot_offsets: c.robot_offsets.clone(),
+            obstacle: part,
+            motion,
+        };
+        builder.add_constraint_block(
+            &format!("separation[{label}]"),
+            block,
+            &vars,
+            &[c.eps, 0.0, 0.0, 0.0],
+            &[inf, 0.0, 0.0, 0.0],
+        )?;
+        let lambda_vars: Vec<usize> = lambda.indices().collect();
+        builder.add_constraint_block(
+            &format!("dual_norm[{label}]"),
+            DualNorm { robot_normals: c.robot_normals.clone() },
+            &lambda_vars,
+            &[f64::NEG_INFINITY],
+            &[1.0],
+        )?;
+        duals.push((lambda, mu));
+    }
+    Ok(CollisionNlp { nlp: builder.build()?, b, e, t, duals })
+}
