@@ -42,7 +42,10 @@ pub struct ClearanceScan {
 impl ClearanceScan {
     /// The smallest margin `distance − ε` over all pairs (m).
     pub fn worst_margin(&self) -> f64 {
-        self.pairs.iter().map(|p| p.min_distance - p.eps).fold(f64::INFINITY, f64::min)
+        self.pairs
+            .iter()
+            .map(|p| p.min_distance - p.eps)
+            .fold(f64::INFINITY, f64::min)
     }
 }
 
@@ -57,8 +60,18 @@ pub struct ClearanceEvaluator<'a> {
 
 impl<'a> ClearanceEvaluator<'a> {
     /// An evaluator for `scene` on `model` following `path`.
-    pub fn new(model: &'a RobotModel, path: &'a dyn GeometricPath, scene: &'a CollisionScene) -> Self {
-        Self { model, path, scene, data: RobotData::new(model), point: PathPoint::zeros(model.dof()) }
+    pub fn new(
+        model: &'a RobotModel,
+        path: &'a dyn GeometricPath,
+        scene: &'a CollisionScene,
+    ) -> Self {
+        Self {
+            model,
+            path,
+            scene,
+            data: RobotData::new(model),
+            point: PathPoint::zeros(model.dof()),
+        }
     }
 
     /// Distances (m, negative: penetration depth) of every pair at time `t` along `timing`, into
@@ -73,11 +86,18 @@ impl<'a> ClearanceEvaluator<'a> {
         self.path
             .evaluate_into(state.s, &mut self.point)
             .map_err(|e| CollisionError::Evaluation(format!("path at s = {}: {e}", state.s)))?;
-        let body_poses = self.scene.body_poses(self.model, &mut self.data, self.point.q.as_slice())?;
+        let body_poses =
+            self.scene
+                .body_poses(self.model, &mut self.data, self.point.q.as_slice())?;
         out.clear();
         for p in &self.scene.pairs {
             let obstacle_pose = self.scene.obstacles[p.obstacle].motion().pose_at(state.t);
-            let d = distance(self.scene.robot_part(p), &body_poses[p.body], self.scene.obstacle_part(p), &obstacle_pose);
+            let d = distance(
+                self.scene.robot_part(p),
+                &body_poses[p.body],
+                self.scene.obstacle_part(p),
+                &obstacle_pose,
+            );
             out.push(d.distance);
         }
         Ok(state)
@@ -134,5 +154,9 @@ pub fn scan_clearance(
             }
         }
     }
-    Ok(ClearanceScan { pairs, per_interval, samples: times.len() })
+    Ok(ClearanceScan {
+        pairs,
+        per_interval,
+        samples: times.len(),
+    })
 }

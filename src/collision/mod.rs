@@ -25,10 +25,12 @@ mod scene;
 mod solve;
 pub mod transcription;
 
-pub use clearance::{pair_distances_at, scan_clearance, ClearanceEvaluator, ClearanceScan, PairClearance};
+pub use clearance::{
+    pair_distances_at, scan_clearance, ClearanceEvaluator, ClearanceScan, PairClearance,
+};
 pub use error::CollisionError;
 pub use scene::{CollisionScene, PairSpec};
 pub use solve::{
-    energy_of, solve_collision, solve_collision_with, CollisionSettings, CollisionSolution, CollisionStatus,
-    RoundReport,
+    energy_of, solve_collision, solve_collision_with, CollisionSettings, CollisionSolution,
+    CollisionStatus, RoundReport,
 };

@@ -57,7 +57,11 @@ impl CollisionScene {
                 }
             }
         }
-        Self { bodies, obstacles, pairs }
+        Self {
+            bodies,
+            obstacles,
+            pairs,
+        }
     }
 
     /// Checks indices and distances; messages name the pair.
@@ -70,10 +74,17 @@ impl CollisionScene {
         }
         for (k, p) in self.pairs.iter().enumerate() {
             let field = |f: &str| format!("scene.pairs[{k}].{f}");
-            let body = self.bodies.get(p.body).ok_or_else(|| CollisionError::InvalidSetting {
-                field: field("body"),
-                reason: format!("{} is not a body index ({} bodies)", p.body, self.bodies.len()),
-            })?;
+            let body = self
+                .bodies
+                .get(p.body)
+                .ok_or_else(|| CollisionError::InvalidSetting {
+                    field: field("body"),
+                    reason: format!(
+                        "{} is not a body index ({} bodies)",
+                        p.body,
+                        self.bodies.len()
+                    ),
+                })?;
             if p.body_part >= body.parts().len() {
                 return Err(CollisionError::InvalidSetting {
                     field: field("body_part"),
@@ -83,17 +94,32 @@ impl CollisionScene {
             if body.frame().frame.0 >= model.frames().len() {
                 return Err(CollisionError::InvalidSetting {
                     field: format!("bodies[{}].frame", p.body),
-                    reason: format!("frame {} does not exist in robot '{}'", body.frame().frame.0, model.name()),
+                    reason: format!(
+                        "frame {} does not exist in robot '{}'",
+                        body.frame().frame.0,
+                        model.name()
+                    ),
                 });
             }
-            let obstacle = self.obstacles.get(p.obstacle).ok_or_else(|| CollisionError::InvalidSetting {
-                field: field("obstacle"),
-                reason: format!("{} is not an obstacle index ({} obstacles)", p.obstacle, self.obstacles.len()),
-            })?;
+            let obstacle =
+                self.obstacles
+                    .get(p.obstacle)
+                    .ok_or_else(|| CollisionError::InvalidSetting {
+                        field: field("obstacle"),
+                        reason: format!(
+                            "{} is not an obstacle index ({} obstacles)",
+                            p.obstacle,
+                            self.obstacles.len()
+                        ),
+                    })?;
             if p.obstacle_part >= obstacle.parts().len() {
                 return Err(CollisionError::InvalidSetting {
                     field: field("obstacle_part"),
-                    reason: format!("obstacle '{}' has {} parts", obstacle.name(), obstacle.parts().len()),
+                    reason: format!(
+                        "obstacle '{}' has {} parts",
+                        obstacle.name(),
+                        obstacle.parts().len()
+                    ),
                 });
             }
             if !(p.eps.is_finite() && p.eps >= 0.0) {
@@ -125,7 +151,10 @@ impl CollisionScene {
     ) -> Result<Vec<Pose<f64>>, CollisionError> {
         self.bodies
             .iter()
-            .map(|b| attached_frame_pose(model, data, q, b.frame()).map_err(|e| CollisionError::Evaluation(e.to_string())))
+            .map(|b| {
+                attached_frame_pose(model, data, q, b.frame())
+                    .map_err(|e| CollisionError::Evaluation(e.to_string()))
+            })
             .collect()
     }
 }

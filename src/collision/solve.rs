@@ -11,8 +11,9 @@ use crate::path::{GeometricPath, PathPoint};
 use crate::robot::RobotModel;
 use crate::solvers::ipopt::{IpoptOptions, IpoptSolver, MuStrategy};
 use crate::topp::{
-    check_admissible, check_times, check_trajectory, lower_limits, sample_path, solve_free_space_with, CheckReport,
-    CheckSettings, FreeSpaceSettings, Grid, GridSpec, Limits, Timing,
+    check_admissible, check_times, check_trajectory, lower_limits, sample_path,
+    solve_free_space_with, CheckReport, CheckSettings, FreeSpaceSettings, Grid, GridSpec, Limits,
+    Timing,
 };
 
 use super::clearance::{scan_clearance, ClearanceEvaluator, ClearanceScan, PairClearance};
@@ -158,7 +159,10 @@ impl CollisionSolution {
 
     /// The smallest clearance over all pairs (m).
     pub fn min_clearance(&self) -> f64 {
-        self.clearances.iter().map(|c| c.min_distance).fold(f64::INFINITY, f64::min)
+        self.clearances
+            .iter()
+            .map(|c| c.min_distance)
+            .fold(f64::INFINITY, f64::min)
     }
 }
 
@@ -171,7 +175,15 @@ pub fn solve_collision(
     settings: &CollisionSettings,
 ) -> Result<CollisionSolution, CollisionError> {
     let solver = IpoptSolver::new(settings.ipopt.clone())?;
-    solve_collision_with(&solver, model, path, limits, scene, settings, &mut NoMonitor)
+    solve_collision_with(
+        &solver,
+        model,
+        path,
+        limits,
+        scene,
+        settings,
+        &mut NoMonitor,
+    )
 }
 
 /// The time-scaled copy of `timing`: `b / α²` (the same path `α` times slower).
@@ -209,11 +221,21 @@ pub fn solve_collision_with(
         ..FreeSpaceSettings::default()
     };
     let fs_solver = IpoptSolver::new(fs_settings.ipopt.clone())?;
-    let free = solve_free_space_with(&fs_solver, model, path, limits, &fs_settings, &mut NoMonitor)?;
+    let free = solve_free_space_with(
+        &fs_solver,
+        model,
+        path,
+        limits,
+        &fs_settings,
+        &mut NoMonitor,
+    )?;
     if !free.status.is_success() {
         return Err(CollisionError::InvalidSetting {
             field: "limits".to_string(),
-            reason: format!("the free-space problem itself was not solved ({:?})", free.status),
+            reason: format!(
+                "the free-space problem itself was not solved ({:?})",
+                free.status
+            ),
         });
     }
     let samples = sample_path(model, path, &grid, limits)?;
@@ -238,9 +260,22 @@ pub fn solve_collision_with(
         }
         let pose = obstacle.motion().pose_at(0.0);
         for (k, poses) in node_poses.iter().enumerate() {
-            let d = distance(scene.robot_part(p), &poses[p.body], scene.obstacle_part(p), &pose).distance;
+            let d = distance(
+                scene.robot_part(p),
+                &poses[p.body],
+                scene.obstacle_part(p),
+                &pose,
+            )
+            .distance;
             if d < p.eps - settings.clearance_tolerance {
-                return Ok(cannot_be_avoided(&free, &scene.pairs[i].name, grid.nodes()[k], d, p.eps, started));
+                return Ok(cannot_be_avoided(
+                    &free,
+                    &scene.pairs[i].name,
+                    grid.nodes()[k],
+                    d,
+                    p.eps,
+                    started,
+                ));
             }
         }
     }
@@ -248,8 +283,9 @@ pub fn solve_collision_with(
     // 2–3. Collision intervals from the free-space timing on a coarse grid.
     let mut active = vec![vec![false; n + 1]; scene.pairs.len()];
     if settings.use_intervals {
-        let coarse: Vec<f64> =
-            (0..=settings.coarse_intervals).map(|j| j as f64 / settings.coarse_intervals as f64).collect();
+        let coarse: Vec<f64> = (0..=settings.coarse_intervals)
+            .map(|j| j as f64 / settings.coarse_intervals as f64)
+            .collect();
         let mut distances = Vec::new();
         let mut evaluator = ClearanceEvaluator::new(model, path, scene);
         for (j, &s) in coarse.iter().enumerate() {
@@ -275,9 +311,17 @@ pub fn solve_collision_with(
     // A collision-free start: the free-space timing, slowed until the fine check is clear.
     let mut start_slowdown = f64::NAN;
     let mut start = free.timing.clone();
-    for factor in [1.0, 1.1, 1.2, 1.35, 1.5, 1.75, 2.0, 2.25, 2.5, 3.0, 3.5, 4.0, 5.0, 6.0, 8.0] {
+    for factor in [
+        1.0, 1.1, 1.2, 1.35, 1.5, 1.75, 2.0, 2.25, 2.5, 3.0, 3.5, 4.0, 5.0, 6.0, 8.0,
+    ] {
         let candidate = slowed(&grid, &free.timing, factor)?;
-        let scan = scan_clearance(model, path, &candidate, scene, &check_times(&candidate, &settings.check))?;
+        let scan = scan_clearance(
+            model,
+            path,
+            &candidate,
+            scene,
+            &check_times(&candidate, &settings.check),
+        )?;
         if scan.worst_margin() >= 0.0 {
             start = candidate;
             start_slowdown = factor;
@@ -290,8 +334,13 @@ pub fn solve_collision_with(
         start_slowdown = 3.0;
     }
 
-    let torque_scale: Vec<f64> =
-        (0..model.dof()).map(|i| limits.torque_lower[i].abs().max(limits.torque_upper[i].abs())).collect();
+    let torque_scale: Vec<f64> = (0..model.dof())
+        .map(|i| {
+            limits.torque_lower[i]
+                .abs()
+                .max(limits.torque_upper[i].abs())
+        })
+        .collect();
     let problem_data = CollisionProblemData {
         grid: &grid,
         samples: &samples,
@@ -307,10 +356,14 @@ pub fn solve_collision_with(
     let mut rounds = Vec::new();
     let mut iterations = 0;
     let mut solve_seconds = 0.0;
-    let mut last_duals: std::collections::HashMap<(usize, usize), (Vec<f64>, Vec<f64>)> = Default::default();
+    let mut last_duals: std::collections::HashMap<(usize, usize), (Vec<f64>, Vec<f64>)> =
+        Default::default();
     let obstacle_of = |pair: usize| {
         let p = &scene.pairs[pair];
-        (Arc::new(scene.obstacle_part(p).clone()), Arc::new(scene.obstacles[p.obstacle].motion().clone()))
+        (
+            Arc::new(scene.obstacle_part(p).clone()),
+            Arc::new(scene.obstacles[p.obstacle].motion().clone()),
+        )
     };
     for _round in 0..settings.max_rounds {
         // Active constraints with initial duals at the current timing.
@@ -327,9 +380,17 @@ pub fn solve_collision_with(
                 let obstacle_part = scene.obstacle_part(p);
                 let (lambda0, mu0) = match last_duals.get(&(i, k)) {
                     Some(d) => d.clone(),
-                    None => match separating_duals_placed(robot_part, robot_pose, obstacle_part, &obstacle_pose) {
+                    None => match separating_duals_placed(
+                        robot_part,
+                        robot_pose,
+                        obstacle_part,
+                        &obstacle_pose,
+                    ) {
                         Some(c) => (c.lambda, c.mu),
-                        None => (vec![0.0; robot.num_faces()], vec![0.0; obstacle_part.num_faces()]),
+                        None => (
+                            vec![0.0; robot.num_faces()],
+                            vec![0.0; obstacle_part.num_faces()],
+                        ),
                     },
                 };
                 constraints.push(ActiveConstraint {
@@ -343,7 +404,13 @@ pub fn solve_collision_with(
                 });
             }
         }
-        let problem = build_collision_nlp(&problem_data, &current.b, &current.t, &constraints, &obstacle_of)?;
+        let problem = build_collision_nlp(
+            &problem_data,
+            &current.b,
+            &current.t,
+            &constraints,
+            &obstacle_of,
+        )?;
         let solution = solver.solve_monitored(&problem.nlp, &StartPoint::default(), monitor)?;
         iterations += solution.iterations;
         solve_seconds += solution.timing.total_seconds;
@@ -375,7 +442,13 @@ pub fn solve_collision_with(
             let m: Vec<f64> = mu.indices().map(|i| solution.x[i]).collect();
             last_duals.insert((c.pair, c.node), (l, m));
         }
-        let scan = scan_clearance(model, path, &timing, scene, &check_times(&timing, &settings.check))?;
+        let scan = scan_clearance(
+            model,
+            path,
+            &timing,
+            scene,
+            &check_times(&timing, &settings.check),
+        )?;
         rounds.push(RoundReport {
             status: solution.status,
             iterations: solution.iterations,
@@ -386,7 +459,10 @@ pub fn solve_collision_with(
         if !solution.status.is_success() {
             return finish(
                 CollisionStatus::SolverFailed(solution.status),
-                format!("Ipopt ended with {:?} ({:?})", solution.status, solution.backend_status),
+                format!(
+                    "Ipopt ended with {:?} ({:?})",
+                    solution.status, solution.backend_status
+                ),
                 timing,
                 model,
                 path,
@@ -470,12 +546,21 @@ fn time_at_s(timing: &Timing, s: f64) -> f64 {
     };
     // s = s_k + e τ + a τ²/2 on interval k.
     let (e, a, ds) = (timing.b[k].sqrt(), timing.a[k], s - timing.s[k]);
-    let tau = if a.abs() < 1e-12 { ds / e.max(1e-12) } else { (-e + (e * e + 2.0 * a * ds).max(0.0).sqrt()) / a };
+    let tau = if a.abs() < 1e-12 {
+        ds / e.max(1e-12)
+    } else {
+        (-e + (e * e + 2.0 * a * ds).max(0.0).sqrt()) / a
+    };
     timing.t[k] + tau.clamp(0.0, timing.t[k + 1] - timing.t[k])
 }
 
 fn validate(settings: &CollisionSettings) -> Result<(), CollisionError> {
-    let bad = |field: &str, reason: String| Err(CollisionError::InvalidSetting { field: field.to_string(), reason });
+    let bad = |field: &str, reason: String| {
+        Err(CollisionError::InvalidSetting {
+            field: field.to_string(),
+            reason,
+        })
+    };
     for (field, v) in [("gamma_t", settings.gamma_t), ("gamma_e", settings.gamma_e)] {
         if !(v.is_finite() && v >= 0.0) {
             return bad(field, format!("{v} must be a finite weight >= 0"));
@@ -485,10 +570,16 @@ fn validate(settings: &CollisionSettings) -> Result<(), CollisionError> {
         return bad("coarse_intervals", "must be at least 1".to_string());
     }
     if !(settings.interval_margin.is_finite() && settings.interval_margin >= 0.0) {
-        return bad("interval_margin", format!("{} must be a distance >= 0 m", settings.interval_margin));
+        return bad(
+            "interval_margin",
+            format!("{} must be a distance >= 0 m", settings.interval_margin),
+        );
     }
     if !(settings.clearance_tolerance.is_finite() && settings.clearance_tolerance >= 0.0) {
-        return bad("clearance_tolerance", format!("{} must be >= 0 m", settings.clearance_tolerance));
+        return bad(
+            "clearance_tolerance",
+            format!("{} must be >= 0 m", settings.clearance_tolerance),
+        );
     }
     if settings.max_rounds < 1 {
         return bad("max_rounds", "must be at least 1".to_string());
@@ -536,21 +627,40 @@ fn finish(
     scene: &CollisionScene,
     settings: &CollisionSettings,
     free: &crate::topp::FreeSpaceSolution,
-    (iterations, solve_seconds, rounds, start_slowdown, started): (usize, f64, Vec<RoundReport>, f64, Instant),
+    (iterations, solve_seconds, rounds, start_slowdown, started): (
+        usize,
+        f64,
+        Vec<RoundReport>,
+        f64,
+        Instant,
+    ),
 ) -> Result<CollisionSolution, CollisionError> {
-    let scan = scan_clearance(model, path, &timing, scene, &check_times(&timing, &settings.check))?;
+    let scan = scan_clearance(
+        model,
+        path,
+        &timing,
+        scene,
+        &check_times(&timing, &settings.check),
+    )?;
     let check = check_trajectory(model, path, &timing, limits, &settings.check)?;
     let mut status = status;
     let mut message = message;
     if status == CollisionStatus::Certified && !check.holds(settings.limit_tolerance) {
         status = CollisionStatus::NotCertified;
-        message = format!("a limit is exceeded by {:.2e} (relative) on the fine grid", check.max_violation());
+        message = format!(
+            "a limit is exceeded by {:.2e} (relative) on the fine grid",
+            check.max_violation()
+        );
     }
     if status != CollisionStatus::Certified && message.is_empty() {
         message = "not certified".to_string();
     }
     if status != CollisionStatus::Certified {
-        if let Some(worst) = scan.pairs.iter().min_by(|a, b| (a.min_distance - a.eps).total_cmp(&(b.min_distance - b.eps))) {
+        if let Some(worst) = scan
+            .pairs
+            .iter()
+            .min_by(|a, b| (a.min_distance - a.eps).total_cmp(&(b.min_distance - b.eps)))
+        {
             if worst.min_distance < worst.eps - settings.clearance_tolerance {
                 message.push_str(&format!(
                     "; pair {} comes to {:.5} m at t = {:.4} s, s = {:.4} ({:.5} m short of eps = {} m)",
@@ -600,7 +710,9 @@ pub fn energy_of(
         let dt = timing.t[k + 1] - timing.t[k];
         for i in 0..model.dof() {
             let tau = d.m[i] * timing.a[k] + d.c[i] * b_mid + d.g[i];
-            let scale = limits.torque_lower[i].abs().max(limits.torque_upper[i].abs());
+            let scale = limits.torque_lower[i]
+                .abs()
+                .max(limits.torque_upper[i].abs());
             energy += (tau / scale).powi(2) * dt;
         }
     }

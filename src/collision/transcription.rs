@@ -121,11 +121,22 @@ impl Block for DualSeparation {
         let pose: Pose<S> = self.motion.pose_at(t[0]);
         let mut bound = S::zero();
         let mut normal = Vector3::<S>::zeros();
-        for ((n, &b), &l) in self.robot_normals.iter().zip(&self.robot_offsets).zip(lambda) {
+        for ((n, &b), &l) in self
+            .robot_normals
+            .iter()
+            .zip(&self.robot_offsets)
+            .zip(lambda)
+        {
             bound -= l * b;
             normal += Vector3::new(S::cst(n.x), S::cst(n.y), S::cst(n.z)) * l;
         }
-        for ((n, &b), &m) in self.obstacle.normals().iter().zip(self.obstacle.offsets()).zip(mu) {
+        for ((n, &b), &m) in self
+            .obstacle
+            .normals()
+            .iter()
+            .zip(self.obstacle.offsets())
+            .zip(mu)
+        {
             // World face: n_w = R n, b_w = b + n_w · r.
             let nw = pose.rotation * Vector3::new(S::cst(n.x), S::cst(n.y), S::cst(n.z));
             let bw = nw.dot(&pose.translation) + b;
@@ -257,10 +268,22 @@ pub fn build_collision_nlp(
 
     for k in 0..n {
         let vars = [t.at(k), t.at(k + 1), e.at(k), e.at(k + 1)];
-        builder.add_constraint_block("interval_time", IntervalTime { ds: grid.step(k) }, &vars, &[0.0], &[0.0])?;
+        builder.add_constraint_block(
+            "interval_time",
+            IntervalTime { ds: grid.step(k) },
+            &vars,
+            &[0.0],
+            &[0.0],
+        )?;
     }
     for k in 1..n {
-        builder.add_constraint_block("speed_root", SpeedRoot, &[e.at(k), b.at(k)], &[0.0], &[0.0])?;
+        builder.add_constraint_block(
+            "speed_root",
+            SpeedRoot,
+            &[e.at(k), b.at(k)],
+            &[0.0],
+            &[0.0],
+        )?;
     }
     add_limit_rows(&mut builder, grid, data.lowered, &b)?;
 
@@ -287,8 +310,16 @@ pub fn build_collision_nlp(
                     (p.m[i] / s, p.c[i] / s, p.g[i] / s)
                 })
                 .collect();
-            let block = IntervalEnergy { weight: data.gamma_e, ds: grid.step(k), coefficients };
-            builder.add_objective_block("energy", block, &[b.at(k), b.at(k + 1), t.at(k), t.at(k + 1)])?;
+            let block = IntervalEnergy {
+                weight: data.gamma_e,
+                ds: grid.step(k),
+                coefficients,
+            };
+            builder.add_objective_block(
+                "energy",
+                block,
+                &[b.at(k), b.at(k + 1), t.at(k), t.at(k + 1)],
+            )?;
         }
     }
 
@@ -297,7 +328,13 @@ pub fn build_collision_nlp(
     for c in active {
         let (part, motion) = obstacle_of(c.pair);
         let label = format!("pair{}_node{}", c.pair, c.node);
-        let lambda = builder.add_variables(&format!("lambda[{label}]"), c.robot_normals.len(), 0.0, inf, 0.0)?;
+        let lambda = builder.add_variables(
+            &format!("lambda[{label}]"),
+            c.robot_normals.len(),
+            0.0,
+            inf,
+            0.0,
+        )?;
         let mu = builder.add_variables(&format!("mu[{label}]"), part.num_faces(), 0.0, inf, 0.0)?;
         for (i, &v) in c.lambda0.iter().enumerate() {
             builder.set_initial_value(lambda.at(i), v.max(0.0))?;
@@ -323,12 +360,20 @@ pub fn build_collision_nlp(
         let lambda_vars: Vec<usize> = lambda.indices().collect();
         builder.add_constraint_block(
             &format!("dual_norm[{label}]"),
-            DualNorm { robot_normals: c.robot_normals.clone() },
+            DualNorm {
+                robot_normals: c.robot_normals.clone(),
+            },
             &lambda_vars,
             &[f64::NEG_INFINITY],
             &[1.0],
         )?;
         duals.push((lambda, mu));
     }
-    Ok(CollisionNlp { nlp: builder.build()?, b, e, t, duals })
+    Ok(CollisionNlp {
+        nlp: builder.build()?,
+        b,
+        e,
+        t,
+        duals,
+    })
 }

@@ -128,7 +128,11 @@ pub fn separating_duals(
     obstacle: &HalfSpaces,
     separation: &Separation,
 ) -> Option<DualCertificate> {
-    if separation.distance.is_nan() || separation.distance <= 0.0 || robot.is_empty() || obstacle.is_empty() {
+    if separation.distance.is_nan()
+        || separation.distance <= 0.0
+        || robot.is_empty()
+        || obstacle.is_empty()
+    {
         return None;
     }
     let n = separation.normal;
@@ -281,7 +285,11 @@ mod tests {
 
     #[test]
     fn nnls_recovers_a_cone_combination() {
-        let cols = [Vector3::x(), Vector3::y(), Vector3::new(1.0, 1.0, 0.0).normalize()];
+        let cols = [
+            Vector3::x(),
+            Vector3::y(),
+            Vector3::new(1.0, 1.0, 0.0).normalize(),
+        ];
         let x = nnls(&cols, &Vector3::new(2.0, 3.0, 0.0));
         let fit = combine(&cols, &x);
         assert!((fit - Vector3::new(2.0, 3.0, 0.0)).norm() < 1e-12);

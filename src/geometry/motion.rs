@@ -185,7 +185,8 @@ impl Waypoints {
         let segments = poses
             .windows(2)
             .map(|w| {
-                let rel = Rotation3::from_matrix_unchecked(w[0].rotation.transpose() * w[1].rotation);
+                let rel =
+                    Rotation3::from_matrix_unchecked(w[0].rotation.transpose() * w[1].rotation);
                 match rel.axis_angle() {
                     Some((axis, angle)) => (axis.into_inner(), angle),
                     None => (Vector3::x(), 0.0),
@@ -263,5 +264,8 @@ fn check_pose(what: &str, pose: &Pose<f64>) -> Result<Pose<f64>, GeometryError> 
         });
     }
     let q = UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(r));
-    Ok(Pose::new(*q.to_rotation_matrix().matrix(), pose.translation))
+    Ok(Pose::new(
+        *q.to_rotation_matrix().matrix(),
+        pose.translation,
+    ))
 }

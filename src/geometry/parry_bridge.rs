@@ -91,9 +91,7 @@ pub(crate) struct RawContact {
 }
 
 /// The triangulated convex hull of `points` by parry: hull points (m) and outward triangles.
-pub(crate) fn convex_hull(
-    points: &[Vector3<f64>],
-) -> Result<TriangulatedHull, GeometryError> {
+pub(crate) fn convex_hull(points: &[Vector3<f64>]) -> Result<TriangulatedHull, GeometryError> {
     let pts: Vec<GVec3> = points.iter().map(to_glam).collect();
     let result = catch_unwind(AssertUnwindSafe(|| {
         parry3d_f64::transformation::try_convex_hull(&pts)

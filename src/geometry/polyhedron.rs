@@ -292,11 +292,7 @@ impl ConvexPolyhedron {
         positive("capsule length", length)?;
         let ball = Self::sphere_circumscribed(radius, subdivisions)?;
         let h = Vector3::new(0.0, 0.0, 0.5 * length);
-        let points: Vec<_> = ball
-            .vertices
-            .iter()
-            .flat_map(|v| [v + h, v - h])
-            .collect();
+        let points: Vec<_> = ball.vertices.iter().flat_map(|v| [v + h, v - h]).collect();
         Self::convex_hull(&points)
     }
 
@@ -405,7 +401,10 @@ impl ConvexPolyhedron {
     /// # Errors
     /// Length mismatch, fewer than 4 half-spaces, a zero or non-finite normal, a non-finite
     /// offset; [`GeometryError::Empty`], [`GeometryError::Unbounded`], [`GeometryError::Flat`].
-    pub fn from_halfspaces(normals: &[Vector3<f64>], offsets: &[f64]) -> Result<Self, GeometryError> {
+    pub fn from_halfspaces(
+        normals: &[Vector3<f64>],
+        offsets: &[f64],
+    ) -> Result<Self, GeometryError> {
         if normals.len() != offsets.len() {
             return Err(GeometryError::LengthMismatch {
                 what: "normals against offsets".into(),
@@ -478,7 +477,13 @@ impl ConvexPolyhedron {
         let vtol = 10.0 * tol;
         let (normals, offsets): (Vec<_>, Vec<_>) = planes
             .into_iter()
-            .filter(|(n, b)| vertices.iter().filter(|v| (n.dot(v) - b).abs() <= vtol).count() >= 3)
+            .filter(|(n, b)| {
+                vertices
+                    .iter()
+                    .filter(|v| (n.dot(v) - b).abs() <= vtol)
+                    .count()
+                    >= 3
+            })
             .unzip();
         let centroid = vertices.iter().sum::<Vector3<f64>>() / vertices.len() as f64;
         let thickness = normals

@@ -50,8 +50,19 @@ pub const INTERVALS: usize = 50;
 /// The end-effector tube: from the origin of `panda_link7` to 0.2 m along its `+z`, 8 lateral
 /// faces with vertices on a circle of radius 0.05 m (first face normal `+x`), two end caps.
 pub fn end_effector(model: &RobotModel) -> Result<RobotBody, GeometryError> {
-    let tube = ConvexPolyhedron::tube(Vector3::zeros(), Vector3::new(0.0, 0.0, TUBE_LENGTH), TUBE_RADIUS, 8)?;
-    RobotBody::on_frame(model, "end-effector tube", "panda_link7", Pose::identity(), vec![tube])
+    let tube = ConvexPolyhedron::tube(
+        Vector3::zeros(),
+        Vector3::new(0.0, 0.0, TUBE_LENGTH),
+        TUBE_RADIUS,
+        8,
+    )?;
+    RobotBody::on_frame(
+        model,
+        "end-effector tube",
+        "panda_link7",
+        Pose::identity(),
+        vec![tube],
+    )
 }
 
 /// The box on the conveyor: an axis-aligned cube of half-size 0.1 m whose centre moves as
@@ -68,5 +79,9 @@ pub fn conveyor_box() -> Result<Obstacle, GeometryError> {
 
 /// The scene: the tube against the box at [`EPS`].
 pub fn scene(model: &RobotModel) -> Result<CollisionScene, GeometryError> {
-    Ok(CollisionScene::all_pairs(vec![end_effector(model)?], vec![conveyor_box()?], EPS))
+    Ok(CollisionScene::all_pairs(
+        vec![end_effector(model)?],
+        vec![conveyor_box()?],
+        EPS,
+    ))
 }
