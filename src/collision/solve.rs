@@ -311,22 +311,37 @@ pub fn solve_collision_with(
     // A collision-free start: the free-space timing, slowed until the fine check is clear.
     let mut start_slowdown = f64::NAN;
     let mut start = free.timing.clone();
-    for factor in [
-        1.0, 1.1, 1.2, 1.35, 1.5, 1.75, 2.0, 2.25, 2.5, 3.0, 3.5, 4.0, 5.0, 6.0, 8.0,
-    ] {
+    let clear = |factor: f64| -> Result<Option<Timing>, CollisionError> {
         let candidate = slowed(&grid, &free.timing, factor)?;
-        let scan = scan_clearance(
-            model,
-            path,
-            &candidate,
-            scene,
-            &check_times(&candidate, &settings.check),
-        )?;
-        if scan.worst_margin() >= 0.0 {
+        let times = check_times(&candidate, &settings.check);
+        let scan = scan_clearance(model, path, &candidate, scene, &times)?;
+        Ok((scan.worst_margin() >= 0.0).then_some(candidate))
+    };
+    let factors = [1.0, 1.25, 1.5, 2.0, 2.5, 3.0, 4.0, 6.0, 8.0];
+    let mut below = 1.0;
+    for factor in factors {
+        if let Some(candidate) = clear(factor)? {
             start = candidate;
             start_slowdown = factor;
             break;
         }
+        below = factor;
+    }
+    if start_slowdown > 1.0 {
+        // Bisect to within 5 % of the smallest clear slowdown: the closer the start is to the
+        // optimum, the fewer iterations.
+        let mut above = start_slowdown;
+        while above / below > 1.05 {
+            let mid = 0.5 * (below + above);
+            match clear(mid)? {
+                Some(candidate) => {
+                    start = candidate;
+                    above = mid;
+                }
+                None => below = mid,
+            }
+        }
+        start_slowdown = above;
     }
     if start_slowdown.is_nan() {
         // No slowed timing clears: start from a slow one and let the solver try.

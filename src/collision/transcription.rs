@@ -377,3 +377,82 @@ pub fn build_collision_nlp(
         duals,
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::algorithm::RobotData;
+    use crate::nlp::check_derivatives;
+    use crate::path::{GeometricPath, PathPoint};
+    use crate::scenarios::box_conveyor;
+    use crate::topp::{lower_limits, sample_path};
+
+    /// AD gradient, Jacobian and Hessian of the whole problem (13) (time, speed-root, limit,
+    /// energy, separation and norm blocks) agree with central finite differences at a point
+    /// away from every kink, with the box moving (so `t` enters the separation rows).
+    #[test]
+    fn collision_nlp_derivatives_match_finite_differences() {
+        let model = box_conveyor::robot().unwrap();
+        let path = box_conveyor::path();
+        let limits = box_conveyor::limits(&model);
+        let scene = box_conveyor::scene(&model).unwrap();
+        let grid = Grid::uniform(8).unwrap();
+        let samples = sample_path(&model, &path, &grid, &limits).unwrap();
+        let lowered = lower_limits(&grid, &samples, &limits);
+        let torque_scale: Vec<f64> = limits.torque_upper.iter().map(|t| t.abs()).collect();
+        let data = CollisionProblemData {
+            grid: &grid,
+            samples: &samples,
+            lowered: &lowered,
+            torque_scale: &torque_scale,
+            sdot_start: 0.0,
+            sdot_end: 0.0,
+            gamma_t: 0.7,
+            gamma_e: 0.3,
+        };
+        let pair = &scene.pairs[0];
+        let mut robot_data = RobotData::new(&model);
+        let mut point = PathPoint::zeros(model.dof());
+        let active: Vec<ActiveConstraint> = [3, 4, 6]
+            .iter()
+            .map(|&k| {
+                path.evaluate_into(grid.nodes()[k], &mut point).unwrap();
+                let poses = scene
+                    .body_poses(&model, &mut robot_data, point.q.as_slice())
+                    .unwrap();
+                let robot = scene.robot_part(pair).transformed(&poses[0]);
+                ActiveConstraint {
+                    pair: 0,
+                    node: k,
+                    eps: pair.eps,
+                    robot_normals: robot.normals().to_vec(),
+                    robot_offsets: robot.offsets().to_vec(),
+                    lambda0: vec![0.1; robot.num_faces()],
+                    mu0: vec![0.2; 6],
+                }
+            })
+            .collect();
+        let obstacle_of = |_: usize| {
+            (
+                Arc::new(scene.obstacle_part(pair).clone()),
+                Arc::new(scene.obstacles[0].motion().clone()),
+            )
+        };
+        let b: Vec<f64> = (0..=8).map(|k| 0.5 + 0.1 * k as f64).collect();
+        let t: Vec<f64> = (0..=8).map(|k| 0.12 * k as f64).collect();
+        let problem = build_collision_nlp(&data, &b, &t, &active, &obstacle_of).unwrap();
+        let n = problem.nlp.num_variables();
+        let m = problem.nlp.num_constraints();
+        // A deterministic interior point with distinct values everywhere.
+        let x: Vec<f64> = (0..n)
+            .map(|i| 0.3 + 0.5 * ((i as f64 * 0.7314).sin().abs()))
+            .collect();
+        let lambda: Vec<f64> = (0..m).map(|j| (j as f64 * 1.37).cos()).collect();
+        let report = check_derivatives(&problem.nlp, &x, 1.3, &lambda, 1e-6).unwrap();
+        assert!(
+            report.max_error() < 1e-5,
+            "AD and finite differences disagree: {report:?}"
+        );
+        assert!(report.hessian.is_some() && report.jacobian.is_some());
+    }
+}
