@@ -19,6 +19,7 @@ deps:
 
 demo: deps
 	@mkdir -p out
+	cargo run --release --example box_conveyor -- --out out --json out/box_conveyor.json
 	cargo run --release --example hs071
 	cargo run --release --example free_space -- --n 400 --json out/free_space.json --csv out/free_space.csv
 
@@ -33,6 +34,7 @@ bench: deps
 	cargo run --release --example bench_nlp_callbacks
 	cargo run --release --example bench_dynamics
 	cargo run --release --example bench_free_space
+	cargo run --release --example bench_collision
 
 doc: deps
 	RUSTDOCFLAGS="-D warnings" cargo doc --no-deps

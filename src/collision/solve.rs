@@ -252,30 +252,42 @@ pub fn solve_collision_with(
         node_poses.push(scene.body_poses(model, &mut data, point.q.as_slice())?);
     }
 
-    // A static obstacle overlapping the path at some s cannot be avoided by any timing.
-    for (i, p) in scene.pairs.iter().enumerate() {
-        let obstacle = &scene.obstacles[p.obstacle];
-        if !matches!(obstacle.motion(), Motion::Static(_)) {
-            continue;
-        }
-        let pose = obstacle.motion().pose_at(0.0);
-        for (k, poses) in node_poses.iter().enumerate() {
-            let d = distance(
-                scene.robot_part(p),
-                &poses[p.body],
-                scene.obstacle_part(p),
-                &pose,
+    // A static obstacle overlapping the path at some s cannot be avoided by any timing: look
+    // at every node and 9 points between consecutive nodes.
+    let static_pairs: Vec<usize> = (0..scene.pairs.len())
+        .filter(|&i| {
+            matches!(
+                scene.obstacles[scene.pairs[i].obstacle].motion(),
+                Motion::Static(_)
             )
-            .distance;
-            if d < p.eps - settings.clearance_tolerance {
-                return Ok(cannot_be_avoided(
-                    &free,
-                    &scene.pairs[i].name,
-                    grid.nodes()[k],
-                    d,
-                    p.eps,
-                    started,
-                ));
+        })
+        .collect();
+    if !static_pairs.is_empty() {
+        const PER_INTERVAL: usize = 10;
+        for j in 0..=n * PER_INTERVAL {
+            let (k, r) = (j / PER_INTERVAL, j % PER_INTERVAL);
+            let s = if k == n {
+                1.0
+            } else {
+                let (a, b) = (grid.nodes()[k], grid.nodes()[k + 1]);
+                a + (b - a) * r as f64 / PER_INTERVAL as f64
+            };
+            path.evaluate_into(s, &mut point)
+                .map_err(|e| CollisionError::Evaluation(format!("path at s = {s}: {e}")))?;
+            let poses = scene.body_poses(model, &mut data, point.q.as_slice())?;
+            for &i in &static_pairs {
+                let p = &scene.pairs[i];
+                let pose = scene.obstacles[p.obstacle].motion().pose_at(0.0);
+                let d = distance(
+                    scene.robot_part(p),
+                    &poses[p.body],
+                    scene.obstacle_part(p),
+                    &pose,
+                )
+                .distance;
+                if d < p.eps - settings.clearance_tolerance {
+                    return Ok(cannot_be_avoided(&free, &p.name, s, d, p.eps, started));
+                }
             }
         }
     }

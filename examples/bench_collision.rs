@@ -1,0 +1,92 @@
+//! Benchmark of Algorithm I on the box_conveyor scenario: the whole certified pipeline
+//! (free-space solve, collision intervals, collision-free start, collision solves,
+//! certification at 1 kHz) per Table I case and for the all-nodes variant; medians over
+//! repeated runs, Ipopt iterations and time per iteration.
+//!
+//! `cargo run --release --example bench_collision [-- --repeats R]`
+
+use toppath::collision::{solve_collision, CollisionSettings, CollisionSolution};
+use toppath::scenarios::box_conveyor;
+
+fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(|a, b| a.total_cmp(b));
+    let n = v.len();
+    if n % 2 == 1 {
+        v[n / 2]
+    } else {
+        0.5 * (v[n / 2 - 1] + v[n / 2])
+    }
+}
+
+fn main() {
+    let args: Vec<String> = std::env::args().collect();
+    let repeats: usize = match args.iter().position(|a| a == "--repeats") {
+        Some(i) => args
+            .get(i + 1)
+            .and_then(|v| v.parse().ok())
+            .filter(|&r| r > 0)
+            .unwrap_or_else(|| {
+                eprintln!("error: --repeats needs a positive integer");
+                std::process::exit(2)
+            }),
+        None => 7,
+    };
+    let model = match box_conveyor::robot() {
+        Ok(m) => m,
+        Err(e) => {
+            eprintln!("error: {e}");
+            std::process::exit(2)
+        }
+    };
+    let path = box_conveyor::path();
+    let limits = box_conveyor::limits(&model);
+    let scene = match box_conveyor::scene(&model) {
+        Ok(s) => s,
+        Err(e) => {
+            eprintln!("error: {e}");
+            std::process::exit(2)
+        }
+    };
+    println!(
+        "box_conveyor collision pipeline (Algorithm I), N = {}, Ipopt + MUMPS, median of {repeats} runs",
+        box_conveyor::INTERVALS
+    );
+    println!(
+        "{:<26} {:>6} {:>6} {:>7} {:>11} {:>9} {:>13} {:>10}",
+        "case", "rounds", "iter", "fs iter", "solve [ms]", "ms/iter", "pipeline [ms]", "certified"
+    );
+    let cases = [
+        ("gamma_t = 1 (Table I row 1)", 1.0, 0.0, true),
+        ("gamma_t = 0", 0.0, 0.0, true),
+        ("gamma_E = 1e-4", 0.0, 1e-4, true),
+        ("gamma_t = 1, all nodes", 1.0, 0.0, false),
+    ];
+    for (name, gamma_t, gamma_e, use_intervals) in cases {
+        let settings = CollisionSettings {
+            gamma_t,
+            gamma_e,
+            use_intervals,
+            ..CollisionSettings::default()
+        };
+        let runs: Vec<CollisionSolution> = (0..repeats)
+            .map(|_| {
+                solve_collision(&model, &path, &limits, &scene, &settings)
+                    .unwrap_or_else(|e| panic!("{name}: {e}"))
+            })
+            .collect();
+        let solve = median(runs.iter().map(|r| r.solve_seconds).collect());
+        let pipeline = median(runs.iter().map(|r| r.total_seconds).collect());
+        let first = &runs[0];
+        println!(
+            "{:<26} {:>6} {:>6} {:>7} {:>11.1} {:>9.2} {:>13.1} {:>10}",
+            name,
+            first.rounds.len(),
+            first.iterations,
+            first.free_space_iterations,
+            1e3 * solve,
+            1e3 * solve / first.iterations.max(1) as f64,
+            1e3 * pipeline,
+            runs.iter().all(|r| r.is_certified())
+        );
+    }
+}
