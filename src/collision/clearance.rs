@@ -35,6 +35,8 @@ pub struct ClearanceScan {
     /// Per pair and grid interval: the smallest distance seen in that interval (m), `+∞` where
     /// no sample fell.
     pub per_interval: Vec<Vec<f64>>,
+    /// Per pair and grid interval: the path parameter of that smallest distance.
+    pub per_interval_s: Vec<Vec<f64>>,
     /// Number of time samples.
     pub samples: usize,
 }
@@ -140,13 +142,16 @@ pub fn scan_clearance(
         })
         .collect();
     let mut per_interval = vec![vec![f64::INFINITY; n]; scene.pairs.len()];
+    let mut per_interval_s = vec![vec![f64::NAN; n]; scene.pairs.len()];
     let mut evaluator = ClearanceEvaluator::new(model, path, scene);
     let mut distances = Vec::with_capacity(scene.pairs.len());
     for &t in times {
         let state = evaluator.distances_at(timing, t, &mut distances)?;
         for (i, &d) in distances.iter().enumerate() {
-            let slot = &mut per_interval[i][state.interval];
-            *slot = slot.min(d);
+            if d < per_interval[i][state.interval] {
+                per_interval[i][state.interval] = d;
+                per_interval_s[i][state.interval] = state.s;
+            }
             if d < pairs[i].min_distance {
                 pairs[i].min_distance = d;
                 pairs[i].t = state.t;
@@ -157,6 +162,7 @@ pub fn scan_clearance(
     Ok(ClearanceScan {
         pairs,
         per_interval,
+        per_interval_s,
         samples: times.len(),
     })
 }

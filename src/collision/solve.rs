@@ -1,6 +1,10 @@
 //! Algorithm I: free-space solve, collision intervals, collision solve from a collision-free
 //! timing, and certification on a fine time grid with local tightening until certified.
 
+use std::collections::HashMap;
+
+use crate::spatial::Pose;
+use crate::topp::{LoweredLimits, PathSamples};
 use std::sync::Arc;
 use std::time::Instant;
 
@@ -238,19 +242,9 @@ pub fn solve_collision_with(
             ),
         });
     }
-    let samples = sample_path(model, path, &grid, limits)?;
-    let lowered = lower_limits(&grid, &samples, limits);
-    check_admissible(&grid, &lowered, settings.start_speed, settings.end_speed)?;
-
-    // Robot part H-forms at every node (constants of the NLP).
+    let mut disc = Discretisation::new(model, path, limits, scene, grid, settings)?;
     let mut data = RobotData::new(model);
     let mut point = PathPoint::zeros(model.dof());
-    let mut node_poses = Vec::with_capacity(n + 1);
-    for &s in grid.nodes() {
-        path.evaluate_into(s, &mut point)
-            .map_err(|e| CollisionError::Evaluation(format!("path at s = {s}: {e}")))?;
-        node_poses.push(scene.body_poses(model, &mut data, point.q.as_slice())?);
-    }
 
     // A static obstacle overlapping the path at some s cannot be avoided by any timing: look
     // at every node and 9 points between consecutive nodes.
@@ -269,7 +263,7 @@ pub fn solve_collision_with(
             let s = if k == n {
                 1.0
             } else {
-                let (a, b) = (grid.nodes()[k], grid.nodes()[k + 1]);
+                let (a, b) = (disc.grid.nodes()[k], disc.grid.nodes()[k + 1]);
                 a + (b - a) * r as f64 / PER_INTERVAL as f64
             };
             path.evaluate_into(s, &mut point)
@@ -306,7 +300,7 @@ pub fn solve_collision_with(
                 if distances[i] < p.eps + settings.interval_margin {
                     let lo = coarse[j.saturating_sub(1)];
                     let hi = coarse[(j + 1).min(settings.coarse_intervals)];
-                    for (k, &s) in grid.nodes().iter().enumerate() {
+                    for (k, &s) in disc.grid.nodes().iter().enumerate() {
                         if s >= lo && s <= hi {
                             active[i][k] = true;
                         }
@@ -324,7 +318,7 @@ pub fn solve_collision_with(
     let mut start_slowdown = f64::NAN;
     let mut start = free.timing.clone();
     let clear = |factor: f64| -> Result<Option<Timing>, CollisionError> {
-        let candidate = slowed(&grid, &free.timing, factor)?;
+        let candidate = slowed(&disc.grid, &free.timing, factor)?;
         let times = check_times(&candidate, &settings.check);
         let scan = scan_clearance(model, path, &candidate, scene, &times)?;
         Ok((scan.worst_margin() >= 0.0).then_some(candidate))
@@ -357,7 +351,7 @@ pub fn solve_collision_with(
     }
     if start_slowdown.is_nan() {
         // No slowed timing clears: start from a slow one and let the solver try.
-        start = slowed(&grid, &free.timing, 3.0)?;
+        start = slowed(&disc.grid, &free.timing, 3.0)?;
         start_slowdown = 3.0;
     }
 
@@ -368,23 +362,12 @@ pub fn solve_collision_with(
                 .max(limits.torque_upper[i].abs())
         })
         .collect();
-    let problem_data = CollisionProblemData {
-        grid: &grid,
-        samples: &samples,
-        lowered: &lowered,
-        torque_scale: &torque_scale,
-        sdot_start: settings.start_speed,
-        sdot_end: settings.end_speed,
-        gamma_t: settings.gamma_t,
-        gamma_e: settings.gamma_e,
-    };
     let mut extra_eps = vec![vec![0.0; n + 1]; scene.pairs.len()];
     let mut current = start;
     let mut rounds = Vec::new();
     let mut iterations = 0;
     let mut solve_seconds = 0.0;
-    let mut last_duals: std::collections::HashMap<(usize, usize), (Vec<f64>, Vec<f64>)> =
-        Default::default();
+    let mut last_duals: HashMap<(usize, usize), (Vec<f64>, Vec<f64>)> = HashMap::new();
     let obstacle_of = |pair: usize| {
         let p = &scene.pairs[pair];
         (
@@ -393,6 +376,7 @@ pub fn solve_collision_with(
         )
     };
     for _round in 0..settings.max_rounds {
+        let n = disc.grid.intervals();
         // Active constraints with initial duals at the current timing.
         let mut constraints = Vec::new();
         for (i, p) in scene.pairs.iter().enumerate() {
@@ -401,7 +385,7 @@ pub fn solve_collision_with(
                     continue;
                 }
                 let robot_part = scene.robot_part(p);
-                let robot_pose = &node_poses[k][p.body];
+                let robot_pose = &disc.node_poses[k][p.body];
                 let robot = robot_part.transformed(robot_pose);
                 let obstacle_pose = scene.obstacles[p.obstacle].motion().pose_at(current.t[k]);
                 let obstacle_part = scene.obstacle_part(p);
@@ -431,6 +415,16 @@ pub fn solve_collision_with(
                 });
             }
         }
+        let problem_data = CollisionProblemData {
+            grid: &disc.grid,
+            samples: &disc.samples,
+            lowered: &disc.lowered,
+            torque_scale: &torque_scale,
+            sdot_start: settings.start_speed,
+            sdot_end: settings.end_speed,
+            gamma_t: settings.gamma_t,
+            gamma_e: settings.gamma_e,
+        };
         let problem = build_collision_nlp(
             &problem_data,
             &current.b,
@@ -441,8 +435,15 @@ pub fn solve_collision_with(
         let solution = solver.solve_monitored(&problem.nlp, &StartPoint::default(), monitor)?;
         iterations += solution.iterations;
         solve_seconds += solution.timing.total_seconds;
-        let b: Vec<f64> = problem.b.indices().map(|i| solution.x[i]).collect();
-        let timing = Timing::new(&grid, &b);
+        // The timing from e = ṡ (b = e²), the variables the node times t_k are tied to: where
+        // the robot nearly stops, t is very sensitive to b, and times recomputed from b alone
+        // would place the obstacles elsewhere than the NLP did.
+        let b: Vec<f64> = problem
+            .e
+            .indices()
+            .map(|i| solution.x[i] * solution.x[i])
+            .collect();
+        let timing = Timing::new(&disc.grid, &b);
         let Ok(timing) = timing else {
             rounds.push(RoundReport {
                 status: solution.status,
@@ -501,7 +502,27 @@ pub fn solve_collision_with(
             );
         }
         current = timing;
-        if !tighten(&scan, scene, settings, &mut active, &mut extra_eps) {
+        let tightening = tighten(
+            &scan,
+            scene,
+            settings,
+            &disc.grid,
+            &mut active,
+            &mut extra_eps,
+        );
+        if !tightening.insert.is_empty() {
+            let refined = disc.refine(&tightening.insert, model, path, limits, scene, settings)?;
+            current = remap(
+                &refined,
+                &current,
+                &disc,
+                &mut active,
+                &mut extra_eps,
+                &mut last_duals,
+            )?;
+            disc = refined;
+        }
+        if !tightening.changed {
             return finish(
                 CollisionStatus::Certified,
                 String::new(),
@@ -530,16 +551,30 @@ pub fn solve_collision_with(
     )
 }
 
-/// Adds or tightens constraints where the fine scan falls short; returns `false` when nothing
-/// falls short (certified clearances).
+/// What [`tighten`] asks for.
+struct Tightening {
+    /// Something changed (constraints added or tightened, or nodes to insert); `false` means
+    /// nothing falls short: certified clearances.
+    changed: bool,
+    /// Path parameters of new grid nodes (sorted, strictly inside intervals).
+    insert: Vec<f64>,
+}
+
+/// Adds or tightens constraints where the fine scan falls short: an interval whose nodes are
+/// not both constrained gets them (and their neighbours); an interval constrained at both nodes
+/// but short between them first asks for the shortfall more at its nodes, and if it is short
+/// again, gets a new node at the closest approach (local grid refinement).
 fn tighten(
     scan: &ClearanceScan,
     scene: &CollisionScene,
     settings: &CollisionSettings,
+    grid: &Grid,
     active: &mut [Vec<bool>],
     extra_eps: &mut [Vec<f64>],
-) -> bool {
+) -> Tightening {
+    let nodes = grid.nodes();
     let mut changed = false;
+    let mut insert = Vec::new();
     for (i, p) in scene.pairs.iter().enumerate() {
         for (k, &d) in scan.per_interval[i].iter().enumerate() {
             let shortfall = p.eps - settings.clearance_tolerance - d;
@@ -547,21 +582,164 @@ fn tighten(
                 continue;
             }
             changed = true;
-            for node in [k, k + 1] {
-                if active[i][node] {
-                    // Constrained at the nodes but short between them: ask for more at the nodes.
-                    extra_eps[i][node] += shortfall + 2.0 * settings.clearance_tolerance;
-                } else {
+            let last = active[i].len() - 1;
+            if !(active[i][k] && active[i][k + 1]) {
+                // Neighbours too, so that the motion cannot slip through next to the interval.
+                for node in [k.saturating_sub(1), k, k + 1, (k + 2).min(last)] {
                     active[i][node] = true;
                 }
+                continue;
             }
-            // Neighbours too, so that the motion cannot slip through next to the interval.
-            for node in [k.saturating_sub(1), (k + 2).min(active[i].len() - 1)] {
-                active[i][node] = true;
+            let (a, b) = (nodes[k], nodes[k + 1]);
+            let tightened = extra_eps[i][k] > 0.0 || extra_eps[i][k + 1] > 0.0;
+            if !tightened || b - a < MIN_REFINED_INTERVAL {
+                // Constrained at the nodes but short between them: ask for more at the nodes.
+                for node in [k, k + 1] {
+                    extra_eps[i][node] += shortfall + 2.0 * settings.clearance_tolerance;
+                }
+            } else {
+                let s = scan.per_interval_s[i][k];
+                let s = if s.is_finite() { s } else { 0.5 * (a + b) };
+                insert.push(s.clamp(a + 0.25 * (b - a), b - 0.25 * (b - a)));
             }
         }
     }
-    changed
+    insert.sort_by(f64::total_cmp);
+    insert.dedup_by(|x, y| (*x - *y).abs() < 1e-9);
+    Tightening { changed, insert }
+}
+
+/// Intervals shorter than this (in `s`) are not split further.
+const MIN_REFINED_INTERVAL: f64 = 1e-4;
+
+/// The grid of the collision solve and everything computed from it: the path samples, the
+/// limit rows and the world placements of the robot bodies at the nodes.
+struct Discretisation {
+    grid: Grid,
+    samples: PathSamples,
+    lowered: LoweredLimits,
+    /// Per node, per robot body: its world pose.
+    node_poses: Vec<Vec<Pose<f64>>>,
+}
+
+impl Discretisation {
+    fn new(
+        model: &RobotModel,
+        path: &dyn GeometricPath,
+        limits: &Limits,
+        scene: &CollisionScene,
+        grid: Grid,
+        settings: &CollisionSettings,
+    ) -> Result<Self, CollisionError> {
+        let samples = sample_path(model, path, &grid, limits)?;
+        let lowered = lower_limits(&grid, &samples, limits);
+        check_admissible(&grid, &lowered, settings.start_speed, settings.end_speed)?;
+        let mut data = RobotData::new(model);
+        let mut point = PathPoint::zeros(model.dof());
+        let mut node_poses = Vec::with_capacity(grid.nodes().len());
+        for &s in grid.nodes() {
+            path.evaluate_into(s, &mut point)
+                .map_err(|e| CollisionError::Evaluation(format!("path at s = {s}: {e}")))?;
+            node_poses.push(scene.body_poses(model, &mut data, point.q.as_slice())?);
+        }
+        Ok(Self {
+            grid,
+            samples,
+            lowered,
+            node_poses,
+        })
+    }
+
+    /// The same discretisation with nodes inserted at `insert` (sorted, inside intervals).
+    fn refine(
+        &self,
+        insert: &[f64],
+        model: &RobotModel,
+        path: &dyn GeometricPath,
+        limits: &Limits,
+        scene: &CollisionScene,
+        settings: &CollisionSettings,
+    ) -> Result<Self, CollisionError> {
+        let mut nodes: Vec<f64> = self.grid.nodes().iter().chain(insert).copied().collect();
+        nodes.sort_by(f64::total_cmp);
+        nodes.dedup_by(|x, y| (*x - *y).abs() < 1e-12);
+        Self::new(
+            model,
+            path,
+            limits,
+            scene,
+            Grid::from_nodes(nodes)?,
+            settings,
+        )
+    }
+}
+
+/// Carries the per-node state of `old` over to `new` (a refinement of it): the constrained
+/// nodes (a new node is constrained where both its neighbours are), the extra distances (none
+/// at new nodes), the last duals, and the timing (`ṡ²` of `timing` at the new nodes).
+fn remap(
+    new: &Discretisation,
+    timing: &Timing,
+    old: &Discretisation,
+    active: &mut Vec<Vec<bool>>,
+    extra_eps: &mut Vec<Vec<f64>>,
+    duals: &mut HashMap<(usize, usize), (Vec<f64>, Vec<f64>)>,
+) -> Result<Timing, CollisionError> {
+    let old_nodes = old.grid.nodes();
+    let new_nodes = new.grid.nodes();
+    // old_index[j] = Some(k) when new node j is old node k.
+    let mut old_index = Vec::with_capacity(new_nodes.len());
+    let mut k = 0;
+    for &s in new_nodes {
+        if k < old_nodes.len() && (old_nodes[k] - s).abs() < 1e-12 {
+            old_index.push(Some(k));
+            k += 1;
+        } else {
+            old_index.push(None);
+        }
+    }
+    let mut b = Vec::with_capacity(new_nodes.len());
+    for (j, &s) in new_nodes.iter().enumerate() {
+        match old_index[j] {
+            Some(k) => b.push(timing.b[k]),
+            None => {
+                let sdot = timing.state_at(time_at_s(timing, s)).sdot;
+                b.push(sdot * sdot);
+            }
+        }
+    }
+    for (row_active, row_extra) in active.iter_mut().zip(extra_eps.iter_mut()) {
+        let mut new_active = Vec::with_capacity(new_nodes.len());
+        let mut new_extra = Vec::with_capacity(new_nodes.len());
+        let mut previous_old = 0;
+        for (j, index) in old_index.iter().enumerate() {
+            match *index {
+                Some(k) => {
+                    new_active.push(row_active[k]);
+                    new_extra.push(row_extra[k]);
+                    previous_old = k;
+                }
+                None => {
+                    let next_old = old_index[j..].iter().flatten().next().copied();
+                    let both = next_old.is_some_and(|m| row_active[previous_old] && row_active[m]);
+                    new_active.push(both);
+                    new_extra.push(0.0);
+                }
+            }
+        }
+        *row_active = new_active;
+        *row_extra = new_extra;
+    }
+    let new_of_old: HashMap<usize, usize> = old_index
+        .iter()
+        .enumerate()
+        .filter_map(|(j, k)| k.map(|k| (k, j)))
+        .collect();
+    *duals = duals
+        .drain()
+        .filter_map(|((pair, node), v)| new_of_old.get(&node).map(|&j| ((pair, j), v)))
+        .collect();
+    Ok(Timing::new(&new.grid, &b)?)
 }
 
 /// Time at which `timing` reaches path parameter `s`.
