@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """Reference distances between convex polyhedra from coal 3.0.3 (PyPI `coal`), for
-tests/geometry_distance.rs.
+tests/geometry_coal.rs.
 
 Random pairs of boxes and convex hulls of random points, with random rigid poses, about half of
 them separated and half overlapping (fixed seed). For every pair the fixture stores the shapes in
