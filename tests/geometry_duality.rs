@@ -523,7 +523,6 @@ fn certificates_at_a_one_nanometre_gap_near_the_origin() {
 /// correct) certificates whose `equality_residual · max|b|` exceeds the accuracy wanted
 /// (e.g. 1e-9 m), or fit λ and μ jointly so that the equality holds to round-off.
 #[test]
-#[ignore = "src bug: a certificate with an equality residual can bound more than the distance"]
 fn certificate_bound_is_a_lower_bound_near_contact_far_from_the_origin() {
     for p in pairs(20130509, 60).iter().filter(|p| p.d > 1e-3) {
         let sep = distance(&p.robot, &p.robot_pose, &p.obstacle, &p.obstacle_pose);

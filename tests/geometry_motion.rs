@@ -321,7 +321,6 @@ fn waypoint_motion_hits_every_waypoint_and_is_constant_outside() {
 /// (`UnitQuaternion::new_normalize(q.into_inner())`) or take the nearest rotation
 /// (`UnitQuaternion::from_matrix`).
 #[test]
-#[ignore = "src bug: check_pose keeps the non-unit quaternion of a non-orthonormal rotation"]
 fn waypoint_rotations_are_reorthonormalised_on_storage() {
     let base = rotation(Vector3::new(0.3, 1.0, -0.2), 1.1);
     for perturbation in [1e-10, 1e-8, 5e-7] {
@@ -547,7 +546,6 @@ fn invalid_constant_velocities_are_rejected() {
 /// NaN into the pose. A NaN time can reach it from an NLP iterate; the NLP layer then reports a
 /// callback panic instead of a non-finite value. Fix: return a NaN pose when `t.value()` is NaN.
 #[test]
-#[ignore = "src bug: Waypoints::pose_at(NaN) panics (usize underflow) instead of returning NaN"]
 fn waypoint_pose_at_nan_time_propagates_nan() {
     let (times, poses) = waypoints();
     let m = Motion::waypoints(times, poses).unwrap();

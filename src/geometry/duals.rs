@@ -30,7 +30,8 @@ pub struct DualCertificate {
     /// The certified lower bound on the distance `−b_rᵀλ − b_oᵀμ` (m); equal to the distance up
     /// to round-off when the witnesses are exact.
     pub bound: f64,
-    /// `‖A_rᵀλ + A_oᵀμ‖` (unitless; round-off, around 1e-12 or less).
+    /// `‖A_rᵀλ + A_oᵀμ‖` (unitless; round-off: at most `1e-9` m divided by the largest
+    /// `|offset|` of the two H-forms).
     pub equality_residual: f64,
 }
 
@@ -120,9 +121,14 @@ pub fn dual_residuals(
 /// (Lawson–Hanson). Then `‖A_rᵀλ‖ = 1` and `bound = −b_rᵀλ − b_oᵀμ = n·(point_b − point_a)`,
 /// the distance up to round-off.
 ///
+/// Near contact the witness direction is only known to about `ε|x|/distance`, so the two fits
+/// are alternated (projections onto the two normal cones) until `A_rᵀλ + A_oᵀμ = 0` holds to
+/// round-off: a residual `r` would shift the bound by `r·|s|` for a scene translated by `s`.
+///
 /// Returns `None` unless the bodies are strictly apart (`separation.distance > 0`), or if the
 /// witness direction is not in the normal cones of the witness points within `1e-6` (witnesses
-/// that do not belong to these H-forms).
+/// that do not belong to these H-forms), or if the equality residual times the largest offset
+/// stays above `1e-9` m.
 pub fn separating_duals(
     robot: &HalfSpaces,
     obstacle: &HalfSpaces,
@@ -135,18 +141,32 @@ pub fn separating_duals(
     {
         return None;
     }
-    let n = separation.normal;
-    let mut lambda = cone_fit(robot, &separation.point_a, &n)?;
-    let nr = combine(&robot.normals, &lambda);
-    let len = nr.norm();
-    if len.is_nan() || len <= 0.5 {
-        return None;
+    let (pa, pb) = (&separation.point_a, &separation.point_b);
+    let (mut lambda, nr) = unit_cone_fit(robot, pa, &separation.normal)?;
+    let mut mu = cone_fit(obstacle, pb, &(-nr))?;
+    let mut equality_residual = (nr + combine(&obstacle.normals, &mu)).norm();
+    // The witness direction is only known to about ε|x|/distance: near contact it can leave the
+    // intersection of the two normal cones by 1e-8 and more. Alternate the two fits (projections
+    // onto the cones) until A_rᵀλ + A_oᵀμ = 0 holds to round-off: a residual r would move the
+    // bound by r·s when the scene is translated by s.
+    for _ in 0..50 {
+        if equality_residual <= 1e-14 {
+            break;
+        }
+        let (l, n) = unit_cone_fit(robot, pa, &(-combine(&obstacle.normals, &mu)))?;
+        let m = cone_fit(obstacle, pb, &(-n))?;
+        let res = (n + combine(&obstacle.normals, &m)).norm();
+        if res >= equality_residual {
+            break;
+        }
+        (lambda, mu, equality_residual) = (l, m, res);
     }
-    lambda.iter_mut().for_each(|l| *l /= len);
-    let nr = nr / len;
-    let mu = cone_fit(obstacle, &separation.point_b, &(-nr))?;
-    let equality_residual = (nr + combine(&obstacle.normals, &mu)).norm();
-    if equality_residual > 1e-6 {
+    let scale = robot
+        .offsets
+        .iter()
+        .chain(&obstacle.offsets)
+        .fold(1.0, |s, b| f64::max(s, b.abs()));
+    if equality_residual * scale > 1e-9 {
         return None;
     }
     let bound = -dot(&robot.offsets, &lambda) - dot(&obstacle.offsets, &mu);
@@ -172,6 +192,23 @@ pub fn separating_duals_placed(
         &obstacle.halfspaces_at(obstacle_pose),
         &sep,
     )
+}
+
+/// [`cone_fit`] to the direction of `target`, scaled so that `‖Aᵀw‖ = 1`; with `Aᵀw`.
+fn unit_cone_fit(
+    h: &HalfSpaces,
+    point: &Vector3<f64>,
+    target: &Vector3<f64>,
+) -> Option<(Vec<f64>, Vector3<f64>)> {
+    let t = target.try_normalize(0.0)?;
+    let mut w = cone_fit(h, point, &t)?;
+    let n = combine(&h.normals, &w);
+    let len = n.norm();
+    if len.is_nan() || len <= 0.5 {
+        return None;
+    }
+    w.iter_mut().for_each(|x| *x /= len);
+    Some((w, n / len))
 }
 
 /// Multipliers `w ≥ 0` (one per face, zero off the active set at `point`) with `Aᵀw ≈ target`,

@@ -222,6 +222,14 @@ impl Waypoints {
     /// The interpolated placement at time `t` (s); see [`Motion::pose_at`].
     pub fn pose_at<S: Scalar>(&self, t: S) -> Pose<S> {
         let tv = t.value();
+        if tv.is_nan() {
+            // No segment contains a NaN time: propagate it like the other motions do.
+            let nan = S::cst(f64::NAN);
+            return Pose::new(
+                nalgebra::Matrix3::from_element(nan),
+                Vector3::from_element(nan),
+            );
+        }
         let last = self.times.len() - 1;
         if last == 0 || tv <= self.times[0] {
             return self.poses[0].cast();
@@ -263,7 +271,11 @@ fn check_pose(what: &str, pose: &Pose<f64>) -> Result<Pose<f64>, GeometryError> 
             det,
         });
     }
-    let q = UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(r));
+    // `from_rotation_matrix` assumes an orthonormal input and does not normalise its result:
+    // normalise, so that the stored rotation is orthonormal to round-off.
+    let q = UnitQuaternion::new_normalize(
+        UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(r)).into_inner(),
+    );
     Ok(Pose::new(
         *q.to_rotation_matrix().matrix(),
         pose.translation,

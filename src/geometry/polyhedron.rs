@@ -230,8 +230,8 @@ impl ConvexPolyhedron {
     /// | `subdivisions` | faces | vertices farthest from the centre at |
     /// |---|---|---|
     /// | 0 | 12 (dodecahedron) | 1.2584 `radius` |
-    /// | 1 | 42 | 1.0887 `radius` (measured) |
-    /// | 2 | 162 | 1.0232 `radius` (measured) |
+    /// | 1 | 42 | 1.0705 `radius` (measured) |
+    /// | 2 | 162 | 1.0181 `radius` (measured) |
     ///
     /// The ball is inside; the over-approximation is at most the last column minus 1 (the
     /// maximal distance from the sphere to the polyhedron boundary is `(ρ − 1)·radius`).
