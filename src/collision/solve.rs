@@ -367,7 +367,7 @@ pub fn solve_collision_with(
     let mut rounds = Vec::new();
     let mut iterations = 0;
     let mut solve_seconds = 0.0;
-    let mut last_duals: HashMap<(usize, usize), (Vec<f64>, Vec<f64>)> = HashMap::new();
+    let mut last_duals = NodeDuals::new();
     let obstacle_of = |pair: usize| {
         let p = &scene.pairs[pair];
         (
@@ -609,6 +609,9 @@ fn tighten(
     Tightening { changed, insert }
 }
 
+/// The last `(λ, μ)` of each constrained `(pair, node)`.
+type NodeDuals = HashMap<(usize, usize), (Vec<f64>, Vec<f64>)>;
+
 /// Intervals shorter than this (in `s`) are not split further.
 const MIN_REFINED_INTERVAL: f64 = 1e-4;
 
@@ -681,9 +684,9 @@ fn remap(
     new: &Discretisation,
     timing: &Timing,
     old: &Discretisation,
-    active: &mut Vec<Vec<bool>>,
-    extra_eps: &mut Vec<Vec<f64>>,
-    duals: &mut HashMap<(usize, usize), (Vec<f64>, Vec<f64>)>,
+    active: &mut [Vec<bool>],
+    extra_eps: &mut [Vec<f64>],
+    duals: &mut NodeDuals,
 ) -> Result<Timing, CollisionError> {
     let old_nodes = old.grid.nodes();
     let new_nodes = new.grid.nodes();
