@@ -9,9 +9,9 @@
 //! certified clearance; and the free-space `T` with its (negative) clearance. Writes to `DIR`
 //! (default `out`): `box_conveyor.csv` (per node: `s`, joint-1 torque of the free-space motion
 //! and of every case), `box_conveyor_clearance.csv` (tube–box distance vs `s` at 1 kHz, free
-//! space and case 1), `box_conveyor_fig3.svg` (joint-1 torque vs `s` per case, like the
+//! space and the (γ_t, γ_E) = (0, 0) case, as in the paper), `box_conveyor_fig3.svg` (joint-1 torque vs `s` per case, like the
 //! paper's Fig. 3) and `box_conveyor_fig4.svg` (joint-1 torque and clearance vs `s` with and
-//! without avoidance, like Fig. 4). `--json` writes `free_space_T` and `cases`.
+//! without avoidance for (γ_t, γ_E) = (0, 0), like Fig. 4). `--json` writes `free_space_T` and `cases`.
 //!
 //! Exit code 0 when every case is certified, 1 otherwise, 2 on an error.
 
@@ -242,7 +242,7 @@ fn run() -> Result<ExitCode, String> {
     write("box_conveyor_fig3.svg", fig3.to_svg())?;
 
     // Fig. 4: joint-1 torque and clearance with and without avoidance.
-    let avoid_clearance = clearance_curve(&model, &path, &scene, &solutions[0].timing)?;
+    let avoid_clearance = clearance_curve(&model, &path, &scene, &solutions[1].timing)?;
     let mut csv = String::from("curve,s,clearance_m\n");
     for (name, curve) in [
         ("free_space", &free_clearance),
@@ -262,14 +262,14 @@ fn run() -> Result<ExitCode, String> {
     .with_reference(-tau_max, "-tau_max")
     .with(Series::dashed("without avoidance", free_torque.clone()))
     .with(Series::line(
-        "with avoidance (gamma_t = 1)",
-        torques[0].clone(),
+        "with avoidance (gamma_t = gamma_E = 0, as in the paper)",
+        torques[1].clone(),
     ));
     let fig4_clearance = LinePlot::new("Tube-box clearance (Fig. 4)", "s", "distance (m)")
         .with_reference(box_conveyor::EPS, "eps")
         .with(Series::dashed("without avoidance", free_clearance.clone()))
         .with(Series::line(
-            "with avoidance (gamma_t = 1)",
+            "with avoidance (gamma_t = gamma_E = 0, as in the paper)",
             avoid_clearance,
         ));
     write(

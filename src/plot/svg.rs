@@ -141,18 +141,30 @@ impl LinePlot {
         }
         let pad = 0.05 * (y1 - y0);
         let (y0, y1) = (y0 - pad, y1 + pad);
+        // The legend column grows with the longest series name (about 7 px per character at
+        // font size 12), so that no label is clipped.
+        let longest = self
+            .series
+            .iter()
+            .map(|s| s.name.chars().count())
+            .max()
+            .unwrap_or(0);
+        let reference_labels = self.references.iter().map(|r| r.1.chars().count()).max();
+        let legend_x = 16.0 + 7.0 * reference_labels.unwrap_or(0) as f64;
+        let right = RIGHT.max(legend_x + 40.0 + 7.0 * longest as f64);
         let (pw, ph) = (WIDTH - LEFT - RIGHT, HEIGHT - TOP - BOTTOM);
+        let width = LEFT + pw + right;
         let px = |x: f64| LEFT + (x - x0) / (x1 - x0) * pw;
         let py = |y: f64| TOP + (1.0 - (y - y0) / (y1 - y0)) * ph;
 
         let mut svg = String::new();
         let _ = writeln!(
             svg,
-            r#"<svg xmlns="http://www.w3.org/2000/svg" width="{WIDTH}" height="{HEIGHT}" viewBox="0 0 {WIDTH} {HEIGHT}" font-family="sans-serif" font-size="12">"#
+            r#"<svg xmlns="http://www.w3.org/2000/svg" width="{width}" height="{HEIGHT}" viewBox="0 0 {width} {HEIGHT}" font-family="sans-serif" font-size="12">"#
         );
         let _ = writeln!(
             svg,
-            r#"<rect x="0" y="0" width="{WIDTH}" height="{HEIGHT}" fill="white"/>"#
+            r#"<rect x="0" y="0" width="{width}" height="{HEIGHT}" fill="white"/>"#
         );
         let _ = writeln!(
             svg,
@@ -252,10 +264,10 @@ impl LinePlot {
             let _ = writeln!(
                 svg,
                 r#"<line x1="{0:.2}" y1="{1:.2}" x2="{2:.2}" y2="{1:.2}" stroke="{color}" stroke-width="2"{dash}/><text x="{3:.2}" y="{4:.2}">{5}</text>"#,
-                LEFT + pw + 50.0,
+                LEFT + pw + legend_x,
                 ly,
-                LEFT + pw + 70.0,
-                LEFT + pw + 74.0,
+                LEFT + pw + legend_x + 20.0,
+                LEFT + pw + legend_x + 24.0,
                 ly + 4.0,
                 escape(&s.name)
             );
