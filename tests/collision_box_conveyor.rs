@@ -255,3 +255,45 @@ fn invalid_settings_are_rejected_with_the_field_named() {
     .unwrap_err();
     assert!(err.to_string().contains("scene.pairs[0].eps"), "{err}");
 }
+
+#[test]
+fn cold_starts_converge_from_a_clear_timing_and_never_certify_from_a_colliding_one() {
+    use toppath::collision::CollisionStart;
+    let scene = box_conveyor::scene(model()).unwrap();
+    let reference = &table()[1].1;
+    // sdot = 0.45 /s (T = 2.2 s) keeps the tube clear of the box: same optimum.
+    let clear = solve(
+        &scene,
+        &CollisionSettings {
+            start: CollisionStart::ConstantSpeed(0.45),
+            ..settings(0.0, 0.0)
+        },
+    );
+    assert_eq!(
+        clear.status,
+        CollisionStatus::Certified,
+        "{}",
+        clear.message
+    );
+    assert!((clear.duration - reference.duration).abs() < 1e-4 * reference.duration);
+    // The paper's b = 0.78 (sdot = 0.883 /s) drives the tube through the box: Ipopt ends in a
+    // local infeasibility, which must be reported as such.
+    let colliding = solve(
+        &scene,
+        &CollisionSettings {
+            start: CollisionStart::ConstantSpeed(0.78f64.sqrt()),
+            ..settings(0.0, 0.0)
+        },
+    );
+    assert!(!colliding.is_certified());
+    assert!(
+        matches!(colliding.status, CollisionStatus::SolverFailed(_)),
+        "{:?}",
+        colliding.status
+    );
+    assert!(
+        colliding.message.contains("Ipopt ended with"),
+        "{}",
+        colliding.message
+    );
+}

@@ -32,5 +32,5 @@ pub use error::CollisionError;
 pub use scene::{CollisionScene, PairSpec};
 pub use solve::{
     energy_of, solve_collision, solve_collision_with, CollisionSettings, CollisionSolution,
-    CollisionStatus, RoundReport,
+    CollisionStart, CollisionStatus, RoundReport,
 };

@@ -55,6 +55,9 @@ pub struct CollisionSettings {
     pub check: CheckSettings,
     /// Largest number of solve–certify rounds. Default 8.
     pub max_rounds: usize,
+    /// The timing the first collision solve starts from. Default
+    /// [`CollisionStart::ClearedFreeSpace`].
+    pub start: CollisionStart,
     /// Ipopt options of the collision solve. Default [`CollisionSettings::default_ipopt`].
     pub ipopt: IpoptOptions,
 }
@@ -88,9 +91,22 @@ impl Default for CollisionSettings {
             limit_tolerance: 1e-4,
             check: CheckSettings::default(),
             max_rounds: 8,
+            start: CollisionStart::ClearedFreeSpace,
             ipopt: Self::default_ipopt(),
         }
     }
+}
+
+/// The start of the first collision solve.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub enum CollisionStart {
+    /// The free-space timing slowed down uniformly (bisected to within 5 %) until the fine
+    /// check finds every pair clear: a collision-free, dual-feasible start (Algorithm I).
+    ClearedFreeSpace,
+    /// A cold start at this constant path speed `ṡ` (1/s), capped by the speed bounds, with
+    /// the boundary speeds kept; as in the paper's box experiment (`b = 0.78`). Duals start
+    /// from a separating plane where the pair is apart at that timing, at zero elsewhere.
+    ConstantSpeed(f64),
 }
 
 /// How a collision solve ended.
@@ -314,46 +330,64 @@ pub fn solve_collision_with(
         }
     }
 
-    // A collision-free start: the free-space timing, slowed until the fine check is clear.
-    let mut start_slowdown = f64::NAN;
-    let mut start = free.timing.clone();
-    let clear = |factor: f64| -> Result<Option<Timing>, CollisionError> {
-        let candidate = slowed(&disc.grid, &free.timing, factor)?;
-        let times = check_times(&candidate, &settings.check);
-        let scan = scan_clearance(model, path, &candidate, scene, &times)?;
-        Ok((scan.worst_margin() >= 0.0).then_some(candidate))
-    };
-    let factors = [1.0, 1.25, 1.5, 2.0, 2.5, 3.0, 4.0, 6.0, 8.0];
-    let mut below = 1.0;
-    for factor in factors {
-        if let Some(candidate) = clear(factor)? {
-            start = candidate;
-            start_slowdown = factor;
-            break;
-        }
-        below = factor;
-    }
-    if start_slowdown > 1.0 {
-        // Bisect to within 5 % of the smallest clear slowdown: the closer the start is to the
-        // optimum, the fewer iterations.
-        let mut above = start_slowdown;
-        while above / below > 1.05 {
-            let mid = 0.5 * (below + above);
-            match clear(mid)? {
-                Some(candidate) => {
+    let (start, start_slowdown) = match settings.start {
+        CollisionStart::ClearedFreeSpace => {
+            // A collision-free start: the free-space timing, slowed until the fine check is
+            // clear.
+            let mut start_slowdown = f64::NAN;
+            let mut start = free.timing.clone();
+            let clear = |factor: f64| -> Result<Option<Timing>, CollisionError> {
+                let candidate = slowed(&disc.grid, &free.timing, factor)?;
+                let times = check_times(&candidate, &settings.check);
+                let scan = scan_clearance(model, path, &candidate, scene, &times)?;
+                Ok((scan.worst_margin() >= 0.0).then_some(candidate))
+            };
+            let factors = [1.0, 1.25, 1.5, 2.0, 2.5, 3.0, 4.0, 6.0, 8.0];
+            let mut below = 1.0;
+            for factor in factors {
+                if let Some(candidate) = clear(factor)? {
                     start = candidate;
-                    above = mid;
+                    start_slowdown = factor;
+                    break;
                 }
-                None => below = mid,
+                below = factor;
             }
+            if start_slowdown > 1.0 {
+                // Bisect to within 5 % of the smallest clear slowdown: the closer the start is to the
+                // optimum, the fewer iterations.
+                let mut above = start_slowdown;
+                while above / below > 1.05 {
+                    let mid = 0.5 * (below + above);
+                    match clear(mid)? {
+                        Some(candidate) => {
+                            start = candidate;
+                            above = mid;
+                        }
+                        None => below = mid,
+                    }
+                }
+                start_slowdown = above;
+            }
+            if start_slowdown.is_nan() {
+                // No slowed timing clears: start from a slow one and let the solver try.
+                start = slowed(&disc.grid, &free.timing, 3.0)?;
+                start_slowdown = 3.0;
+            }
+            (start, start_slowdown)
         }
-        start_slowdown = above;
-    }
-    if start_slowdown.is_nan() {
-        // No slowed timing clears: start from a slow one and let the solver try.
-        start = slowed(&disc.grid, &free.timing, 3.0)?;
-        start_slowdown = 3.0;
-    }
+        CollisionStart::ConstantSpeed(sdot) => {
+            // A cold start: constant path speed (within the speed bounds), boundary speeds kept.
+            let n = disc.grid.intervals();
+            let b: Vec<f64> = (0..=n)
+                .map(|k| match k {
+                    0 => settings.start_speed.powi(2),
+                    k if k == n => settings.end_speed.powi(2),
+                    k => (sdot * sdot).min(disc.lowered.b_max[k]),
+                })
+                .collect();
+            (Timing::new(&disc.grid, &b)?, f64::NAN)
+        }
+    };
 
     let torque_scale: Vec<f64> = (0..model.dof())
         .map(|i| {
@@ -788,6 +822,14 @@ fn validate(settings: &CollisionSettings) -> Result<(), CollisionError> {
             "clearance_tolerance",
             format!("{} must be >= 0 m", settings.clearance_tolerance),
         );
+    }
+    if let CollisionStart::ConstantSpeed(sdot) = settings.start {
+        if !(sdot.is_finite() && sdot > 0.0) {
+            return bad(
+                "start",
+                format!("constant start speed {sdot} must be a finite path speed > 0 (1/s)"),
+            );
+        }
     }
     if settings.max_rounds < 1 {
         return bad("max_rounds", "must be at least 1".to_string());
