@@ -32,6 +32,38 @@
 //! assert!((solution.duration - 0.8736).abs() < 1e-3);
 //! ```
 //!
+//! # Avoiding a moving obstacle
+//!
+//! ```
+//! use nalgebra::Vector3;
+//! use toppath::collision::{solve_collision, CollisionScene, CollisionSettings};
+//! use toppath::geometry::{ConvexPolyhedron, Motion, Obstacle, RobotBody};
+//! use toppath::scenarios::box_conveyor;
+//! use toppath::spatial::Pose;
+//!
+//! let model = box_conveyor::robot().unwrap();
+//! // A tube of radius 5 cm (8 faces) along the last link, and a box moving at 0.5 m/s.
+//! let tube = ConvexPolyhedron::tube(Vector3::zeros(), Vector3::new(0.0, 0.0, 0.2), 0.05, 8)
+//!     .unwrap();
+//! let body = RobotBody::on_frame(&model, "tube", "panda_link7", Pose::identity(), vec![tube])
+//!     .unwrap();
+//! let start = Pose::from_translation(Vector3::new(0.2, 0.15, 0.3));
+//! let motion = Motion::constant_velocity(start, Vector3::new(0.5, 0.0, 0.0), Vector3::zeros())
+//!     .unwrap();
+//! let cube = ConvexPolyhedron::cuboid(Vector3::repeat(0.1)).unwrap();
+//! let obstacle = Obstacle::new("box", vec![cube], motion).unwrap();
+//! // Keep them 1 cm apart; Algorithm I with collision intervals, N = 50.
+//! let scene = CollisionScene::all_pairs(vec![body], vec![obstacle], 0.01);
+//! let limits = box_conveyor::limits(&model);
+//! let settings = CollisionSettings::default();
+//! let solution =
+//!     solve_collision(&model, &box_conveyor::path(), &limits, &scene, &settings).unwrap();
+//! // Certified: Ipopt converged and the 1 kHz check keeps 1 cm − 0.1 mm and every limit.
+//! assert!(solution.is_certified());
+//! assert!(solution.min_clearance() >= 0.01 - 1e-4);
+//! assert!(solution.duration > solution.free_space_duration);
+//! ```
+//!
 //! The crate is organised as data flows through it:
 //! - [`nlp`]: a solver-agnostic sparse NLP made of small blocks, with exact derivatives by
 //!   forward-mode automatic differentiation (num-dual);
