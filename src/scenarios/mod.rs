@@ -2,3 +2,4 @@
 //! benchmarks share one definition (figures from `shared/scenarios/*.md`).
 
 pub mod box_conveyor;
+pub mod two_robots;
