@@ -20,6 +20,7 @@ deps:
 demo: deps
 	@mkdir -p out
 	cargo run --release --example box_conveyor -- --out out --json out/box_conveyor.json
+	cargo run --release --example two_robots -- --out out --json out/two_robots.json
 	cargo run --release --example hs071
 	cargo run --release --example free_space -- --n 400 --json out/free_space.json --csv out/free_space.csv
 

@@ -12,12 +12,17 @@
 //! where the robot side is known from the path and the obstacle side depends on the node time
 //! `t_k`, a variable of the problem: the NLP is nonconvex ([`transcription`]).
 //!
-//! [`solve_collision`] runs Algorithm I: the free-space problem (5), distances on a coarse grid
-//! at that timing (the critical pairs and `s`-intervals, with a margin), the collision solve
-//! from a collision-free start (the free-space timing slowed until clear, with dual values of a
-//! separating plane), then certification on a fine time grid ([`scan_clearance`]) and local
-//! tightening where the clearance falls short between nodes, until certified or a clear status
-//! says which pair, where and by how much.
+//! [`solve_collision`] runs Algorithm I: the free-space problem (5); a collision-free start
+//! (the free-space timing slowed until the fine check is clear, with dual values of a
+//! separating plane); the collision intervals, from distances on a coarse grid in `s` against
+//! the obstacles at the free-space time and over their whole motion (the solution passes each
+//! `s` at a time not known in advance: a robot that waits for an obstacle is near it at other
+//! `s` than at the free-space timing); the collision solve with constraints only there; then
+//! certification on a fine time grid ([`scan_clearance`]) and local tightening where the
+//! clearance falls short: missing nodes are added, and where the motion is short between two
+//! constrained nodes, a constraint at the closest approach inside the interval (its time an
+//! exact expression of the interval's speeds, [`transcription::InteriorPoint`]); until
+//! certified or a clear status says which pair, where and by how much.
 
 mod clearance;
 mod error;

@@ -20,10 +20,12 @@ use crate::topp::{
     Timing,
 };
 
-use super::clearance::{scan_clearance, ClearanceEvaluator, ClearanceScan, PairClearance};
+use super::clearance::{scan_clearance, ClearanceScan, PairClearance};
 use super::error::CollisionError;
 use super::scene::CollisionScene;
-use super::transcription::{build_collision_nlp, ActiveConstraint, CollisionProblemData};
+use super::transcription::{
+    build_collision_nlp, ActiveConstraint, CollisionProblemData, InteriorPoint,
+};
 
 /// Settings of the collision-avoidance problem. Every field documents its default.
 #[derive(Debug, Clone, PartialEq)]
@@ -43,8 +45,9 @@ pub struct CollisionSettings {
     pub use_intervals: bool,
     /// Coarse grid of the interval search (intervals in `s`). Default 10.
     pub coarse_intervals: usize,
-    /// A pair is critical where its distance at the free-space timing is below `ε + margin`
-    /// (m). Default 0.1.
+    /// A pair is critical at a coarse `s` where the robot body there comes closer than
+    /// `ε + margin` (m) to the obstacle at the free-space time or at any time of the obstacle's
+    /// motion up to 1.5 times the start duration. Default 0.1.
     pub interval_margin: f64,
     /// Certification tolerance: a motion is certified when every pair keeps `ε − tolerance`
     /// (m) on the fine time grid. Default 1e-4.
@@ -258,9 +261,9 @@ pub fn solve_collision_with(
             ),
         });
     }
-    let mut disc = Discretisation::new(model, path, limits, scene, grid, settings)?;
+    let disc = Discretisation::new(model, path, limits, scene, grid, settings)?;
     let mut data = RobotData::new(model);
-    let mut point = PathPoint::zeros(model.dof());
+    let mut point_buffer = PathPoint::zeros(model.dof());
 
     // A static obstacle overlapping the path at some s cannot be avoided by any timing: look
     // at every node and 9 points between consecutive nodes.
@@ -282,9 +285,9 @@ pub fn solve_collision_with(
                 let (a, b) = (disc.grid.nodes()[k], disc.grid.nodes()[k + 1]);
                 a + (b - a) * r as f64 / PER_INTERVAL as f64
             };
-            path.evaluate_into(s, &mut point)
+            path.evaluate_into(s, &mut point_buffer)
                 .map_err(|e| CollisionError::Evaluation(format!("path at s = {s}: {e}")))?;
-            let poses = scene.body_poses(model, &mut data, point.q.as_slice())?;
+            let poses = scene.body_poses(model, &mut data, point_buffer.q.as_slice())?;
             for &i in &static_pairs {
                 let p = &scene.pairs[i];
                 let pose = scene.obstacles[p.obstacle].motion().pose_at(0.0);
@@ -299,34 +302,6 @@ pub fn solve_collision_with(
                     return Ok(cannot_be_avoided(&free, &p.name, s, d, p.eps, started));
                 }
             }
-        }
-    }
-
-    // 2–3. Collision intervals from the free-space timing on a coarse grid.
-    let mut active = vec![vec![false; n + 1]; scene.pairs.len()];
-    if settings.use_intervals {
-        let coarse: Vec<f64> = (0..=settings.coarse_intervals)
-            .map(|j| j as f64 / settings.coarse_intervals as f64)
-            .collect();
-        let mut distances = Vec::new();
-        let mut evaluator = ClearanceEvaluator::new(model, path, scene);
-        for (j, &s) in coarse.iter().enumerate() {
-            evaluator.distances_at(&free.timing, time_at_s(&free.timing, s), &mut distances)?;
-            for (i, p) in scene.pairs.iter().enumerate() {
-                if distances[i] < p.eps + settings.interval_margin {
-                    let lo = coarse[j.saturating_sub(1)];
-                    let hi = coarse[(j + 1).min(settings.coarse_intervals)];
-                    for (k, &s) in disc.grid.nodes().iter().enumerate() {
-                        if s >= lo && s <= hi {
-                            active[i][k] = true;
-                        }
-                    }
-                }
-            }
-        }
-    } else {
-        for row in active.iter_mut() {
-            row.iter_mut().for_each(|a| *a = true);
         }
     }
 
@@ -389,6 +364,25 @@ pub fn solve_collision_with(
         }
     };
 
+    // 2–3. Collision intervals on a coarse grid in s: where a robot body at q(s) comes within
+    // ε + margin of the obstacle at any time the motion may pass there (the free-space time at
+    // s, and a sweep over the obstacle's motion up to 1.5 times the slower of the start and
+    // free-space durations), since the solution passes each s at a time that is not known yet.
+    let active = if settings.use_intervals {
+        let horizon = 1.5 * start.duration().max(free.duration);
+        collision_intervals(
+            model,
+            path,
+            scene,
+            settings,
+            &disc.grid,
+            &free.timing,
+            horizon,
+        )?
+    } else {
+        vec![vec![true; n + 1]; scene.pairs.len()]
+    };
+
     let torque_scale: Vec<f64> = (0..model.dof())
         .map(|i| {
             limits.torque_lower[i]
@@ -396,12 +390,14 @@ pub fn solve_collision_with(
                 .max(limits.torque_upper[i].abs())
         })
         .collect();
+    let mut active = active;
     let mut extra_eps = vec![vec![0.0; n + 1]; scene.pairs.len()];
     let mut current = start;
     let mut rounds = Vec::new();
     let mut iterations = 0;
     let mut solve_seconds = 0.0;
     let mut last_duals = NodeDuals::new();
+    let mut interior: Vec<InteriorConstraint> = Vec::new();
     let obstacle_of = |pair: usize| {
         let p = &scene.pairs[pair];
         (
@@ -411,43 +407,57 @@ pub fn solve_collision_with(
     };
     for _round in 0..settings.max_rounds {
         let n = disc.grid.intervals();
-        // Active constraints with initial duals at the current timing.
+        // Active constraints with initial duals at the current timing: at nodes, and at the
+        // interior points added by earlier rounds.
+        let (active_ref, extra_ref, poses_ref) = (&active, &extra_eps, &disc.node_poses);
+        let node_points = (0..scene.pairs.len()).flat_map(|i| {
+            (0..=n)
+                .filter(move |&k| active_ref[i][k])
+                .map(move |k| (i, k, None, &poses_ref[k], extra_ref[i][k]))
+        });
+        let interior_points = interior
+            .iter()
+            .map(|p| (p.pair, p.interval, Some(p.point), &p.poses, p.extra_eps));
         let mut constraints = Vec::new();
-        for (i, p) in scene.pairs.iter().enumerate() {
-            for k in 0..=n {
-                if !active[i][k] {
-                    continue;
+        for (i, k, point, poses, extra) in node_points.chain(interior_points) {
+            let p = &scene.pairs[i];
+            let time = match point {
+                None => current.t[k],
+                Some(point) => {
+                    point.time(current.t[k], current.b[k].sqrt(), current.b[k + 1].sqrt())
                 }
-                let robot_part = scene.robot_part(p);
-                let robot_pose = &disc.node_poses[k][p.body];
-                let robot = robot_part.transformed(robot_pose);
-                let obstacle_pose = scene.obstacles[p.obstacle].motion().pose_at(current.t[k]);
-                let obstacle_part = scene.obstacle_part(p);
-                let (lambda0, mu0) = match last_duals.get(&(i, k)) {
-                    Some(d) => d.clone(),
-                    None => match separating_duals_placed(
-                        robot_part,
-                        robot_pose,
-                        obstacle_part,
-                        &obstacle_pose,
-                    ) {
-                        Some(c) => (c.lambda, c.mu),
-                        None => (
-                            vec![0.0; robot.num_faces()],
-                            vec![0.0; obstacle_part.num_faces()],
-                        ),
-                    },
-                };
-                constraints.push(ActiveConstraint {
-                    pair: i,
-                    node: k,
-                    eps: p.eps + extra_eps[i][k],
-                    robot_normals: robot.normals().to_vec(),
-                    robot_offsets: robot.offsets().to_vec(),
-                    lambda0,
-                    mu0,
-                });
-            }
+            };
+            let robot_part = scene.robot_part(p);
+            let robot_pose = &poses[p.body];
+            let robot = robot_part.transformed(robot_pose);
+            let obstacle_pose = scene.obstacles[p.obstacle].motion().pose_at(time);
+            let obstacle_part = scene.obstacle_part(p);
+            let key = constraint_key(i, k, point);
+            let (lambda0, mu0) = match last_duals.get(&key) {
+                Some(d) => d.clone(),
+                None => match separating_duals_placed(
+                    robot_part,
+                    robot_pose,
+                    obstacle_part,
+                    &obstacle_pose,
+                ) {
+                    Some(c) => (c.lambda, c.mu),
+                    None => (
+                        vec![0.0; robot.num_faces()],
+                        vec![0.0; obstacle_part.num_faces()],
+                    ),
+                },
+            };
+            constraints.push(ActiveConstraint {
+                pair: i,
+                node: k,
+                interior: point,
+                eps: p.eps + extra,
+                robot_normals: robot.normals().to_vec(),
+                robot_offsets: robot.offsets().to_vec(),
+                lambda0,
+                mu0,
+            });
         }
         let problem_data = CollisionProblemData {
             grid: &disc.grid,
@@ -502,7 +512,7 @@ pub fn solve_collision_with(
         for (c, (lambda, mu)) in constraints.iter().zip(&problem.duals) {
             let l: Vec<f64> = lambda.indices().map(|i| solution.x[i]).collect();
             let m: Vec<f64> = mu.indices().map(|i| solution.x[i]).collect();
-            last_duals.insert((c.pair, c.node), (l, m));
+            last_duals.insert(constraint_key(c.pair, c.node, c.interior), (l, m));
         }
         let scan = scan_clearance(
             model,
@@ -543,18 +553,20 @@ pub fn solve_collision_with(
             &disc.grid,
             &mut active,
             &mut extra_eps,
+            &mut interior,
         );
-        if !tightening.insert.is_empty() {
-            let refined = disc.refine(&tightening.insert, model, path, limits, scene, settings)?;
-            current = remap(
-                &refined,
-                &current,
-                &disc,
-                &mut active,
-                &mut extra_eps,
-                &mut last_duals,
-            )?;
-            disc = refined;
+        for (pair, interval, point) in tightening.new_interior {
+            let s = disc.grid.nodes()[interval] + point.theta * point.ds;
+            path.evaluate_into(s, &mut point_buffer)
+                .map_err(|e| CollisionError::Evaluation(format!("path at s = {s}: {e}")))?;
+            let poses = scene.body_poses(model, &mut data, point_buffer.q.as_slice())?;
+            interior.push(InteriorConstraint {
+                pair,
+                interval,
+                point,
+                poses,
+                extra_eps: 0.0,
+            });
         }
         if !tightening.changed {
             return finish(
@@ -585,19 +597,101 @@ pub fn solve_collision_with(
     )
 }
 
+/// Time samples of the interval search's sweep over the obstacle motions.
+const SWEEP_SAMPLES: usize = 200;
+
+/// The nodes to constrain per pair: for each coarse point `s_j` where the pair comes within
+/// `ε + interval_margin` at the free-space time or at any of [`SWEEP_SAMPLES`] times in
+/// `[0, horizon]` (one time for a static obstacle), the nodes of `[s_{j−1}, s_{j+1}]`.
+fn collision_intervals(
+    model: &RobotModel,
+    path: &dyn GeometricPath,
+    scene: &CollisionScene,
+    settings: &CollisionSettings,
+    grid: &Grid,
+    free: &Timing,
+    horizon: f64,
+) -> Result<Vec<Vec<bool>>, CollisionError> {
+    let coarse: Vec<f64> = (0..=settings.coarse_intervals)
+        .map(|j| j as f64 / settings.coarse_intervals as f64)
+        .collect();
+    let mut active = vec![vec![false; grid.nodes().len()]; scene.pairs.len()];
+    let mut data = RobotData::new(model);
+    let mut point = PathPoint::zeros(model.dof());
+    for (j, &s) in coarse.iter().enumerate() {
+        path.evaluate_into(s, &mut point)
+            .map_err(|e| CollisionError::Evaluation(format!("path at s = {s}: {e}")))?;
+        let poses = scene.body_poses(model, &mut data, point.q.as_slice())?;
+        let t_free = time_at_s(free, s);
+        for (i, p) in scene.pairs.iter().enumerate() {
+            let motion = scene.obstacles[p.obstacle].motion();
+            let times: Vec<f64> = if matches!(motion, Motion::Static(_)) {
+                vec![0.0]
+            } else {
+                std::iter::once(t_free)
+                    .chain((0..=SWEEP_SAMPLES).map(|m| horizon * m as f64 / SWEEP_SAMPLES as f64))
+                    .collect()
+            };
+            let near = times.iter().any(|&t| {
+                let d = distance(
+                    scene.robot_part(p),
+                    &poses[p.body],
+                    scene.obstacle_part(p),
+                    &motion.pose_at(t),
+                )
+                .distance;
+                d < p.eps + settings.interval_margin
+            });
+            if near {
+                let lo = coarse[j.saturating_sub(1)];
+                let hi = coarse[(j + 1).min(settings.coarse_intervals)];
+                for (k, &s) in grid.nodes().iter().enumerate() {
+                    if s >= lo && s <= hi {
+                        active[i][k] = true;
+                    }
+                }
+            }
+        }
+    }
+    Ok(active)
+}
+
 /// What [`tighten`] asks for.
 struct Tightening {
-    /// Something changed (constraints added or tightened, or nodes to insert); `false` means
-    /// nothing falls short: certified clearances.
+    /// Something changed (constraints added or tightened); `false` means nothing falls short:
+    /// certified clearances.
     changed: bool,
-    /// Path parameters of new grid nodes (sorted, strictly inside intervals).
-    insert: Vec<f64>,
+    /// New interior constraints `(pair, interval, point)`.
+    new_interior: Vec<(usize, usize, InteriorPoint)>,
 }
+
+/// A constraint at a point inside an interval (see [`InteriorPoint`]).
+struct InteriorConstraint {
+    pair: usize,
+    interval: usize,
+    point: InteriorPoint,
+    /// World pose of every robot body at the point.
+    poses: Vec<Pose<f64>>,
+    /// Distance asked for beyond the pair's `ε` (m).
+    extra_eps: f64,
+}
+
+/// Key of a constraint's last duals: pair, node, and `θ` in millionths (0 at the node).
+type ConstraintKey = (usize, usize, u32);
+
+fn constraint_key(pair: usize, node: usize, point: Option<InteriorPoint>) -> ConstraintKey {
+    let theta = point.map_or(0, |p| (p.theta * 1e6).round() as u32);
+    (pair, node, theta)
+}
+
+/// Interior points closer than this (as a fraction of the interval) are the same point.
+const SAME_POINT: f64 = 0.05;
 
 /// Adds or tightens constraints where the fine scan falls short: an interval whose nodes are
 /// not both constrained gets them (and their neighbours); an interval constrained at both nodes
-/// but short between them first asks for the shortfall more at its nodes, and if it is short
-/// again, gets a new node at the closest approach (local grid refinement).
+/// but short between them gets a constraint at the closest approach (an interior point, whose
+/// time is tied to the interval's speeds), or, where it already has one, asks for the
+/// shortfall more there.
 fn tighten(
     scan: &ClearanceScan,
     scene: &CollisionScene,
@@ -605,10 +699,11 @@ fn tighten(
     grid: &Grid,
     active: &mut [Vec<bool>],
     extra_eps: &mut [Vec<f64>],
+    interior: &mut [InteriorConstraint],
 ) -> Tightening {
     let nodes = grid.nodes();
     let mut changed = false;
-    let mut insert = Vec::new();
+    let mut new_interior: Vec<(usize, usize, InteriorPoint)> = Vec::new();
     for (i, p) in scene.pairs.iter().enumerate() {
         for (k, &d) in scan.per_interval[i].iter().enumerate() {
             let shortfall = p.eps - settings.clearance_tolerance - d;
@@ -624,30 +719,40 @@ fn tighten(
                 }
                 continue;
             }
-            let (a, b) = (nodes[k], nodes[k + 1]);
-            let tightened = extra_eps[i][k] > 0.0 || extra_eps[i][k + 1] > 0.0;
-            if !tightened || b - a < MIN_REFINED_INTERVAL {
-                // Constrained at the nodes but short between them: ask for more at the nodes.
-                for node in [k, k + 1] {
-                    extra_eps[i][node] += shortfall + 2.0 * settings.clearance_tolerance;
-                }
+            let more = shortfall + 2.0 * settings.clearance_tolerance;
+            let ds = nodes[k + 1] - nodes[k];
+            let s = scan.per_interval_s[i][k];
+            let theta = if s.is_finite() {
+                (s - nodes[k]) / ds
             } else {
-                let s = scan.per_interval_s[i][k];
-                let s = if s.is_finite() { s } else { 0.5 * (a + b) };
-                insert.push(s.clamp(a + 0.25 * (b - a), b - 0.25 * (b - a)));
+                0.5
+            };
+            if !(SAME_POINT..=1.0 - SAME_POINT).contains(&theta) {
+                // Short at the node itself (to the solver's tolerance): ask for more there.
+                let node = if theta < 0.5 { k } else { k + 1 };
+                extra_eps[i][node] += more;
+                continue;
+            }
+            if let Some(existing) = interior.iter_mut().find(|c| {
+                c.pair == i && c.interval == k && (c.point.theta - theta).abs() < SAME_POINT
+            }) {
+                existing.extra_eps += more;
+            } else if !new_interior
+                .iter()
+                .any(|&(pair, interval, _)| pair == i && interval == k)
+            {
+                new_interior.push((i, k, InteriorPoint { theta, ds }));
             }
         }
     }
-    insert.sort_by(f64::total_cmp);
-    insert.dedup_by(|x, y| (*x - *y).abs() < 1e-9);
-    Tightening { changed, insert }
+    Tightening {
+        changed,
+        new_interior,
+    }
 }
 
-/// The last `(λ, μ)` of each constrained `(pair, node)`.
-type NodeDuals = HashMap<(usize, usize), (Vec<f64>, Vec<f64>)>;
-
-/// Intervals shorter than this (in `s`) are not split further.
-const MIN_REFINED_INTERVAL: f64 = 1e-4;
+/// The last `(λ, μ)` of each constraint.
+type NodeDuals = HashMap<ConstraintKey, (Vec<f64>, Vec<f64>)>;
 
 /// The grid of the collision solve and everything computed from it: the path samples, the
 /// limit rows and the world placements of the robot bodies at the nodes.
@@ -686,97 +791,6 @@ impl Discretisation {
             node_poses,
         })
     }
-
-    /// The same discretisation with nodes inserted at `insert` (sorted, inside intervals).
-    fn refine(
-        &self,
-        insert: &[f64],
-        model: &RobotModel,
-        path: &dyn GeometricPath,
-        limits: &Limits,
-        scene: &CollisionScene,
-        settings: &CollisionSettings,
-    ) -> Result<Self, CollisionError> {
-        let mut nodes: Vec<f64> = self.grid.nodes().iter().chain(insert).copied().collect();
-        nodes.sort_by(f64::total_cmp);
-        nodes.dedup_by(|x, y| (*x - *y).abs() < 1e-12);
-        Self::new(
-            model,
-            path,
-            limits,
-            scene,
-            Grid::from_nodes(nodes)?,
-            settings,
-        )
-    }
-}
-
-/// Carries the per-node state of `old` over to `new` (a refinement of it): the constrained
-/// nodes (a new node is constrained where both its neighbours are), the extra distances (none
-/// at new nodes), the last duals, and the timing (`ṡ²` of `timing` at the new nodes).
-fn remap(
-    new: &Discretisation,
-    timing: &Timing,
-    old: &Discretisation,
-    active: &mut [Vec<bool>],
-    extra_eps: &mut [Vec<f64>],
-    duals: &mut NodeDuals,
-) -> Result<Timing, CollisionError> {
-    let old_nodes = old.grid.nodes();
-    let new_nodes = new.grid.nodes();
-    // old_index[j] = Some(k) when new node j is old node k.
-    let mut old_index = Vec::with_capacity(new_nodes.len());
-    let mut k = 0;
-    for &s in new_nodes {
-        if k < old_nodes.len() && (old_nodes[k] - s).abs() < 1e-12 {
-            old_index.push(Some(k));
-            k += 1;
-        } else {
-            old_index.push(None);
-        }
-    }
-    let mut b = Vec::with_capacity(new_nodes.len());
-    for (j, &s) in new_nodes.iter().enumerate() {
-        match old_index[j] {
-            Some(k) => b.push(timing.b[k]),
-            None => {
-                let sdot = timing.state_at(time_at_s(timing, s)).sdot;
-                b.push(sdot * sdot);
-            }
-        }
-    }
-    for (row_active, row_extra) in active.iter_mut().zip(extra_eps.iter_mut()) {
-        let mut new_active = Vec::with_capacity(new_nodes.len());
-        let mut new_extra = Vec::with_capacity(new_nodes.len());
-        let mut previous_old = 0;
-        for (j, index) in old_index.iter().enumerate() {
-            match *index {
-                Some(k) => {
-                    new_active.push(row_active[k]);
-                    new_extra.push(row_extra[k]);
-                    previous_old = k;
-                }
-                None => {
-                    let next_old = old_index[j..].iter().flatten().next().copied();
-                    let both = next_old.is_some_and(|m| row_active[previous_old] && row_active[m]);
-                    new_active.push(both);
-                    new_extra.push(0.0);
-                }
-            }
-        }
-        *row_active = new_active;
-        *row_extra = new_extra;
-    }
-    let new_of_old: HashMap<usize, usize> = old_index
-        .iter()
-        .enumerate()
-        .filter_map(|(j, k)| k.map(|k| (k, j)))
-        .collect();
-    *duals = duals
-        .drain()
-        .filter_map(|((pair, node), v)| new_of_old.get(&node).map(|&j| ((pair, j), v)))
-        .collect();
-    Ok(Timing::new(&new.grid, &b)?)
 }
 
 /// Time at which `timing` reaches path parameter `s`.

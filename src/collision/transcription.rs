@@ -95,7 +95,8 @@ impl Block for IntervalEnergy {
 }
 
 /// The dual constraints of eq. (12) without the norm: outputs
-/// `(−b_rᵀλ − b_o(t)ᵀμ, A_rᵀλ + A_o(t)ᵀμ)` (4 values) on inputs `(λ, μ, t)`.
+/// `(−b_rᵀλ − b_o(t)ᵀμ, A_rᵀλ + A_o(t)ᵀμ)` (4 values) on inputs `(λ, μ, t)` at a node, or
+/// `(λ, μ, t_k, e_k, e_{k+1})` at a point inside interval `k` (see [`InteriorPoint`]).
 pub(crate) struct DualSeparation {
     /// World normals of the robot part at this node (rows of `A_r`).
     pub robot_normals: Vec<Vector3<f64>>,
@@ -105,11 +106,43 @@ pub(crate) struct DualSeparation {
     pub obstacle: Arc<ConvexPolyhedron>,
     /// The obstacle's motion (pose in time).
     pub motion: Arc<Motion>,
+    /// `None` at a node; inside an interval, where.
+    pub interior: Option<InteriorPoint>,
+}
+
+/// A point `s_k + θ Δs_k` inside interval `k`. With constant `s̈` in the interval, the robot
+/// reaches it at `t = t_k + 2θΔs / (e_k + √((1 − θ) e_k² + θ e_{k+1}²))` (the speed there is
+/// `√((1 − θ) b_k + θ b_{k+1})`), an expression in the variables `t_k, e_k, e_{k+1}`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct InteriorPoint {
+    /// Fraction `θ ∈ (0, 1)` of the interval.
+    pub theta: f64,
+    /// Interval length `Δs_k`.
+    pub ds: f64,
+}
+
+impl InteriorPoint {
+    /// The time at the point from `(t_k, e_k, e_{k+1})`.
+    pub fn time<S: Scalar>(&self, t_k: S, e_k: S, e_next: S) -> S {
+        let theta = self.theta;
+        let speed = (e_k * e_k * (1.0 - theta) + e_next * e_next * theta).sqrt();
+        t_k + (e_k + speed + 1e-300).recip() * (2.0 * theta * self.ds)
+    }
+}
+
+impl DualSeparation {
+    fn time_inputs(&self) -> usize {
+        if self.interior.is_some() {
+            3
+        } else {
+            1
+        }
+    }
 }
 
 impl Block for DualSeparation {
     fn num_inputs(&self) -> usize {
-        self.robot_normals.len() + self.obstacle.num_faces() + 1
+        self.robot_normals.len() + self.obstacle.num_faces() + self.time_inputs()
     }
     fn num_outputs(&self) -> usize {
         4
@@ -118,7 +151,11 @@ impl Block for DualSeparation {
         let (mr, mo) = (self.robot_normals.len(), self.obstacle.num_faces());
         let (lambda, rest) = x.split_at(mr);
         let (mu, t) = rest.split_at(mo);
-        let pose: Pose<S> = self.motion.pose_at(t[0]);
+        let time = match &self.interior {
+            None => t[0],
+            Some(point) => point.time(t[0], t[1], t[2]),
+        };
+        let pose: Pose<S> = self.motion.pose_at(time);
         let mut bound = S::zero();
         let mut normal = Vector3::<S>::zeros();
         for ((n, &b), &l) in self
@@ -149,11 +186,15 @@ impl Block for DualSeparation {
         out[3] = normal.z;
     }
     fn hessian_pairs(&self) -> Option<Vec<(usize, usize)>> {
-        // λ enters linearly; μ multiplies functions of t.
+        // λ enters linearly; μ multiplies functions of the time inputs, which enter
+        // nonlinearly.
         let (mr, mo) = (self.robot_normals.len(), self.obstacle.num_faces());
-        let t = mr + mo;
-        let mut pairs: Vec<(usize, usize)> = (mr..mr + mo).map(|j| (t, j)).collect();
-        pairs.push((t, t));
+        let first_time = mr + mo;
+        let mut pairs = Vec::new();
+        for t in first_time..first_time + self.time_inputs() {
+            pairs.extend((mr..mr + mo).map(|j| (t, j)));
+            pairs.extend((first_time..=t).map(|u| (t, u)));
+        }
         Some(pairs)
     }
 }
@@ -184,8 +225,10 @@ impl Block for DualNorm {
 pub struct ActiveConstraint {
     /// Pair index.
     pub pair: usize,
-    /// Node index.
+    /// Node index (the interval's first node for an interior point).
     pub node: usize,
+    /// `None` at the node; a point inside interval `node` otherwise.
+    pub interior: Option<InteriorPoint>,
     /// Required distance at this node (m): the pair's `ε` plus any tightening.
     pub eps: f64,
     /// World H-form of the robot part at the node.
@@ -327,7 +370,10 @@ pub fn build_collision_nlp(
     let mut duals = Vec::with_capacity(active.len());
     for c in active {
         let (part, motion) = obstacle_of(c.pair);
-        let label = format!("pair{}_node{}", c.pair, c.node);
+        let label = match c.interior {
+            None => format!("pair{}_node{}", c.pair, c.node),
+            Some(p) => format!("pair{}_interval{}_theta{:.3}", c.pair, c.node, p.theta),
+        };
         let lambda = builder.add_variables(
             &format!("lambda[{label}]"),
             c.robot_normals.len(),
@@ -343,12 +389,16 @@ pub fn build_collision_nlp(
             builder.set_initial_value(mu.at(j), v.max(0.0))?;
         }
         let mut vars: Vec<usize> = lambda.indices().chain(mu.indices()).collect();
-        vars.push(t.at(c.node));
+        match c.interior {
+            None => vars.push(t.at(c.node)),
+            Some(_) => vars.extend([t.at(c.node), e.at(c.node), e.at(c.node + 1)]),
+        }
         let block = DualSeparation {
             robot_normals: c.robot_normals.clone(),
             robot_offsets: c.robot_offsets.clone(),
             obstacle: part,
             motion,
+            interior: c.interior,
         };
         builder.add_constraint_block(
             &format!("separation[{label}]"),
@@ -424,6 +474,10 @@ mod tests {
                 ActiveConstraint {
                     pair: 0,
                     node: k,
+                    interior: (k == 6).then_some(InteriorPoint {
+                        theta: 0.3,
+                        ds: grid.step(k),
+                    }),
                     eps: pair.eps,
                     robot_normals: robot.normals().to_vec(),
                     robot_offsets: robot.offsets().to_vec(),

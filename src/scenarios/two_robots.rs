@@ -46,19 +46,14 @@
 //! [`crate::geometry::Waypoints`] motion is constant after its last time). Grid: [`INTERVALS`]
 //! = 50 path intervals for both robots.
 //!
-//! Collision intervals ([`collision_settings`]): [`INTERVAL_MARGIN`] = 0.4 m instead of the
-//! library's 0.1 m. The intervals come from the distances at the follower's free-space timing
-//! on the coarse grid (10 intervals, each flagged coarse node with its neighbours), where the
-//! two robots reach the crossing together: the pairs come within 0.12 m only at s = 0.4–0.6.
-//! But the follower waits earlier on its path, at s ≈ 0.22, where the leader's end effector
-//! sweeps past it at 0.0227 m; the coarse node s = 0.3 next to it is 0.337 m from the leader
-//! at the free-space timing (end effectors), so only a margin above 0.317 m constrains
-//! s ∈ [0.2, 0.4]. With less, the follower waits at unconstrained nodes, passes through the
-//! leader between nodes, and the tightening rounds do not recover (measured for priority A:
-//! margin 0.1 → Ipopt's iteration limit in round 5, clearance −0.071 m; 0.2–0.3 → not
-//! certified after 8 rounds, 0.012 m at s = 0.2236; 0.35–0.5 → certified in 2 rounds, 40–44
-//! iterations, T_B = 1.3376 s; ≥ 0.6 → every node, as without intervals: 122–135 iterations,
-//! the same T_B). With 0.4 m, 124 of the 204 (pair, node) combinations are constrained.
+//! Collision intervals ([`collision_settings`]): the library's default margin, 0.1 m. The
+//! follower does not pass the crossing when its free-space timing would (there both robots
+//! reach it together, s = 0.4–0.6): it waits earlier on its path, at s ≈ 0.22, where the
+//! leader's end effector sweeps past it at 0.02 m. The interval search therefore looks at each
+//! coarse s against the leader over its whole motion (not only at the follower's free-space
+//! time at s), which flags s ∈ [0.1, 0.4] as well; 134 of the 204 (pair, node) combinations
+//! are constrained. (Measured before that change, with only the free-space time: margin 0.1 →
+//! Ipopt's iteration limit in round 5, clearance −0.071 m; only margins of 0.35–0.5 m worked.)
 
 use std::f64::consts::PI;
 
@@ -103,11 +98,10 @@ pub const TUBE_FACES: usize = 8;
 pub const EPS: f64 = 0.02;
 /// Path intervals of both robots' problems.
 pub const INTERVALS: usize = 50;
-/// Margin of the collision intervals (m, [`CollisionSettings::interval_margin`]; the library's
-/// default is 0.1): a pair is constrained near the coarse nodes where, at the free-space timing,
-/// it is closer than `EPS + INTERVAL_MARGIN`. See the module documentation for why the
-/// follower needs more than the default.
-pub const INTERVAL_MARGIN: f64 = 0.4;
+/// Margin of the collision intervals (m, [`CollisionSettings::interval_margin`], the library's
+/// default): a pair is constrained near the coarse nodes where it comes closer than
+/// `EPS + INTERVAL_MARGIN` (see the module documentation).
+pub const INTERVAL_MARGIN: f64 = 0.1;
 /// Rate at which the leader's body poses are sampled for the follower's obstacles (Hz).
 pub const SAMPLE_RATE_HZ: f64 = 1000.0;
 
