@@ -1,12 +1,13 @@
 //! Benchmark of Algorithm I on the box_conveyor scenario: the whole certified pipeline
 //! (free-space solve, collision intervals, collision-free start, collision solves,
 //! certification at 1 kHz) per Table I case and for the all-nodes variant; medians over
-//! repeated runs, Ipopt iterations and time per iteration.
+//! repeated runs, Ipopt iterations and time per iteration; and the two_robots follower (priority
+//! A, with and without intervals; the leader's free-space solve and sampling not counted).
 //!
 //! `cargo run --release --example bench_collision [-- --repeats R]`
 
 use toppath::collision::{solve_collision, CollisionSettings, CollisionSolution};
-use toppath::scenarios::box_conveyor;
+use toppath::scenarios::{box_conveyor, two_robots};
 
 fn median(mut v: Vec<f64>) -> f64 {
     v.sort_by(|a, b| a.total_cmp(b));
@@ -74,19 +75,45 @@ fn main() {
                     .unwrap_or_else(|e| panic!("{name}: {e}"))
             })
             .collect();
-        let solve = median(runs.iter().map(|r| r.solve_seconds).collect());
-        let pipeline = median(runs.iter().map(|r| r.total_seconds).collect());
-        let first = &runs[0];
-        println!(
-            "{:<26} {:>6} {:>6} {:>7} {:>11.1} {:>9.2} {:>13.1} {:>10}",
-            name,
-            first.rounds.len(),
-            first.iterations,
-            first.free_space_iterations,
-            1e3 * solve,
-            1e3 * solve / first.iterations.max(1) as f64,
-            1e3 * pipeline,
-            runs.iter().all(|r| r.is_certified())
-        );
+        print_row(name, &runs);
     }
+    for use_intervals in [true, false] {
+        let variant = two_robots::Variant {
+            priority: two_robots::Robot::A,
+            use_intervals,
+        };
+        let settings = two_robots::collision_settings(&variant);
+        let runs: Vec<CollisionSolution> = (0..repeats)
+            .map(|_| {
+                two_robots::solve_variant(variant, &settings)
+                    .unwrap_or_else(|e| panic!("two_robots: {e}"))
+                    .solution
+            })
+            .collect();
+        let name = if use_intervals {
+            "two_robots B, intervals"
+        } else {
+            "two_robots B, all nodes"
+        };
+        print_row(name, &runs);
+    }
+}
+
+/// One table row: rounds, iterations and free-space iterations of the first run, median solve
+/// and pipeline times.
+fn print_row(name: &str, runs: &[CollisionSolution]) {
+    let solve = median(runs.iter().map(|r| r.solve_seconds).collect());
+    let pipeline = median(runs.iter().map(|r| r.total_seconds).collect());
+    let first = &runs[0];
+    println!(
+        "{:<26} {:>6} {:>6} {:>7} {:>11.1} {:>9.2} {:>13.1} {:>10}",
+        name,
+        first.rounds.len(),
+        first.iterations,
+        first.free_space_iterations,
+        1e3 * solve,
+        1e3 * solve / first.iterations.max(1) as f64,
+        1e3 * pipeline,
+        runs.iter().all(|r| r.is_certified())
+    );
 }
