@@ -49,7 +49,9 @@
 //! - [`topp`]: free-space time-optimal path following (problem 5): transcription, solve,
 //!   trajectories and the independent checker;
 //! - [`plot`]: SVG line plots for reports;
-//! - [`scenarios`]: the paper's reference scenarios, shared by examples, tests and benchmarks.
+//! - [`scenarios`]: the paper's reference scenarios, shared by examples, tests and benchmarks;
+//! - [`scenario`]: scenario files (TOML): a whole problem validated with located errors, solved
+//!   in priority order, with CSV, JSON and SVG outputs (the `toppath` command-line tool).
 
 pub mod algorithm;
 pub mod collision;
@@ -60,6 +62,7 @@ pub mod path_dynamics;
 pub mod plot;
 pub mod robot;
 pub mod scalar;
+pub mod scenario;
 pub mod scenarios;
 pub mod solvers;
 pub mod spatial;
