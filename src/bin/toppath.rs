@@ -1,0 +1,259 @@
+//! `toppath`: solve and check scenario files (see the README section "Scenario files and the
+//! CLI" and `toppath --help`).
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+use toppath::scenario::{ProgressEvent, Scenario, ScenarioError};
+
+const EXIT_CODES: &str = "\
+Exit codes:
+  0  solve: every robot certified (limits and clearances on the fine grid); check: valid
+  1  an output file or folder could not be written
+  2  invalid input: the scenario cannot be read, is not TOML, has a wrong type, an unknown or
+     missing field, or an unusable value (the message gives file:line:column: field: reason)
+  3  infeasible (e.g. gravity needs more torque than a joint has), not certified, or an
+     obstacle that cannot be avoided
+  4  solver failure (Ipopt stopped without a solution, or could not run)
+
+Nothing is written for a scenario that fails validation or is infeasible.";
+
+/// Time-optimal path following with moving-obstacle avoidance (Debrouwere et al. 2013).
+#[derive(Parser, Debug)]
+#[command(name = "toppath", version, about, after_help = EXIT_CODES)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// Solve a scenario, certify the motions and write CSV, JSON and SVG outputs.
+    #[command(after_help = EXIT_CODES)]
+    Solve {
+        /// The scenario file (TOML, version 1).
+        scenario: PathBuf,
+        /// Output folder (created if missing). Default: out/<scenario file stem>.
+        #[arg(short = 'o', long = "out", value_name = "DIR")]
+        out: Option<PathBuf>,
+        /// Print only errors.
+        #[arg(long, conflicts_with = "verbose")]
+        quiet: bool,
+        /// Also print Ipopt's own log (print_level 5) on standard output.
+        #[arg(long)]
+        verbose: bool,
+    },
+    /// Validate a scenario and print the model summary, the free-space T and the collision
+    /// intervals at that timing, without the collision solve.
+    #[command(after_help = EXIT_CODES)]
+    Check {
+        /// The scenario file (TOML, version 1).
+        scenario: PathBuf,
+        /// Print only errors.
+        #[arg(long)]
+        quiet: bool,
+    },
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let code = match cli.command {
+        Command::Solve {
+            scenario,
+            out,
+            quiet,
+            verbose,
+        } => solve(&scenario, out, quiet, verbose),
+        Command::Check { scenario, quiet } => check(&scenario, quiet),
+    };
+    ExitCode::from(code.clamp(0, 255) as u8)
+}
+
+fn fail(e: &ScenarioError) -> i32 {
+    eprintln!("error: {e}");
+    e.exit_code()
+}
+
+/// Prints progress events on standard error.
+fn reporter(quiet: bool) -> impl FnMut(&ProgressEvent) {
+    move |event: &ProgressEvent| {
+        if quiet {
+            return;
+        }
+        let mut err = std::io::stderr().lock();
+        let _ = match event {
+            ProgressEvent::Started { robot, phase } => writeln!(err, "[{robot}] {phase} ..."),
+            ProgressEvent::Finished {
+                robot,
+                phase,
+                summary,
+            } => writeln!(err, "[{robot}] {phase}: {summary}"),
+            ProgressEvent::Iteration {
+                robot,
+                round,
+                record: r,
+            } => writeln!(
+                err,
+                "[{robot}]   round {round} iter {:4}  obj {:+.6e}  inf_pr {:.1e}  inf_du {:.1e}  mu {:.1e}  alpha {:.2}{}",
+                r.iteration,
+                r.objective,
+                r.primal_infeasibility,
+                r.dual_infeasibility,
+                r.mu,
+                r.alpha_primal,
+                if r.restoration { "  (restoration)" } else { "" }
+            ),
+        };
+    }
+}
+
+fn solve(file: &Path, out: Option<PathBuf>, quiet: bool, verbose: bool) -> i32 {
+    let mut scenario = match Scenario::from_path(file) {
+        Ok(s) => s,
+        Err(e) => return fail(&e),
+    };
+    if verbose {
+        scenario.set_print_level(5);
+    }
+    let out = out.unwrap_or_else(|| Path::new("out").join(scenario.name()));
+    if !quiet {
+        eprintln!(
+            "toppath: solving {} ({} robot(s)); outputs to {}",
+            file.display(),
+            scenario.robots().len(),
+            out.display()
+        );
+    }
+    let mut progress = reporter(quiet);
+    let result = match scenario.solve(&mut progress) {
+        Ok(r) => r,
+        Err(e) => return fail(&e),
+    };
+    let written = match result.write_outputs(&out) {
+        Ok(w) => w,
+        Err(e) => return fail(&e),
+    };
+    let code = result.exit_code();
+    if !quiet {
+        for r in &result.robots {
+            print!(
+                "{}: {:?}, T = {:.6} s, {} iterations, {:.2} s",
+                r.name, r.status, r.duration, r.iterations, r.total_seconds
+            );
+            if !r.clearances.is_empty() {
+                print!(", min clearance {:.5} m", r.min_clearance());
+            }
+            println!(", worst limit excess {:+.2e}", r.worst_limit_excess());
+            if !r.message.is_empty() {
+                println!("    {}", r.message);
+            }
+        }
+        for path in &written {
+            println!("wrote {}", path.display());
+        }
+    }
+    for r in result.robots.iter().filter(|r| !r.is_certified()) {
+        eprintln!("error: robot `{}`: {:?}: {}", r.name, r.status, r.message);
+    }
+    code
+}
+
+fn check(file: &Path, quiet: bool) -> i32 {
+    let scenario = match Scenario::from_path(file) {
+        Ok(s) => s,
+        Err(e) => return fail(&e),
+    };
+    let mut progress = reporter(quiet);
+    let summary = match scenario.check(&mut progress) {
+        Ok(s) => s,
+        Err(e) => return fail(&e),
+    };
+    if quiet {
+        return 0;
+    }
+    let names: Vec<&str> = scenario
+        .solve_order()
+        .iter()
+        .map(|&i| scenario.robots()[i].name())
+        .collect();
+    println!(
+        "scenario `{}` ({}): {} robot(s), solve order {}, N = {}",
+        scenario.name(),
+        scenario.file(),
+        scenario.robots().len(),
+        names.join(" -> "),
+        match &scenario.free_space_settings().grid {
+            toppath::topp::GridSpec::Uniform(n) => *n,
+            toppath::topp::GridSpec::Nodes(n) => n.len() - 1,
+        }
+    );
+    for r in &summary.robots {
+        println!(
+            "robot `{}`: {} dof, chain {} -> {} (joints {})",
+            r.name,
+            r.dof,
+            r.chain.0,
+            r.chain.1,
+            r.joints.join(", ")
+        );
+        println!(
+            "  bodies: {}",
+            if r.bodies.is_empty() {
+                "none".to_string()
+            } else {
+                r.bodies.join(", ")
+            }
+        );
+        println!(
+            "  obstacles: {}",
+            if r.obstacles.is_empty() {
+                "none (free-space problem)".to_string()
+            } else {
+                r.obstacles.join(", ")
+            }
+        );
+        println!("  pairs: {}", r.pairs.len());
+        for (name, eps) in &r.pairs {
+            println!("    {name} (eps = {eps} m)");
+        }
+        println!(
+            "  free space: T = {:.6} s, {} iterations, limits {}",
+            r.free_space_duration,
+            r.free_space_iterations,
+            if r.free_space_certified {
+                "certified"
+            } else {
+                "NOT certified"
+            }
+        );
+        if !r.intervals.is_empty() {
+            println!(
+                "  collision intervals at the free-space timing (coarse grid of {} intervals{}):",
+                scenario.collision_settings().coarse_intervals,
+                if r.approximate {
+                    "; other robots at their free-space timing"
+                } else {
+                    ""
+                }
+            );
+            for p in &r.intervals {
+                let ranges = if p.ranges.is_empty() {
+                    "never within eps + margin".to_string()
+                } else {
+                    p.ranges
+                        .iter()
+                        .map(|(a, b)| format!("s in [{a:.2}, {b:.2}]"))
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                };
+                println!(
+                    "    {}: min distance {:+.4} m (eps {} m), {ranges}",
+                    p.pair, p.min_distance, p.eps
+                );
+            }
+        }
+    }
+    0
+}
