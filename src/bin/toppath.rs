@@ -35,7 +35,8 @@ enum Command {
     Solve {
         /// The scenario file (TOML, version 1).
         scenario: PathBuf,
-        /// Output folder (created if missing). Default: out/<scenario file stem>.
+        /// Output folder (created if missing). Default: out/<scenario name> (the file's `name`,
+        /// or its file name without extension).
         #[arg(short = 'o', long = "out", value_name = "DIR")]
         out: Option<PathBuf>,
         /// Print only errors.
@@ -138,17 +139,19 @@ fn solve(file: &Path, out: Option<PathBuf>, quiet: bool, verbose: bool) -> i32 {
     let code = result.exit_code();
     if !quiet {
         for r in &result.robots {
+            let t = if r.duration.is_finite() {
+                format!("T = {:.6} s", r.duration)
+            } else {
+                "no motion".to_string()
+            };
             print!(
-                "{}: {:?}, T = {:.6} s, {} iterations, {:.2} s",
-                r.name, r.status, r.duration, r.iterations, r.total_seconds
+                "{}: {:?}, {t}, {} iterations, {:.2} s",
+                r.name, r.status, r.iterations, r.total_seconds
             );
             if !r.clearances.is_empty() {
                 print!(", min clearance {:.5} m", r.min_clearance());
             }
             println!(", worst limit excess {:+.2e}", r.worst_limit_excess());
-            if !r.message.is_empty() {
-                println!("    {}", r.message);
-            }
         }
         for path in &written {
             println!("wrote {}", path.display());

@@ -184,7 +184,6 @@ impl Scenario {
     /// [`ScenarioError::Parse`] (TOML syntax, types, unknown or missing fields),
     /// [`ScenarioError::Invalid`] (values, including a URDF file that cannot be read, reported
     /// at its `urdf` field).
-    #[allow(clippy::should_implement_trait)]
     pub fn from_str(
         text: &str,
         base_dir: &Path,

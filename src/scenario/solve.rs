@@ -116,8 +116,9 @@ pub struct RobotCheck {
     pub free_space_certified: bool,
     /// Per pair: the coarse-grid intervals at the free-space timing.
     pub intervals: Vec<PairIntervals>,
-    /// `true` when another robot's motion is an obstacle here and was taken at that robot's
-    /// free-space timing (its collision solve is not run by `check`).
+    /// `true` when another robot's motion is an obstacle here and that robot itself avoids
+    /// obstacles: `check` takes its free-space timing, not the timing its collision solve
+    /// would give.
     pub approximate: bool,
 }
 
@@ -213,6 +214,11 @@ impl Scenario {
                 message: other.to_string(),
             },
         }
+    }
+
+    /// `true` when some obstacle concerns robot `r` (it has bodies and an obstacle applies).
+    fn has_obstacles(&self, r: usize) -> bool {
+        !self.robots[r].bodies.is_empty() && self.obstacles.iter().any(|o| o.applies_to[r])
     }
 
     /// Gravity and boundary speeds against the limits at every grid point of every robot.
@@ -439,11 +445,14 @@ impl Scenario {
             });
             timings[r] = Some(free.timing.clone());
             let scene = self.scene_for(r, &timings)?;
-            let approximate = self
-                .obstacles
-                .iter()
-                .any(|o| o.applies_to[r] && matches!(o.source, ObstacleSource::Robot { .. }))
-                && !robot.bodies.is_empty();
+            // Another robot's free-space timing is its final one unless it avoids obstacles.
+            let approximate = !robot.bodies.is_empty()
+                && self.obstacles.iter().any(|o| match o.source {
+                    ObstacleSource::Robot { robot: src, .. } => {
+                        o.applies_to[r] && self.has_obstacles(src)
+                    }
+                    ObstacleSource::Given(_) => false,
+                });
             let intervals = if scene.pairs.is_empty() {
                 Vec::new()
             } else {
@@ -627,6 +636,10 @@ impl Scenario {
                     format!("Ipopt ended with {:?}", free.status),
                 )
             };
+            progress(&ProgressEvent::Started {
+                robot: name.clone(),
+                phase: Phase::Certification,
+            });
             let e = energy(&free.timing)?;
             let mut result = base(status, message, scene);
             result.duration = free.duration;
