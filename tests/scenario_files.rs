@@ -27,15 +27,17 @@ fn toppath(args: &[&str]) -> Output {
 }
 
 /// One `toppath solve scenarios/box_conveyor.toml -o DIR --quiet` for all tests.
-fn box_conveyor_run() -> &'static (tempfile::TempDir, Output) {
-    static RUN: OnceLock<(tempfile::TempDir, Output)> = OnceLock::new();
+/// The folder is cargo's per-target scratch space, emptied first.
+fn box_conveyor_run() -> &'static (PathBuf, Output) {
+    static RUN: OnceLock<(PathBuf, Output)> = OnceLock::new();
     RUN.get_or_init(|| {
-        let dir = tempfile::tempdir().unwrap();
+        let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("scenario_files_box_conveyor");
+        let _ = std::fs::remove_dir_all(&dir);
         let out = toppath(&[
             "solve",
             "scenarios/box_conveyor.toml",
             "-o",
-            dir.path().to_str().unwrap(),
+            dir.to_str().unwrap(),
             "--quiet",
         ]);
         (dir, out)
@@ -66,6 +68,14 @@ fn rust_reference() -> &'static CollisionSolution {
 
 fn rel(a: f64, b: f64) -> f64 {
     (a - b).abs() / b.abs().max(1e-300)
+}
+
+#[test]
+fn scenarios_and_results_can_move_between_threads() {
+    fn send_sync<T: Send + Sync>() {}
+    send_sync::<Scenario>();
+    send_sync::<toppath::scenario::ScenarioResult>();
+    send_sync::<toppath::scenario::ScenarioError>();
 }
 
 #[test]
@@ -131,8 +141,7 @@ fn toppath_solve_on_box_conveyor_gives_the_rust_api_result() {
     assert!(out.stdout.is_empty(), "--quiet prints nothing on stdout");
     assert!(out.stderr.is_empty(), "--quiet prints only errors");
     let json: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(dir.path().join("result.json")).unwrap())
-            .unwrap();
+        serde_json::from_str(&std::fs::read_to_string(dir.join("result.json")).unwrap()).unwrap();
     let robot = &json["robots"][0];
     let reference = rust_reference();
     assert!(reference.is_certified());
@@ -183,7 +192,7 @@ fn assert_svg(path: &Path) {
 fn the_outputs_exist_and_parse() {
     let (dir, out) = box_conveyor_run();
     assert_eq!(out.status.code(), Some(0));
-    let d = dir.path();
+    let d = dir.as_path();
     for name in [
         "result.json",
         "panda.csv",
@@ -352,4 +361,67 @@ fn a_two_robot_priority_file_solves_b_around_a() {
     // Without B giving way they would collide: at the free-space timing the pair overlaps.
     let check = s.check(&mut |_| {}).unwrap();
     assert!(check.robots[1].intervals[0].min_distance < 0.0);
+}
+
+#[test]
+fn urdf_collision_bodies_pair_eps_and_an_unavoidable_post() {
+    let path = common::repo_path("tests/scenario_files/two_link_post.toml");
+    let s = Scenario::from_path(&path).unwrap();
+    let r = &s.robots()[0];
+    assert_eq!(r.model().dof(), 2);
+    // l1: the URDF cylinder as a prism of 6 lateral faces and 2 caps; l2: a box and a sphere.
+    assert_eq!(r.bodies()[0].parts().len(), 1);
+    assert_eq!(r.bodies()[0].parts()[0].num_faces(), 8);
+    assert_eq!(r.bodies()[1].parts().len(), 2);
+    assert_eq!(r.bodies()[1].parts()[0].num_faces(), 6);
+    let check = s.check(&mut |_| {}).unwrap();
+    let pairs = &check.robots[0].pairs;
+    assert_eq!(pairs.len(), 2 * 3);
+    for (name, eps) in pairs {
+        let expected = if name.starts_with("l2[") && name.contains("post") {
+            0.02
+        } else {
+            0.01
+        };
+        assert_eq!(*eps, expected, "{name}");
+    }
+    // The post stands on l2's path: exit code 3, the result and the scene are written.
+    let dir = tempfile::tempdir().unwrap();
+    let out = toppath(&[
+        "solve",
+        "tests/scenario_files/two_link_post.toml",
+        "-o",
+        dir.path().to_str().unwrap(),
+        "--quiet",
+    ]);
+    assert_eq!(out.status.code(), Some(3));
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(stderr.contains("cannot be avoided"), "{stderr}");
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.path().join("result.json")).unwrap())
+            .unwrap();
+    assert_eq!(json["robots"][0]["status"], "CannotBeAvoided");
+    assert_eq!(json["exit_code"], 3);
+    assert!(json["robots"][0]["T"].is_null());
+    assert_svg(&dir.path().join("scene.svg"));
+    assert!(!dir.path().join("arm.csv").exists());
+}
+
+#[test]
+fn the_readme_example_file_is_a_valid_scenario() {
+    let readme = std::fs::read_to_string(common::repo_path("README.md")).unwrap();
+    let section = readme
+        .split("## Scenario files and the CLI")
+        .nth(1)
+        .expect("README has the scenario section");
+    let block = section
+        .split("```toml\n")
+        .nth(1)
+        .and_then(|b| b.split("```").next())
+        .expect("the section has a toml block");
+    let s =
+        Scenario::from_str(block, &common::repo(), "README.md").unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(s.robots()[0].bodies().len(), 1);
+    assert_eq!(s.robots()[0].limits().velocity[0], 2.0);
+    assert_eq!(s.collision_settings().ipopt.max_iterations, 1000);
 }
