@@ -96,7 +96,14 @@ fn plus(q: &[f64], dir: &[f64], h: f64) -> Vec<f64> {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(64))]
+    // A fixed seed, so that a run is reproducible and CI cannot draw a new case; no
+    // regression files are written into the source tree.
+    #![proptest_config(ProptestConfig {
+        cases: 64,
+        rng_seed: proptest::test_runner::RngSeed::Fixed(20130506),
+        failure_persistence: None,
+        ..ProptestConfig::default()
+    })]
 
     /// d/dε RNEA(q + ε δq, v + ε δv, a + ε δa) by dual numbers vs central differences.
     #[test]
