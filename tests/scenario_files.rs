@@ -483,3 +483,35 @@ intervals = 20
     names.sort();
     assert_eq!(names, ["result.json", "scene.svg"]);
 }
+
+#[test]
+fn two_robots_file_gives_the_example_result() {
+    use toppath::scenarios::two_robots;
+    let s = Scenario::from_path(&scenario("two_robots.toml")).unwrap();
+    assert_eq!(s.solve_order(), &[0, 1]);
+    let result = s.solve(&mut |_| {}).unwrap();
+    assert!(result.is_certified());
+    let variant = two_robots::Variant {
+        priority: two_robots::Robot::A,
+        use_intervals: true,
+    };
+    let example =
+        two_robots::solve_variant(variant, &two_robots::collision_settings(&variant)).unwrap();
+    let (a, b) = (&result.robots[0], &result.robots[1]);
+    let rel = |x: f64, y: f64| (x - y).abs() / y.abs();
+    assert!(rel(a.duration, example.leader.duration) < 1e-9);
+    assert!(
+        rel(b.duration, example.solution.duration) < 1e-9,
+        "file T_B = {}, example T_B = {}",
+        b.duration,
+        example.solution.duration
+    );
+    assert_eq!(b.iterations, example.solution.iterations);
+    assert!(
+        (b.min_clearance() - example.solution.min_clearance()).abs() < 1e-9,
+        "file {} vs example {}",
+        b.min_clearance(),
+        example.solution.min_clearance()
+    );
+    assert!(b.min_clearance() >= two_robots::EPS - 1e-4);
+}
