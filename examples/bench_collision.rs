@@ -9,45 +9,22 @@
 use toppath::collision::{solve_collision, CollisionSettings, CollisionSolution};
 use toppath::scenarios::{box_conveyor, two_robots};
 
-fn median(mut v: Vec<f64>) -> f64 {
-    v.sort_by(|a, b| a.total_cmp(b));
-    let n = v.len();
-    if n % 2 == 1 {
-        v[n / 2]
-    } else {
-        0.5 * (v[n / 2 - 1] + v[n / 2])
-    }
+use std::process::ExitCode;
+
+#[path = "support/mod.rs"]
+mod support;
+use support::median;
+
+fn main() -> ExitCode {
+    support::main_with(run)
 }
 
-fn main() {
-    let args: Vec<String> = std::env::args().collect();
-    let repeats: usize = match args.iter().position(|a| a == "--repeats") {
-        Some(i) => args
-            .get(i + 1)
-            .and_then(|v| v.parse().ok())
-            .filter(|&r| r > 0)
-            .unwrap_or_else(|| {
-                eprintln!("error: --repeats needs a positive integer");
-                std::process::exit(2)
-            }),
-        None => 7,
-    };
-    let model = match box_conveyor::robot() {
-        Ok(m) => m,
-        Err(e) => {
-            eprintln!("error: {e}");
-            std::process::exit(2)
-        }
-    };
+fn run() -> Result<ExitCode, String> {
+    let repeats = support::repeats(7);
+    let model = box_conveyor::robot().map_err(|e| e.to_string())?;
     let path = box_conveyor::path();
     let limits = box_conveyor::limits(&model);
-    let scene = match box_conveyor::scene(&model) {
-        Ok(s) => s,
-        Err(e) => {
-            eprintln!("error: {e}");
-            std::process::exit(2)
-        }
-    };
+    let scene = box_conveyor::scene(&model).map_err(|e| e.to_string())?;
     println!(
         "box_conveyor collision pipeline (Algorithm I), N = {}, Ipopt + MUMPS, median of {repeats} runs",
         box_conveyor::INTERVALS
@@ -72,9 +49,9 @@ fn main() {
         let runs: Vec<CollisionSolution> = (0..repeats)
             .map(|_| {
                 solve_collision(&model, &path, &limits, &scene, &settings)
-                    .unwrap_or_else(|e| panic!("{name}: {e}"))
+                    .map_err(|e| format!("{name}: {e}"))
             })
-            .collect();
+            .collect::<Result<_, _>>()?;
         print_row(name, &runs);
     }
     for use_intervals in [true, false] {
@@ -86,10 +63,10 @@ fn main() {
         let runs: Vec<CollisionSolution> = (0..repeats)
             .map(|_| {
                 two_robots::solve_variant(variant, &settings)
-                    .unwrap_or_else(|e| panic!("two_robots: {e}"))
-                    .solution
+                    .map(|outcome| outcome.solution)
+                    .map_err(|e| format!("two_robots: {e}"))
             })
-            .collect();
+            .collect::<Result<_, _>>()?;
         let name = if use_intervals {
             "two_robots B, intervals"
         } else {
@@ -97,6 +74,7 @@ fn main() {
         };
         print_row(name, &runs);
     }
+    Ok(ExitCode::SUCCESS)
 }
 
 /// One table row: rounds, iterations and free-space iterations of the first run, median solve

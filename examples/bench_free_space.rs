@@ -6,28 +6,12 @@
 use toppath::scenarios::box_conveyor;
 use toppath::topp::{solve_free_space, FreeSpaceSettings};
 
-fn median(mut v: Vec<f64>) -> f64 {
-    v.sort_by(|a, b| a.total_cmp(b));
-    let n = v.len();
-    if n % 2 == 1 {
-        v[n / 2]
-    } else {
-        0.5 * (v[n / 2 - 1] + v[n / 2])
-    }
-}
+#[path = "support/mod.rs"]
+mod support;
+use support::median;
 
 fn main() {
-    let args: Vec<String> = std::env::args().collect();
-    let repeats: usize = match args.iter().position(|a| a == "--repeats") {
-        Some(i) => args
-            .get(i + 1)
-            .and_then(|v| v.parse().ok())
-            .unwrap_or_else(|| {
-                eprintln!("error: --repeats needs a positive integer");
-                std::process::exit(2)
-            }),
-        None => 9,
-    };
+    let repeats = support::repeats(9);
     let model = match box_conveyor::robot() {
         Ok(m) => m,
         Err(e) => {

@@ -7,15 +7,9 @@ use toppath::nlp::test_problems::{double_integrator, extended_rosenbrock, pendul
 use toppath::nlp::{CallbackTime, Nlp, NlpSolution, NlpSolver};
 use toppath::solvers::ipopt::{IpoptOptions, IpoptSolver};
 
-fn median(mut v: Vec<f64>) -> f64 {
-    v.sort_by(|a, b| a.total_cmp(b));
-    let n = v.len();
-    if n % 2 == 1 {
-        v[n / 2]
-    } else {
-        0.5 * (v[n / 2 - 1] + v[n / 2])
-    }
-}
+#[path = "support/mod.rs"]
+mod support;
+use support::median;
 
 fn per_call_us(c: &CallbackTime) -> f64 {
     if c.calls == 0 {
@@ -26,17 +20,7 @@ fn per_call_us(c: &CallbackTime) -> f64 {
 }
 
 fn main() {
-    let mut repeats = 7;
-    let args: Vec<String> = std::env::args().collect();
-    if let Some(i) = args.iter().position(|a| a == "--repeats") {
-        repeats = args
-            .get(i + 1)
-            .and_then(|v| v.parse().ok())
-            .unwrap_or_else(|| {
-                eprintln!("error: --repeats needs a positive integer");
-                std::process::exit(2)
-            });
-    }
+    let repeats = support::repeats(7);
     let problems: Vec<(&str, Nlp)> = vec![
         ("pendulum swing-up N=1666", pendulum_swing_up(1666)),
         ("double integrator N=1666", double_integrator(1666)),

@@ -22,7 +22,7 @@ use toppath::collision::{
     solve_collision, ClearanceEvaluator, CollisionScene, CollisionSettings, CollisionSolution,
 };
 use toppath::path::JointLine;
-use toppath::plot::{LinePlot, Series};
+use toppath::plot::{grid_of_svgs, LinePlot, Series};
 use toppath::robot::RobotModel;
 use toppath::scenarios::box_conveyor;
 use toppath::topp::{
@@ -38,40 +38,29 @@ const CASES: [(f64, f64); 5] = [
     (0.0, 1e-4),
 ];
 
+#[path = "support/mod.rs"]
+mod support;
+
 struct Args {
     out: String,
     json: Option<String>,
 }
 
 fn parse_args() -> Result<Args, String> {
-    let mut args = Args {
-        out: "out".to_string(),
-        json: None,
-    };
-    let mut it = std::env::args().skip(1);
-    while let Some(flag) = it.next() {
-        let mut value = || it.next().ok_or_else(|| format!("{flag} needs a value"));
-        match flag.as_str() {
-            "--out" => args.out = value()?,
-            "--json" => args.json = Some(value()?),
-            "-h" | "--help" => {
-                println!("usage: box_conveyor [--out DIR] [--json PATH]");
-                std::process::exit(0);
-            }
-            other => return Err(format!("unknown argument '{other}' (try --help)")),
-        }
-    }
-    Ok(args)
+    let [out, json] = support::parse_flags(
+        "box_conveyor [--out DIR] [--json PATH]",
+        &["--out", "--json"],
+    )?
+    .try_into()
+    .expect("one value per flag");
+    Ok(Args {
+        out: out.unwrap_or_else(|| "out".to_string()),
+        json,
+    })
 }
 
 fn main() -> ExitCode {
-    match run() {
-        Ok(code) => code,
-        Err(message) => {
-            eprintln!("error: {message}");
-            ExitCode::from(2)
-        }
-    }
+    support::main_with(run)
 }
 
 /// Joint-1 torque (N m) at every node of `timing`.
@@ -274,7 +263,7 @@ fn run() -> Result<ExitCode, String> {
         ));
     write(
         "box_conveyor_fig4.svg",
-        stack_svgs(&fig4_torque.to_svg(), &fig4_clearance.to_svg()),
+        grid_of_svgs(&[fig4_torque.to_svg(), fig4_clearance.to_svg()], 1, 1.0),
     )?;
 
     if let Some(json_path) = &args.json {
@@ -316,37 +305,4 @@ fn run() -> Result<ExitCode, String> {
     } else {
         ExitCode::from(1)
     })
-}
-
-/// Two SVG documents stacked vertically in one.
-fn stack_svgs(top: &str, bottom: &str) -> String {
-    let size = |svg: &str, attribute: &str| -> f64 {
-        let key = format!("{attribute}=\"");
-        svg.find(&key)
-            .and_then(|i| {
-                svg[i + key.len()..]
-                    .split('"')
-                    .next()
-                    .and_then(|v| v.parse().ok())
-            })
-            .unwrap_or(400.0)
-    };
-    let (w, h1, h2) = (
-        size(top, "width").max(size(bottom, "width")),
-        size(top, "height"),
-        size(bottom, "height"),
-    );
-    format!(
-        "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{w}\" height=\"{}\">\n<g>{}</g>\n<g transform=\"translate(0,{h1})\">{}</g>\n</svg>\n",
-        h1 + h2,
-        strip_xml_declaration(top),
-        strip_xml_declaration(bottom)
-    )
-}
-
-fn strip_xml_declaration(svg: &str) -> &str {
-    match svg.strip_prefix("<?xml") {
-        Some(rest) => rest.split_once("?>").map(|(_, r)| r).unwrap_or(svg),
-        None => svg,
-    }
 }

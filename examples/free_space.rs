@@ -12,6 +12,9 @@ use std::process::ExitCode;
 use toppath::scenarios::box_conveyor;
 use toppath::topp::{solve_free_space, write_csv, FreeSpaceSettings, MotionEvaluator};
 
+#[path = "support/mod.rs"]
+mod support;
+
 struct Args {
     intervals: usize,
     json: Option<String>,
@@ -19,41 +22,23 @@ struct Args {
 }
 
 fn parse_args() -> Result<Args, String> {
-    let mut args = Args {
-        intervals: 400,
-        json: None,
-        csv: None,
+    let usage = "free_space [--n N] [--json PATH] [--csv PATH]";
+    let [n, json, csv] = support::parse_flags(usage, &["--n", "--json", "--csv"])?
+        .try_into()
+        .expect("one value per flag");
+    let intervals = match n {
+        Some(v) => support::parse_value("--n", &v, "a positive integer")?,
+        None => 400,
     };
-    let mut it = std::env::args().skip(1);
-    while let Some(flag) = it.next() {
-        let mut value = || it.next().ok_or_else(|| format!("{flag} needs a value"));
-        match flag.as_str() {
-            "--n" => {
-                let v = value()?;
-                args.intervals = v
-                    .parse()
-                    .map_err(|_| format!("--n: '{v}' is not a positive integer"))?;
-            }
-            "--json" => args.json = Some(value()?),
-            "--csv" => args.csv = Some(value()?),
-            "-h" | "--help" => {
-                println!("usage: free_space [--n N] [--json PATH] [--csv PATH]");
-                std::process::exit(0);
-            }
-            other => return Err(format!("unknown argument '{other}' (try --help)")),
-        }
-    }
-    Ok(args)
+    Ok(Args {
+        intervals,
+        json,
+        csv,
+    })
 }
 
 fn main() -> ExitCode {
-    match run() {
-        Ok(code) => code,
-        Err(message) => {
-            eprintln!("error: {message}");
-            ExitCode::from(2)
-        }
-    }
+    support::main_with(run)
 }
 
 fn run() -> Result<ExitCode, String> {

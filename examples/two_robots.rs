@@ -39,40 +39,27 @@ const PAIRS: [&str; 4] = ["arm-arm", "arm-ee", "ee-arm", "ee-ee"];
 /// Distances above this (m) are drawn at it, so that the eps line and the dips stay readable.
 const PLOT_CLIP: f64 = 0.3;
 
+#[path = "support/mod.rs"]
+mod support;
+
 struct Args {
     out: String,
     json: Option<String>,
 }
 
 fn parse_args() -> Result<Args, String> {
-    let mut args = Args {
-        out: "out".to_string(),
-        json: None,
-    };
-    let mut it = std::env::args().skip(1);
-    while let Some(flag) = it.next() {
-        let mut value = || it.next().ok_or_else(|| format!("{flag} needs a value"));
-        match flag.as_str() {
-            "--out" => args.out = value()?,
-            "--json" => args.json = Some(value()?),
-            "-h" | "--help" => {
-                println!("usage: two_robots [--out DIR] [--json PATH]");
-                std::process::exit(0);
-            }
-            other => return Err(format!("unknown argument '{other}' (try --help)")),
-        }
-    }
-    Ok(args)
+    let [out, json] =
+        support::parse_flags("two_robots [--out DIR] [--json PATH]", &["--out", "--json"])?
+            .try_into()
+            .expect("one value per flag");
+    Ok(Args {
+        out: out.unwrap_or_else(|| "out".to_string()),
+        json,
+    })
 }
 
 fn main() -> ExitCode {
-    match run() {
-        Ok(code) => code,
-        Err(message) => {
-            eprintln!("error: {message}");
-            ExitCode::from(2)
-        }
-    }
+    support::main_with(run)
 }
 
 fn yes_no(b: bool) -> &'static str {

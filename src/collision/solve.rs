@@ -393,6 +393,16 @@ pub fn solve_collision_with(
     let mut active = active;
     let mut extra_eps = vec![vec![0.0; n + 1]; scene.pairs.len()];
     let mut current = start;
+    let ending = Ending {
+        model,
+        path,
+        limits,
+        scene,
+        settings,
+        free: &free,
+        start_slowdown,
+        started,
+    };
     let mut rounds = Vec::new();
     let mut iterations = 0;
     let mut solve_seconds = 0.0;
@@ -496,17 +506,11 @@ pub fn solve_collision_with(
                 active_constraints: constraints.len(),
                 worst_margin: f64::NEG_INFINITY,
             });
-            return finish(
+            return ending.finish(
                 CollisionStatus::SolverFailed(solution.status),
                 "the solver returned a timing with zero speed over an interval".to_string(),
                 current,
-                model,
-                path,
-                limits,
-                scene,
-                settings,
-                &free,
-                (iterations, solve_seconds, rounds, start_slowdown, started),
+                (iterations, solve_seconds, rounds),
             );
         };
         for (c, (lambda, mu)) in constraints.iter().zip(&problem.duals) {
@@ -529,20 +533,14 @@ pub fn solve_collision_with(
             worst_margin: scan.worst_margin(),
         });
         if !solution.status.is_success() {
-            return finish(
+            return ending.finish(
                 CollisionStatus::SolverFailed(solution.status),
                 format!(
                     "Ipopt ended with {:?} ({:?})",
                     solution.status, solution.backend_status
                 ),
                 timing,
-                model,
-                path,
-                limits,
-                scene,
-                settings,
-                &free,
-                (iterations, solve_seconds, rounds, start_slowdown, started),
+                (iterations, solve_seconds, rounds),
             );
         }
         current = timing;
@@ -569,31 +567,19 @@ pub fn solve_collision_with(
             });
         }
         if !tightening.changed {
-            return finish(
+            return ending.finish(
                 CollisionStatus::Certified,
                 String::new(),
                 current,
-                model,
-                path,
-                limits,
-                scene,
-                settings,
-                &free,
-                (iterations, solve_seconds, rounds, start_slowdown, started),
+                (iterations, solve_seconds, rounds),
             );
         }
     }
-    finish(
+    ending.finish(
         CollisionStatus::NotCertified,
         format!("not certified after {} rounds", settings.max_rounds),
         current,
-        model,
-        path,
-        limits,
-        scene,
-        settings,
-        &free,
-        (iterations, solve_seconds, rounds, start_slowdown, started),
+        (iterations, solve_seconds, rounds),
     )
 }
 
@@ -622,7 +608,7 @@ fn collision_intervals(
         path.evaluate_into(s, &mut point)
             .map_err(|e| CollisionError::Evaluation(format!("path at s = {s}: {e}")))?;
         let poses = scene.body_poses(model, &mut data, point.q.as_slice())?;
-        let t_free = time_at_s(free, s);
+        let t_free = free.time_at_s(s);
         for (i, p) in scene.pairs.iter().enumerate() {
             let motion = scene.obstacles[p.obstacle].motion();
             let times: Vec<f64> = if matches!(motion, Motion::Static(_)) {
@@ -793,23 +779,6 @@ impl Discretisation {
     }
 }
 
-/// Time at which `timing` reaches path parameter `s`.
-fn time_at_s(timing: &Timing, s: f64) -> f64 {
-    let n = timing.intervals();
-    let k = match timing.s.binary_search_by(|v| v.total_cmp(&s)) {
-        Ok(k) => return timing.t[k],
-        Err(k) => k.saturating_sub(1).min(n - 1),
-    };
-    // s = s_k + e τ + a τ²/2 on interval k.
-    let (e, a, ds) = (timing.b[k].sqrt(), timing.a[k], s - timing.s[k]);
-    let tau = if a.abs() < 1e-12 {
-        ds / e.max(1e-12)
-    } else {
-        (-e + (e * e + 2.0 * a * ds).max(0.0).sqrt()) / a
-    };
-    timing.t[k] + tau.clamp(0.0, timing.t[k + 1] - timing.t[k])
-}
-
 fn validate(settings: &CollisionSettings) -> Result<(), CollisionError> {
     let bad = |field: &str, reason: String| {
         Err(CollisionError::InvalidSetting {
@@ -881,80 +850,91 @@ fn cannot_be_avoided(
 }
 
 #[allow(clippy::too_many_arguments)]
-fn finish(
-    status: CollisionStatus,
-    message: String,
-    timing: Timing,
-    model: &RobotModel,
-    path: &dyn GeometricPath,
-    limits: &Limits,
-    scene: &CollisionScene,
-    settings: &CollisionSettings,
-    free: &crate::topp::FreeSpaceSolution,
-    (iterations, solve_seconds, rounds, start_slowdown, started): (
-        usize,
-        f64,
-        Vec<RoundReport>,
-        f64,
-        Instant,
-    ),
-) -> Result<CollisionSolution, CollisionError> {
-    let scan = scan_clearance(
-        model,
-        path,
-        &timing,
-        scene,
-        &check_times(&timing, &settings.check),
-    )?;
-    let check = check_trajectory(model, path, &timing, limits, &settings.check)?;
-    let mut status = status;
-    let mut message = message;
-    if status == CollisionStatus::Certified && !check.holds(settings.limit_tolerance) {
-        status = CollisionStatus::NotCertified;
-        message = format!(
-            "a limit is exceeded by {:.2e} (relative) on the fine grid",
-            check.max_violation()
-        );
-    }
-    if status != CollisionStatus::Certified && message.is_empty() {
-        message = "not certified".to_string();
-    }
-    if status != CollisionStatus::Certified {
-        if let Some(worst) = scan
-            .pairs
-            .iter()
-            .min_by(|a, b| (a.min_distance - a.eps).total_cmp(&(b.min_distance - b.eps)))
-        {
-            if worst.min_distance < worst.eps - settings.clearance_tolerance {
-                message.push_str(&format!(
-                    "; pair {} comes to {:.5} m at t = {:.4} s, s = {:.4} ({:.5} m short of eps = {} m)",
-                    worst.name,
-                    worst.min_distance,
-                    worst.t,
-                    worst.s,
-                    worst.eps - worst.min_distance,
-                    worst.eps
-                ));
+/// What every exit of the rounds shares: the problem, the free-space solution and the start.
+struct Ending<'a> {
+    model: &'a RobotModel,
+    path: &'a dyn GeometricPath,
+    limits: &'a Limits,
+    scene: &'a CollisionScene,
+    settings: &'a CollisionSettings,
+    free: &'a crate::topp::FreeSpaceSolution,
+    start_slowdown: f64,
+    started: Instant,
+}
+
+impl Ending<'_> {
+    /// The solution with `timing`, checked on the fine grid (a certified status with a limit
+    /// exceeded becomes not certified), and the totals of the rounds.
+    fn finish(
+        &self,
+        status: CollisionStatus,
+        message: String,
+        timing: Timing,
+        (iterations, solve_seconds, rounds): (usize, f64, Vec<RoundReport>),
+    ) -> Result<CollisionSolution, CollisionError> {
+        let scan = scan_clearance(
+            self.model,
+            self.path,
+            &timing,
+            self.scene,
+            &check_times(&timing, &self.settings.check),
+        )?;
+        let check = check_trajectory(
+            self.model,
+            self.path,
+            &timing,
+            self.limits,
+            &self.settings.check,
+        )?;
+        let mut status = status;
+        let mut message = message;
+        if status == CollisionStatus::Certified && !check.holds(self.settings.limit_tolerance) {
+            status = CollisionStatus::NotCertified;
+            message = format!(
+                "a limit is exceeded by {:.2e} (relative) on the fine grid",
+                check.max_violation()
+            );
+        }
+        if status != CollisionStatus::Certified && message.is_empty() {
+            message = "not certified".to_string();
+        }
+        if status != CollisionStatus::Certified {
+            if let Some(worst) = scan
+                .pairs
+                .iter()
+                .min_by(|a, b| (a.min_distance - a.eps).total_cmp(&(b.min_distance - b.eps)))
+            {
+                if worst.min_distance < worst.eps - self.settings.clearance_tolerance {
+                    message.push_str(&format!(
+                        "; pair {} comes to {:.5} m at t = {:.4} s, s = {:.4} ({:.5} m short of eps = {} m)",
+                        worst.name,
+                        worst.min_distance,
+                        worst.t,
+                        worst.s,
+                        worst.eps - worst.min_distance,
+                        worst.eps
+                    ));
+                }
             }
         }
+        let energy = energy_of(&timing, self.model, self.path, self.limits)?;
+        Ok(CollisionSolution {
+            status,
+            message,
+            duration: timing.duration(),
+            energy,
+            timing,
+            free_space_duration: self.free.duration,
+            iterations,
+            free_space_iterations: self.free.iterations,
+            solve_seconds,
+            total_seconds: self.started.elapsed().as_secs_f64(),
+            rounds,
+            clearances: scan.pairs,
+            check,
+            start_slowdown: self.start_slowdown,
+        })
     }
-    let energy = energy_of(&timing, model, path, limits)?;
-    Ok(CollisionSolution {
-        status,
-        message,
-        duration: timing.duration(),
-        energy,
-        timing,
-        free_space_duration: free.duration,
-        iterations,
-        free_space_iterations: free.iterations,
-        solve_seconds,
-        total_seconds: started.elapsed().as_secs_f64(),
-        rounds,
-        clearances: scan.pairs,
-        check,
-        start_slowdown,
-    })
 }
 
 /// `Σ_k Σ_i (τ_ik / τ_max,i)² Δt_k` with the torques at the interval midpoints.

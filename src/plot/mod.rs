@@ -6,4 +6,4 @@ mod scene;
 mod svg;
 
 pub use scene::{polyhedron_edges, SceneInstant, ScenePicture, Wireframe};
-pub use svg::{LinePlot, Series};
+pub use svg::{grid_of_svgs, LinePlot, Series};

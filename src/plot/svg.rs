@@ -287,6 +287,38 @@ fn format_tick(v: f64, step: f64) -> String {
     format!("{v:.decimals$}")
 }
 
+/// SVG documents (as [`LinePlot::to_svg`] writes them) in one, on a grid of `columns` (row
+/// by row), each scaled by `scale`; the cell size is the largest width and height.
+pub fn grid_of_svgs(svgs: &[String], columns: usize, scale: f64) -> String {
+    let size = |svg: &str, attribute: &str| -> f64 {
+        let key = format!(" {attribute}=\"");
+        svg.find(&key)
+            .and_then(|i| {
+                svg[i + key.len()..]
+                    .split('"')
+                    .next()
+                    .and_then(|v| v.parse().ok())
+            })
+            .unwrap_or(400.0)
+    };
+    let w = svgs.iter().map(|s| size(s, "width")).fold(0.0, f64::max) * scale;
+    let h = svgs.iter().map(|s| size(s, "height")).fold(0.0, f64::max) * scale;
+    let rows = svgs.len().div_ceil(columns);
+    let mut out = format!(
+        "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{}\" height=\"{}\">\n",
+        w * columns as f64,
+        h * rows as f64
+    );
+    for (k, svg) in svgs.iter().enumerate() {
+        let (x, y) = ((k % columns) as f64 * w, (k / columns) as f64 * h);
+        out.push_str(&format!(
+            "<g transform=\"translate({x},{y}) scale({scale})\">{svg}</g>\n"
+        ));
+    }
+    out.push_str("</svg>\n");
+    out
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -229,7 +229,7 @@ fn torque_plots(r: &RobotResult, rate_hz: f64) -> Result<String, String> {
             .to_svg()
         })
         .collect();
-    Ok(grid_svgs(&plots, 2, 0.6))
+    Ok(crate::plot::grid_of_svgs(&plots, 2, 0.6))
 }
 
 fn clearance_plot(r: &RobotResult, rate_hz: f64) -> Result<String, String> {
@@ -269,37 +269,6 @@ fn legend_text(name: &str) -> String {
         let head: String = name.chars().take(17).collect();
         format!("{head}…")
     }
-}
-
-/// SVG documents in a grid of `columns`, each scaled by `scale`.
-fn grid_svgs(svgs: &[String], columns: usize, scale: f64) -> String {
-    let size = |svg: &str, attribute: &str| -> f64 {
-        let key = format!(" {attribute}=\"");
-        svg.find(&key)
-            .and_then(|i| {
-                svg[i + key.len()..]
-                    .split('"')
-                    .next()
-                    .and_then(|v| v.parse().ok())
-            })
-            .unwrap_or(400.0)
-    };
-    let w = svgs.iter().map(|s| size(s, "width")).fold(0.0, f64::max) * scale;
-    let h = svgs.iter().map(|s| size(s, "height")).fold(0.0, f64::max) * scale;
-    let rows = svgs.len().div_ceil(columns);
-    let mut out = format!(
-        "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{}\" height=\"{}\">\n",
-        w * columns as f64,
-        h * rows as f64
-    );
-    for (k, svg) in svgs.iter().enumerate() {
-        let (x, y) = ((k % columns) as f64 * w, (k / columns) as f64 * h);
-        out.push_str(&format!(
-            "<g transform=\"translate({x},{y}) scale({scale})\">{svg}</g>\n"
-        ));
-    }
-    out.push_str("</svg>\n");
-    out
 }
 
 /// The scene at `instants` times: bodies and obstacles of every robot.

@@ -131,22 +131,6 @@ pub struct ScenarioCheck {
 
 type R<T> = Result<T, ScenarioError>;
 
-/// Time at which `timing` reaches path parameter `s` (constant `s̈` on each interval).
-fn time_at_s(timing: &Timing, s: f64) -> f64 {
-    let n = timing.intervals();
-    let k = match timing.s.binary_search_by(|v| v.total_cmp(&s)) {
-        Ok(k) => return timing.t[k],
-        Err(k) => k.saturating_sub(1).min(n - 1),
-    };
-    let (e, a, ds) = (timing.b[k].sqrt(), timing.a[k], s - timing.s[k]);
-    let tau = if a.abs() < 1e-12 {
-        ds / e.max(1e-12)
-    } else {
-        (-e + (e * e + 2.0 * a * ds).max(0.0).sqrt()) / a
-    };
-    timing.t[k] + tau.clamp(0.0, timing.t[k + 1] - timing.t[k])
-}
-
 /// Rate at which another robot's motion is sampled into an obstacle motion (Hz).
 const OBSTACLE_RATE_HZ: f64 = 1000.0;
 
@@ -402,7 +386,7 @@ impl Scenario {
             .collect();
         let mut distances = Vec::new();
         for (j, &s) in coarse.iter().enumerate() {
-            evaluator.distances_at(timing, time_at_s(timing, s), &mut distances)?;
+            evaluator.distances_at(timing, timing.time_at_s(s), &mut distances)?;
             for (i, p) in scene.pairs.iter().enumerate() {
                 let d = distances[i];
                 out[i].min_distance = out[i].min_distance.min(d);

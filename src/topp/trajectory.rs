@@ -104,6 +104,23 @@ impl Timing {
         self.a.len()
     }
 
+    /// The time (s) at which the motion reaches path parameter `s` (clamped to `[0, 1]`):
+    /// the root of `s = s_k + ṡ_k τ + s̈_k τ²/2` in the interval that holds `s`.
+    pub fn time_at_s(&self, s: f64) -> f64 {
+        let n = self.intervals();
+        let k = match self.s.binary_search_by(|v| v.total_cmp(&s)) {
+            Ok(k) => return self.t[k],
+            Err(k) => k.saturating_sub(1).min(n - 1),
+        };
+        let (e, a, ds) = (self.b[k].sqrt(), self.a[k], s - self.s[k]);
+        let tau = if a.abs() < 1e-12 {
+            ds / e.max(1e-12)
+        } else {
+            (-e + (e * e + 2.0 * a * ds).max(0.0).sqrt()) / a
+        };
+        self.t[k] + tau.clamp(0.0, self.t[k + 1] - self.t[k])
+    }
+
     /// The path state at time `t` (clamped to `[0, T]`).
     pub fn state_at(&self, t: f64) -> PathState {
         let t = t.clamp(0.0, self.duration());
