@@ -178,26 +178,13 @@ fn run() -> Result<ExitCode, String> {
                 1e3 * sol.total_seconds
             );
             for r in &sol.rounds {
-                println!(
-                    "    round: {:?}, {} iterations, {:.1} ms, {} constrained nodes, worst margin {:+.2e} m",
-                    r.status,
-                    r.iterations,
-                    1e3 * r.solve_seconds,
-                    r.active_constraints,
-                    r.worst_margin
-                );
+                println!("    round: {r}");
             }
         }
     }
 
     std::fs::create_dir_all(&args.out).map_err(|e| format!("cannot create {}: {e}", args.out))?;
-    let out = |name: &str| format!("{}/{name}", args.out);
-    let write = |name: &str, text: String| -> Result<(), String> {
-        let file = out(name);
-        std::fs::write(&file, text).map_err(|e| format!("cannot write {file}: {e}"))?;
-        println!("wrote {file}");
-        Ok(())
-    };
+    let write = |name: &str, text: String| support::write_output(&args.out, name, text);
 
     // Fig. 3: joint-1 torque per case; the CSV holds the same numbers.
     let free_torque = joint1_torque(&model, &path, &free.timing)?;

@@ -217,25 +217,13 @@ fn run() -> Result<ExitCode, String> {
                 );
             }
             for r in &sol.rounds {
-                println!(
-                    "    round: {:?}, {} iterations, {:.1} ms, {} constrained nodes, worst margin {:+.2e} m",
-                    r.status,
-                    r.iterations,
-                    1e3 * r.solve_seconds,
-                    r.active_constraints,
-                    r.worst_margin
-                );
+                println!("    round: {r}");
             }
         }
     }
 
     std::fs::create_dir_all(&args.out).map_err(|e| format!("cannot create {}: {e}", args.out))?;
-    let write = |name: &str, text: String| -> Result<(), String> {
-        let file = format!("{}/{name}", args.out);
-        std::fs::write(&file, text).map_err(|e| format!("cannot write {file}: {e}"))?;
-        println!("wrote {file}");
-        Ok(())
-    };
+    let write = |name: &str, text: String| support::write_output(&args.out, name, text);
 
     // Clearances vs time, every variant and the free-space motions.
     let all_curves: Vec<Curves> = outcomes.iter().map(curves).collect::<Result<_, _>>()?;

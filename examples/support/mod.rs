@@ -47,6 +47,14 @@ pub fn main_with(run: impl FnOnce() -> Result<ExitCode, String>) -> ExitCode {
     }
 }
 
+/// Writes `text` to `DIR/name` and says so on stdout; the error names the file.
+pub fn write_output(dir: &str, name: &str, text: String) -> Result<(), String> {
+    let file = format!("{dir}/{name}");
+    std::fs::write(&file, text).map_err(|e| format!("cannot write {file}: {e}"))?;
+    println!("wrote {file}");
+    Ok(())
+}
+
 /// The `--repeats R` of a benchmark (a positive integer; `default` when absent).
 pub fn repeats(default: usize) -> usize {
     let parsed = parse_flags("BENCH [--repeats R]", &["--repeats"]).and_then(|v| match &v[0] {

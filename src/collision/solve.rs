@@ -134,10 +134,25 @@ pub struct RoundReport {
     pub iterations: usize,
     /// Solve wall time (s).
     pub solve_seconds: f64,
-    /// Number of constrained (pair, node) combinations.
+    /// Number of constrained (pair, node) and (pair, interior point) combinations.
     pub active_constraints: usize,
     /// Smallest margin `distance − ε` on the fine grid after the round (m).
     pub worst_margin: f64,
+}
+
+impl std::fmt::Display for RoundReport {
+    /// One line: status, iterations, solve time, constraints and the worst margin.
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "{:?}, {} iterations, {:.1} ms, {} constrained (pair, point)s, worst margin {:+.2e} m",
+            self.status,
+            self.iterations,
+            1e3 * self.solve_seconds,
+            self.active_constraints,
+            self.worst_margin
+        )
+    }
 }
 
 /// The result of [`solve_collision`].
