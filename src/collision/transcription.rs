@@ -199,24 +199,21 @@ impl Block for DualSeparation {
     }
 }
 
-/// `‖A_rᵀλ‖²` on inputs `λ`.
-struct DualNorm {
-    robot_normals: Vec<Vector3<f64>>,
-}
+/// `‖w‖²` on inputs `w` (3), `w = A_rᵀλ`.
+struct DualNorm;
 
 impl Block for DualNorm {
     fn num_inputs(&self) -> usize {
-        self.robot_normals.len()
+        3
     }
     fn num_outputs(&self) -> usize {
         1
     }
     fn eval<S: Scalar>(&self, x: &[S], out: &mut [S]) {
-        let mut v = Vector3::<S>::zeros();
-        for (n, &l) in self.robot_normals.iter().zip(x) {
-            v += Vector3::new(S::cst(n.x), S::cst(n.y), S::cst(n.z)) * l;
-        }
-        out[0] = v.norm_squared();
+        out[0] = x[0] * x[0] + x[1] * x[1] + x[2] * x[2];
+    }
+    fn hessian_pairs(&self) -> Option<Vec<(usize, usize)>> {
+        Some(vec![(0, 0), (1, 1), (2, 2)])
     }
 }
 
@@ -407,13 +404,30 @@ pub fn build_collision_nlp(
             &[c.eps, 0.0, 0.0, 0.0],
             &[inf, 0.0, 0.0, 0.0],
         )?;
-        let lambda_vars: Vec<usize> = lambda.indices().collect();
+        // ‖A_rᵀλ‖² ≤ 1 through w = A_rᵀλ (3 linear rows) and ‖w‖² ≤ 1: a diagonal 3×3
+        // Hessian instead of a dense one over every robot face.
+        let w = builder.add_variables(&format!("w[{label}]"), 3, -1.0, 1.0, 0.0)?;
+        for axis in 0..3 {
+            let mut terms = vec![(w.at(axis), 1.0)];
+            let mut w0 = 0.0;
+            for (i, n) in c.robot_normals.iter().enumerate() {
+                if n[axis] != 0.0 {
+                    terms.push((lambda.at(i), -n[axis]));
+                }
+                w0 += n[axis] * c.lambda0.get(i).copied().unwrap_or(0.0).max(0.0);
+            }
+            builder.set_initial_value(w.at(axis), w0.clamp(-1.0, 1.0))?;
+            builder.add_linear_constraint(
+                &format!("dual_normal[{label}][{axis}]"),
+                &terms,
+                0.0,
+                0.0,
+            )?;
+        }
         builder.add_constraint_block(
             &format!("dual_norm[{label}]"),
-            DualNorm {
-                robot_normals: c.robot_normals.clone(),
-            },
-            &lambda_vars,
+            DualNorm,
+            &w.indices().collect::<Vec<_>>(),
             &[f64::NEG_INFINITY],
             &[1.0],
         )?;
