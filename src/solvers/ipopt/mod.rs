@@ -42,7 +42,7 @@ use std::ffi::CString;
 use std::sync::Mutex;
 use std::time::Instant;
 
-pub use options::{HessianMode, IpoptOptions, LinearSolver, MuStrategy, OptionValue};
+pub use options::{HessianMode, IpoptOptions, IpoptPreset, LinearSolver, MuStrategy, OptionValue};
 pub use status::IpoptStatus;
 
 use crate::nlp::{
