@@ -1,3 +1,5 @@
-//! Solver backends. Each implements [`crate::nlp::NlpSolver`]; problem code never sees them.
+//! Solver backends. NLP backends implement [`crate::nlp::NlpSolver`]; the conic backend
+//! ([`clarabel`]) takes a [`clarabel::ConicProblem`]. Problem code never sees their own types.
 
+pub mod clarabel;
 pub mod ipopt;

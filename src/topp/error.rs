@@ -54,6 +54,36 @@ pub enum ToppError {
         /// Path parameter.
         s: f64,
     },
+    /// Every grid point is admissible on its own, but from node `node` no admissible speed can
+    /// be continued to the end speed within the limits: the controllable set of the
+    /// reachability analysis is empty there ([`super::reachability`]).
+    #[error(
+        "infeasible path: the controllable set is empty at s = {s:.6} (node {node}): no \
+         admissible speed there can be continued within the limits of the next interval to a \
+         speed in {:.6} .. {:.6} 1/s, the speeds from which the end speed is still reachable; \
+         relax the limits after s = {s:.6} or change the path",
+        next_range.0,
+        next_range.1
+    )]
+    NotControllable {
+        /// Path parameter of the node.
+        s: f64,
+        /// Node index.
+        node: usize,
+        /// The controllable path speeds `ṡ` at the next node (1/s).
+        next_range: (f64, f64),
+    },
+    /// A backend ended without a solution whose timing is a motion that can be checked (e.g.
+    /// an infeasibility certificate, or an iterate with a duration of days).
+    #[error("the {backend} backend ended with status {status:?} and no usable motion: {reason}")]
+    NotSolved {
+        /// `clarabel`, `reachability`, ...
+        backend: &'static str,
+        /// The backend's status.
+        status: crate::nlp::SolveStatus,
+        /// Why the result cannot be used.
+        reason: String,
+    },
     /// The path or the dynamics could not be evaluated.
     #[error("path evaluation failed at s = {s}: {reason}")]
     Evaluation {
