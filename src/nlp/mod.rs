@@ -13,12 +13,15 @@
 //!   [`num_dual::HyperDual64`] and scatters the dense block derivatives into triplets.
 //! - [`check_derivatives`] compares the AD derivatives with central finite differences.
 //! - [`NlpSolver`] is the backend interface; [`crate::solvers::ipopt::IpoptSolver`] implements it.
+//! - [`export`] writes the Jacobian and Hessian at a point as Matrix Market files and the
+//!   bounds and point as JSON, for experiments with other solvers.
 
 mod ad;
 mod block;
 mod derivative_check;
 mod error;
 mod evaluate;
+pub mod export;
 mod problem;
 mod solver;
 pub mod test_problems;
