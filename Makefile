@@ -35,6 +35,7 @@ bench: deps
 	cargo run --release --example bench_dynamics
 	cargo run --release --example bench_free_space
 	cargo run --release --example bench_collision
+	cargo run --release --example bench_solvers
 
 doc: deps
 	RUSTDOCFLAGS="-D warnings" cargo doc --no-deps

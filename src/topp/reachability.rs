@@ -63,8 +63,9 @@
 //! discretisation, not by the solver. On box_conveyor (`m`, `c`, `g` constant along the path)
 //! toppra's `T` on the same `N + 1` grid points is 2e-8 relative below this crate's at
 //! N = 50, 200 and 1000 (tools/toppra_timing.py, BENCHMARKS.md); on paths whose dynamics vary
-//! the difference is first order in `Δs`. This module solves this crate's discretisation, so
-//! that its `T` equals the Ipopt transcription's on the same grid.
+//! along `s` the difference is of the order of the discretisation error itself. This module
+//! solves this crate's discretisation, so that its `T` equals the Ipopt transcription's on the
+//! same grid.
 
 use std::time::Instant;
 
