@@ -158,7 +158,9 @@ impl Scenario {
                     message: e.to_string(),
                 }
             }
-            ToppError::PointInadmissible { .. } | ToppError::BoundarySpeed { .. } => {
+            ToppError::PointInadmissible { .. }
+            | ToppError::BoundarySpeed { .. }
+            | ToppError::NotControllable { .. } => {
                 let src = self.source();
                 let field = format!("robots[{r}].limits");
                 ScenarioError::Infeasible {
@@ -170,6 +172,10 @@ impl Scenario {
             }
             ToppError::Solver(e) => self.solver_error(r, e),
             ToppError::Nlp(e) => ScenarioError::Solver {
+                robot: robot.clone(),
+                message: e.to_string(),
+            },
+            ToppError::NotSolved { .. } => ScenarioError::Solver {
                 robot: robot.clone(),
                 message: e.to_string(),
             },
