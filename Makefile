@@ -5,7 +5,7 @@ SHELL := /bin/bash
 APT_PACKAGES := coinor-libipopt-dev libclang-dev pkg-config
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
-.PHONY: deps demo test bench doc
+.PHONY: deps demo test bench doc header
 
 deps:
 	@missing=""; for p in $(APT_PACKAGES); do \
@@ -30,6 +30,10 @@ test: deps
 	cargo test --all-targets
 	cargo test --doc
 	RUSTDOCFLAGS="-D warnings" cargo doc --no-deps
+
+# Regenerates include/toppath.h from src/capi/ (commit it with the change).
+header:
+	TOPPATH_BLESS_HEADER=1 cargo test --test capi_header
 
 bench: deps
 	cargo run --release --example bench_nlp_callbacks

@@ -1,5 +1,6 @@
-//! Build script: find the system Ipopt with pkg-config and generate the raw bindings of the
-//! project's own header `vendor-headers/toppath_ipopt.h` with bindgen.
+//! Build script: find the system Ipopt with pkg-config, generate the raw bindings of the
+//! project's own header `vendor-headers/toppath_ipopt.h` with bindgen, and generate the C
+//! header of the C API (`src/capi/`) with cbindgen into `OUT_DIR/toppath.h`.
 
 use std::env;
 use std::path::PathBuf;
@@ -14,6 +15,7 @@ fn main() {
     println!("cargo:rerun-if-env-changed=IPOPT_LIB_DIR");
 
     link_ipopt();
+    generate_c_header();
 
     // bindgen loads libclang at run time and panics when it is missing: turn that into advice.
     let generated = std::panic::catch_unwind(|| {
@@ -43,6 +45,40 @@ fn main() {
     bindings
         .write_to_file(out.join("ipopt_bindings.rs"))
         .unwrap_or_else(|e| fail(&format!("cannot write the Ipopt bindings: {e}")));
+}
+
+/// Writes the C API's header to `OUT_DIR/toppath.h`, from `src/capi/` and `cbindgen.toml`.
+/// The build never writes into the source tree: `tests/capi_header.rs` compares this header
+/// with the committed `include/toppath.h` and, under `make header`, replaces it.
+fn generate_c_header() {
+    println!("cargo:rerun-if-changed=src/capi");
+    println!("cargo:rerun-if-changed=cbindgen.toml");
+    let out = PathBuf::from(env::var("OUT_DIR").expect("cargo sets OUT_DIR")).join("toppath.h");
+    let generated = cbindgen::Config::from_file("cbindgen.toml")
+        .map_err(|e| format!("cannot read cbindgen.toml: {e}"))
+        .and_then(|config| {
+            cbindgen::Builder::new()
+                .with_config(config)
+                .with_src("src/capi/mod.rs")
+                .generate()
+                .map_err(|e| format!("cbindgen cannot read src/capi/: {e}"))
+        });
+    match generated {
+        Ok(bindings) => {
+            bindings.write_to_file(&out);
+        }
+        // A syntax error in src/capi/ is reported by rustc; keep the build going to it and
+        // leave a header that says why it is missing.
+        Err(e) => {
+            println!("cargo:warning=toppath build: {e}");
+            let text = format!(
+                "#error \"toppath.h was not generated: {}\"\n",
+                e.replace('"', "'").replace('\n', " ")
+            );
+            std::fs::write(&out, text)
+                .unwrap_or_else(|e| fail(&format!("cannot write {}: {e}", out.display())));
+        }
+    }
 }
 
 /// Links `libipopt` alone: Debian's ipopt.pc names `-llapack -lblas`, whose development symlinks

@@ -83,9 +83,12 @@
 //! - [`plot`]: SVG line plots for reports;
 //! - [`scenarios`]: the paper's reference scenarios, shared by examples, tests and benchmarks;
 //! - [`scenario`]: scenario files (TOML): a whole problem validated with located errors, solved
-//!   in priority order, with CSV, JSON and SVG outputs (the `toppath` command-line tool).
+//!   in priority order, with CSV, JSON and SVG outputs (the `toppath` command-line tool);
+//! - [`capi`]: the C API over scenarios (`include/toppath.h`), for C and C++ programs that link
+//!   the static or shared library.
 
 pub mod algorithm;
+pub mod capi;
 pub mod collision;
 pub mod geometry;
 pub mod nlp;

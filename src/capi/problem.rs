@@ -1,0 +1,422 @@
+//! The safe side of the C API: a validated scenario, the options a C caller set on it, and the
+//! outcome of its last solve. No raw pointer reaches this module.
+//!
+//! The scenario API has no setters for its problem settings (only
+//! [`Scenario::set_print_level`]), so an option is applied to the scenario *text*: the value is
+//! written in place into the `[problem]` or `[solver]` table with `toml_edit` (every other
+//! line keeps its position and comments) and the edited text is validated again by
+//! [`Scenario::from_str`]. The scenario's own checks are thus the only ones, and an error still
+//! points into the caller's file.
+
+use std::path::{Path, PathBuf};
+
+use toml_edit::{DocumentMut, Item, Value};
+
+use super::codes::{ToppathCode, ToppathStatus};
+use super::last_error::CapiError;
+use crate::nlp::SolveStatus;
+use crate::scenario::{
+    ErrorClass, RobotResult, RobotStatus, Scenario, ScenarioError, ScenarioPath, ScenarioResult,
+};
+use crate::topp::{controller_times, JointState, MotionEvaluator};
+
+/// Largest number of samples one robot's motion is sampled at (a guard against a rate that
+/// would exhaust memory): 10⁷, e.g. 10 s at 1 MHz.
+pub(crate) const MAX_SAMPLES: usize = 10_000_000;
+
+/// An option of the scenario file that the C API sets.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) enum ScenarioOption {
+    /// `problem.intervals`: `N`.
+    Intervals(i64),
+    /// `problem.eps` (m): the default minimal distance (per-pair `problem.pairs` entries keep
+    /// theirs).
+    Eps(f64),
+    /// `problem.gamma_t`.
+    GammaT(f64),
+    /// `problem.gamma_e`.
+    GammaE(f64),
+    /// `solver.max_iterations`.
+    MaxIterations(i64),
+}
+
+impl ScenarioOption {
+    /// The table and the key of the option in the file.
+    fn key(self) -> (&'static str, &'static str) {
+        match self {
+            ScenarioOption::Intervals(_) => ("problem", "intervals"),
+            ScenarioOption::Eps(_) => ("problem", "eps"),
+            ScenarioOption::GammaT(_) => ("problem", "gamma_t"),
+            ScenarioOption::GammaE(_) => ("problem", "gamma_e"),
+            ScenarioOption::MaxIterations(_) => ("solver", "max_iterations"),
+        }
+    }
+
+    fn value(self) -> Value {
+        match self {
+            ScenarioOption::Intervals(v) | ScenarioOption::MaxIterations(v) => Value::from(v),
+            ScenarioOption::Eps(v) | ScenarioOption::GammaT(v) | ScenarioOption::GammaE(v) => {
+                Value::from(v)
+            }
+        }
+    }
+
+    /// The field path the scenario's errors use, e.g. `problem.intervals`.
+    fn field(self) -> String {
+        let (table, key) = self.key();
+        format!("{table}.{key}")
+    }
+}
+
+/// Where the last solve stands.
+#[derive(Debug)]
+enum SolveState {
+    /// Not solved since creation or since the last option change.
+    NotSolved,
+    /// Solved: a status per robot.
+    Solved(ScenarioResult),
+    /// [`Scenario::solve`] returned an error.
+    Failed(ScenarioError),
+}
+
+/// The content of a `ToppathProblem` handle.
+#[derive(Debug)]
+pub(crate) struct Problem {
+    /// The scenario text as given.
+    text: String,
+    base_dir: PathBuf,
+    label: String,
+    /// Options set so far, in the order set; a later value of the same key replaces the
+    /// earlier one.
+    options: Vec<ScenarioOption>,
+    print_level: Option<u8>,
+    /// `text` with `options` applied, validated, with `print_level` applied.
+    scenario: Scenario,
+    state: SolveState,
+}
+
+impl Problem {
+    /// Reads and validates the scenario file at `path` (relative paths in it are relative to
+    /// its folder), as [`Scenario::from_path`] does.
+    pub fn from_file(path: &Path) -> Result<Problem, CapiError> {
+        let label = path.display().to_string();
+        let text = std::fs::read_to_string(path).map_err(|e| {
+            scenario_error(ScenarioError::Read {
+                file: label.clone(),
+                reason: e.to_string(),
+            })
+        })?;
+        let base_dir = path.parent().unwrap_or(Path::new("."));
+        Problem::from_text(text, base_dir, &label)
+    }
+
+    /// Validates scenario `text` (see [`Scenario::from_str`]).
+    pub fn from_text(text: String, base_dir: &Path, label: &str) -> Result<Problem, CapiError> {
+        let scenario = Scenario::from_str(&text, base_dir, label).map_err(scenario_error)?;
+        Ok(Problem {
+            text,
+            base_dir: base_dir.to_path_buf(),
+            label: label.to_string(),
+            options: Vec::new(),
+            print_level: None,
+            scenario,
+            state: SolveState::NotSolved,
+        })
+    }
+
+    /// Sets `option`, validating the scenario with it; discards the results of an earlier
+    /// solve. On error nothing changes.
+    pub fn set_option(&mut self, option: ScenarioOption) -> Result<(), CapiError> {
+        let mut options: Vec<ScenarioOption> = self
+            .options
+            .iter()
+            .copied()
+            .filter(|o| o.key() != option.key())
+            .collect();
+        options.push(option);
+        let text = edited_text(&self.text, &options)?;
+        let mut scenario = Scenario::from_str(&text, &self.base_dir, &self.label).map_err(|e| {
+            if e.field() == Some(option.field().as_str()) {
+                CapiError::new(ToppathCode::InvalidArgument, e.to_string())
+            } else {
+                scenario_error(e)
+            }
+        })?;
+        if let Some(level) = self.print_level {
+            scenario.set_print_level(level);
+        }
+        self.options = options;
+        self.scenario = scenario;
+        self.state = SolveState::NotSolved;
+        Ok(())
+    }
+
+    /// Sets Ipopt's print level (0..=12) of every solve; discards the results of an earlier
+    /// solve.
+    pub fn set_print_level(&mut self, level: i32) -> Result<(), CapiError> {
+        let level = u8::try_from(level)
+            .ok()
+            .filter(|l| *l <= 12)
+            .ok_or_else(|| {
+                CapiError::new(
+                    ToppathCode::InvalidArgument,
+                    format!("print level {level} must be between 0 and 12"),
+                )
+            })?;
+        self.scenario.set_print_level(level);
+        self.print_level = Some(level);
+        self.state = SolveState::NotSolved;
+        Ok(())
+    }
+
+    /// Solves every robot ([`Scenario::solve`], without progress reports). `Ok` when every
+    /// robot got a status (certified or not); the error of the scenario otherwise. Either way
+    /// [`Problem::status`] tells how it ended.
+    pub fn solve(&mut self) -> Result<(), CapiError> {
+        match self.scenario.solve(&mut |_| {}) {
+            Ok(result) => {
+                self.state = SolveState::Solved(result);
+                Ok(())
+            }
+            Err(e) => {
+                let error = scenario_error(e.clone());
+                self.state = SolveState::Failed(e);
+                Err(error)
+            }
+        }
+    }
+
+    /// The status of the whole scenario.
+    pub fn status(&self) -> Result<ToppathStatus, CapiError> {
+        match &self.state {
+            SolveState::NotSolved => Err(not_solved()),
+            SolveState::Failed(e) => Ok(match e.class() {
+                ErrorClass::Input => ToppathStatus::InvalidInput,
+                ErrorClass::Infeasible => ToppathStatus::Infeasible,
+                ErrorClass::Solver | ErrorClass::Output => ToppathStatus::SolverFailed,
+            }),
+            SolveState::Solved(result) => Ok(result
+                .robots
+                .iter()
+                .map(|r| robot_status(r.status))
+                .max_by_key(|s| s.severity())
+                .unwrap_or(ToppathStatus::Certified)),
+        }
+    }
+
+    /// Number of robots of the scenario.
+    pub fn robot_count(&self) -> usize {
+        self.scenario.robots().len()
+    }
+
+    /// Checks robot index `robot`.
+    fn check_index(&self, robot: usize) -> Result<usize, CapiError> {
+        let count = self.robot_count();
+        if robot < count {
+            Ok(robot)
+        } else {
+            Err(CapiError::new(
+                ToppathCode::IndexOutOfRange,
+                format!(
+                    "robot index {robot} is out of range: the scenario has {count} robot(s), \
+                     indices 0 to {}",
+                    count.saturating_sub(1)
+                ),
+            ))
+        }
+    }
+
+    /// The name of robot `robot` (file order).
+    pub fn robot_name(&self, robot: usize) -> Result<&str, CapiError> {
+        let r = self.check_index(robot)?;
+        Ok(self.scenario.robots()[r].name())
+    }
+
+    /// The number of joints (dof) of robot `robot`.
+    pub fn robot_dof(&self, robot: usize) -> Result<usize, CapiError> {
+        let r = self.check_index(robot)?;
+        Ok(self.scenario.robots()[r].model().dof())
+    }
+
+    /// The result of the last solve.
+    pub fn result(&self) -> Result<&ScenarioResult, CapiError> {
+        match &self.state {
+            SolveState::Solved(result) => Ok(result),
+            SolveState::NotSolved => Err(not_solved()),
+            SolveState::Failed(e) => Err(CapiError::new(
+                ToppathCode::NotSolved,
+                format!("no result: the last toppath_solve failed: {e}"),
+            )),
+        }
+    }
+
+    /// The result of robot `robot`.
+    pub fn robot_result(&self, robot: usize) -> Result<&RobotResult, CapiError> {
+        let r = self.check_index(robot)?;
+        Ok(&self.result()?.robots[r])
+    }
+
+    /// The result of robot `robot`, which must have a motion.
+    pub fn motion(&self, robot: usize) -> Result<&RobotResult, CapiError> {
+        let r = self.robot_result(robot)?;
+        if r.has_motion() && r.timing.duration().is_finite() {
+            Ok(r)
+        } else {
+            Err(CapiError::new(
+                ToppathCode::NoMotion,
+                format!(
+                    "robot `{}` has no motion: {:?}: {}",
+                    r.name, r.status, r.message
+                ),
+            ))
+        }
+    }
+
+    /// The number of samples of robot `robot`'s motion at `rate_hz`: times `0, 1/rate, ...`
+    /// and `T` (see [`controller_times`]).
+    pub fn sample_count(&self, robot: usize, rate_hz: f64) -> Result<usize, CapiError> {
+        let r = self.motion(robot)?;
+        Ok(sample_times(r, rate_hz)?.len())
+    }
+
+    /// Evaluates robot `robot`'s motion at `rate_hz` and hands each sample to `row` with its
+    /// index, in time order (the values of [`RobotResult::sample`]).
+    pub fn for_each_sample(
+        &self,
+        robot: usize,
+        rate_hz: f64,
+        mut row: impl FnMut(usize, &JointState),
+    ) -> Result<(), CapiError> {
+        let r = self.motion(robot)?;
+        let times = sample_times(r, rate_hz)?;
+        let path: &ScenarioPath = r.path();
+        let mut evaluator = MotionEvaluator::new(r.model(), path);
+        for (i, t) in times.into_iter().enumerate() {
+            let state = evaluator
+                .joint_state(r.timing.state_at(t))
+                .map_err(|e| CapiError::new(ToppathCode::Evaluation, e.to_string()))?;
+            row(i, &state);
+        }
+        Ok(())
+    }
+}
+
+/// The sample times of `r` at `rate_hz`, after checking the rate.
+fn sample_times(r: &RobotResult, rate_hz: f64) -> Result<Vec<f64>, CapiError> {
+    let duration = r.timing.duration();
+    let invalid = |why: String| CapiError::new(ToppathCode::InvalidArgument, why);
+    if !(rate_hz.is_finite() && rate_hz > 0.0) {
+        return Err(invalid(format!(
+            "rate_hz = {rate_hz}: the sampling rate must be a positive finite number (Hz)"
+        )));
+    }
+    let count = (duration * rate_hz).floor() + 2.0;
+    if count > MAX_SAMPLES as f64 {
+        return Err(invalid(format!(
+            "rate_hz = {rate_hz}: {count:.0} samples of T = {duration} s exceed the limit of \
+             {MAX_SAMPLES}"
+        )));
+    }
+    Ok(controller_times(duration, rate_hz))
+}
+
+/// The status of a robot.
+fn robot_status(status: RobotStatus) -> ToppathStatus {
+    match status {
+        RobotStatus::Certified => ToppathStatus::Certified,
+        RobotStatus::NotCertified => ToppathStatus::NotCertified,
+        RobotStatus::CannotBeAvoided => ToppathStatus::CannotBeAvoided,
+        RobotStatus::SolverFailed(SolveStatus::Infeasible) => ToppathStatus::Infeasible,
+        RobotStatus::SolverFailed(_) => ToppathStatus::SolverFailed,
+        RobotStatus::Skipped => ToppathStatus::Skipped,
+    }
+}
+
+/// The per-robot status of robot `r`.
+pub(crate) fn status_of(r: &RobotResult) -> ToppathStatus {
+    robot_status(r.status)
+}
+
+fn not_solved() -> CapiError {
+    CapiError::new(
+        ToppathCode::NotSolved,
+        "no result yet: call toppath_solve first (setting an option discards earlier results)",
+    )
+}
+
+/// A scenario error as a C API error: its class decides the code, its text is the message.
+fn scenario_error(e: ScenarioError) -> CapiError {
+    let code = match e.class() {
+        ErrorClass::Input => ToppathCode::InvalidInput,
+        ErrorClass::Infeasible => ToppathCode::Infeasible,
+        ErrorClass::Solver => ToppathCode::SolverFailed,
+        // Solving writes nothing; an output error here would be a bug.
+        ErrorClass::Output => ToppathCode::Internal,
+    };
+    CapiError::new(code, e.to_string())
+}
+
+/// `text` with `options` written into its tables, values replaced in place (keeping their
+/// comments), missing keys and tables added.
+fn edited_text(text: &str, options: &[ScenarioOption]) -> Result<String, CapiError> {
+    // The text was validated as TOML when the problem was created.
+    let internal = |why: String| CapiError::new(ToppathCode::Internal, why);
+    let mut doc: DocumentMut = text
+        .parse()
+        .map_err(|e| internal(format!("cannot edit the scenario text: {e}")))?;
+    for option in options {
+        let (table, key) = option.key();
+        let table = doc
+            .as_table_mut()
+            .entry(table)
+            .or_insert_with(toml_edit::table)
+            .as_table_like_mut()
+            .ok_or_else(|| internal(format!("`{table}` of the scenario is not a table")))?;
+        if key == "gamma_e" {
+            // The file may spell it with its alias; both would be a duplicate field.
+            table.remove("gamma_E");
+        }
+        let mut value = option.value();
+        match table.get_mut(key) {
+            Some(Item::Value(old)) => {
+                *value.decor_mut() = old.decor().clone();
+                *old = value;
+            }
+            Some(item) => *item = Item::Value(value),
+            None => {
+                table.insert(key, Item::Value(value));
+            }
+        }
+    }
+    Ok(doc.to_string())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn edits_keep_every_other_line_and_the_comments() {
+        let text = "version = 1\n# robots\n[problem]\nintervals = 50 # N\ngamma_E = 1.0\n";
+        let edited = edited_text(
+            text,
+            &[
+                ScenarioOption::Intervals(20),
+                ScenarioOption::GammaE(0.5),
+                ScenarioOption::MaxIterations(7),
+            ],
+        )
+        .unwrap();
+        assert_eq!(
+            edited,
+            "version = 1\n# robots\n[problem]\nintervals = 20 # N\ngamma_e = 0.5\n\n\
+             [solver]\nmax_iterations = 7\n"
+        );
+        let inline = edited_text(
+            "version = 1\nproblem = { eps = 0.02 }\n",
+            &[ScenarioOption::Eps(0.03)],
+        )
+        .unwrap();
+        assert_eq!(inline, "version = 1\nproblem = { eps = 0.03 }\n");
+    }
+}
