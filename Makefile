@@ -2,10 +2,25 @@
 #   make demo   installs what is missing, builds, runs the main example
 #   make test   installs what is missing, builds, runs fmt, clippy and every test
 SHELL := /bin/bash
-APT_PACKAGES := coinor-libipopt-dev libclang-dev pkg-config
+APT_PACKAGES := coinor-libipopt-dev libclang-dev pkg-config g++ valgrind
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
-.PHONY: deps demo test bench doc header
+.PHONY: deps demo test bench doc capi header
+
+# The C API (src/capi/, include/toppath.h) from C++: examples/cpp/main.cpp is compiled against
+# the committed header and linked with the libraries of cargo's test profile (the profile
+# `cargo test` builds, so `make test` compiles nothing twice): target/debug/libtoppath.so and
+# target/debug/libtoppath.a. The static library needs Ipopt and the system libraries that
+# `cargo rustc -- --print native-static-libs` lists.
+CAPI_LIB_DIR := $(CURDIR)/target/debug
+CAPI_BUILD := target/capi
+CAPI_CXXFLAGS := -std=c++17 -O1 -g -Wall -Wextra -Wpedantic -Werror -Iinclude
+CAPI_SHARED_LINK := -L$(CAPI_LIB_DIR) -ltoppath -Wl,-rpath,$(CAPI_LIB_DIR)
+CAPI_STATIC_LINK := $(CAPI_LIB_DIR)/libtoppath.a -lipopt -lgcc_s -lutil -lrt -lpthread -lm -ldl -lc
+# Memcheck: any error or definite/possible leak fails; examples/cpp/valgrind.supp silences
+# only third-party noise (see the file).
+VALGRIND := valgrind --error-exitcode=1 --leak-check=full --errors-for-leak-kinds=definite,possible \
+	--suppressions=examples/cpp/valgrind.supp
 
 deps:
 	@missing=""; for p in $(APT_PACKAGES); do \
@@ -30,6 +45,27 @@ test: deps
 	cargo test --all-targets
 	cargo test --doc
 	RUSTDOCFLAGS="-D warnings" cargo doc --no-deps
+	$(MAKE) --no-print-directory capi
+
+# The C API end to end: the header is valid C99; the C++ example, built against the shared and
+# the static library, runs on box_conveyor.toml (tests/capi_cpp.rs compares its T with the Rust
+# API's) and on a free-space scenario; the README's C++ excerpt compiles and runs; valgrind
+# memcheck runs the example on box_conveyor.toml again (about 30 s of the 35 s). `--lib --tests` resolves
+# features as `cargo test` does (dev-dependencies included), so the library is the one
+# `cargo test` already built. The committed header's freshness is tests/capi_header.rs.
+capi: deps
+	cargo build --profile test --lib --tests
+	@mkdir -p $(CAPI_BUILD)
+	$(CC) -std=c99 -fsyntax-only -Wall -Wextra -Wpedantic -Werror -x c include/toppath.h
+	$(CXX) $(CAPI_CXXFLAGS) examples/cpp/main.cpp -o $(CAPI_BUILD)/toppath_example $(CAPI_SHARED_LINK)
+	$(CXX) $(CAPI_CXXFLAGS) examples/cpp/main.cpp -o $(CAPI_BUILD)/toppath_example_static $(CAPI_STATIC_LINK)
+	$(CAPI_BUILD)/toppath_example scenarios/box_conveyor.toml
+	sed -n '/^```cpp$$/,/^```$$/p' README.md | sed '1d;$$d' > $(CAPI_BUILD)/readme_quick_start.inc
+	$(CXX) $(CAPI_CXXFLAGS) -I$(CAPI_BUILD) examples/cpp/readme_quick_start.cpp -o $(CAPI_BUILD)/readme_quick_start $(CAPI_SHARED_LINK)
+	$(CAPI_BUILD)/readme_quick_start
+	$(CAPI_BUILD)/toppath_example_static scenarios/ur5_free_space.toml --intervals 20 --rows 2
+	TOPPATH_CPP_EXAMPLE=$(CURDIR)/$(CAPI_BUILD)/toppath_example cargo test --test capi_cpp -- --ignored
+	$(VALGRIND) $(CAPI_BUILD)/toppath_example scenarios/box_conveyor.toml --rows 2
 
 # Regenerates include/toppath.h from src/capi/ (commit it with the change).
 header:
