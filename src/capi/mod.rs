@@ -759,8 +759,9 @@ pub extern "C" fn toppath_clear_last_error() {
 /// that is not a code. The string is static.
 #[no_mangle]
 pub extern "C" fn toppath_code_name(code: i32) -> *const c_char {
-    ToppathCode::from_i32(code)
-        .map_or(c"unknown", ToppathCode::name)
+    let name = || ToppathCode::from_i32(code).map_or(c"unknown", ToppathCode::name);
+    std::panic::catch_unwind(name)
+        .unwrap_or(c"unknown")
         .as_ptr()
 }
 
@@ -768,14 +769,16 @@ pub extern "C" fn toppath_code_name(code: i32) -> *const c_char {
 /// that is not a status. The string is static.
 #[no_mangle]
 pub extern "C" fn toppath_status_name(status: i32) -> *const c_char {
-    ToppathStatus::from_i32(status)
-        .map_or(c"unknown", ToppathStatus::name)
+    let name = || ToppathStatus::from_i32(status).map_or(c"unknown", ToppathStatus::name);
+    std::panic::catch_unwind(name)
+        .unwrap_or(c"unknown")
         .as_ptr()
 }
 
 /// The version of the library, e.g. `"0.1.0"`. The string is static.
 #[no_mangle]
 pub extern "C" fn toppath_version() -> *const c_char {
+    // A constant: checked at compile time, nothing here runs code that could panic.
     const VERSION: &CStr =
         match CStr::from_bytes_with_nul(concat!(env!("CARGO_PKG_VERSION"), "\0").as_bytes()) {
             Ok(v) => v,
