@@ -24,15 +24,9 @@ use toppath::topp::{
     FreeSpaceSettings, FreeSpaceSolution, ToppError,
 };
 
-fn median(mut v: Vec<f64>) -> f64 {
-    v.sort_by(|a, b| a.total_cmp(b));
-    let n = v.len();
-    if n % 2 == 1 {
-        v[n / 2]
-    } else {
-        0.5 * (v[n / 2 - 1] + v[n / 2])
-    }
-}
+#[path = "support/mod.rs"]
+mod support;
+use support::median;
 
 fn count_arg(args: &[String], name: &str, default: usize) -> usize {
     match args.iter().position(|a| a == name) {

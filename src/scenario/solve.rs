@@ -369,6 +369,30 @@ impl Scenario {
         })
     }
 
+    /// The intervals phase of robot `r`: [`Self::coarse_intervals`] between its progress events.
+    fn intervals_phase(
+        &self,
+        r: usize,
+        scene: &CollisionScene,
+        timing: &Timing,
+        progress: &mut dyn FnMut(&ProgressEvent),
+    ) -> R<Vec<PairIntervals>> {
+        let robot = &self.robots[r];
+        progress(&ProgressEvent::Started {
+            robot: robot.name.clone(),
+            phase: Phase::Intervals,
+        });
+        let intervals = self
+            .coarse_intervals(robot, scene, timing)
+            .map_err(|e| self.collision_error(r, e))?;
+        progress(&ProgressEvent::Finished {
+            robot: robot.name.clone(),
+            phase: Phase::Intervals,
+            summary: intervals_summary(&intervals),
+        });
+        Ok(intervals)
+    }
+
     /// Algorithm I steps 2–3 at `timing`: per pair, the coarse points where it is critical.
     fn coarse_intervals(
         &self,
@@ -446,19 +470,7 @@ impl Scenario {
             let intervals = if scene.pairs.is_empty() {
                 Vec::new()
             } else {
-                progress(&ProgressEvent::Started {
-                    robot: name.clone(),
-                    phase: Phase::Intervals,
-                });
-                let intervals = self
-                    .coarse_intervals(robot, &scene, &free.timing)
-                    .map_err(|e| self.collision_error(r, e))?;
-                progress(&ProgressEvent::Finished {
-                    robot: name.clone(),
-                    phase: Phase::Intervals,
-                    summary: intervals_summary(&intervals),
-                });
-                intervals
+                self.intervals_phase(r, &scene, &free.timing, progress)?
             };
             robots.push(RobotCheck {
                 name,
@@ -645,18 +657,7 @@ impl Scenario {
         }
 
         if self.collision.use_intervals {
-            progress(&ProgressEvent::Started {
-                robot: name.clone(),
-                phase: Phase::Intervals,
-            });
-            let intervals = self
-                .coarse_intervals(robot, &scene, &free.timing)
-                .map_err(|e| self.collision_error(r, e))?;
-            progress(&ProgressEvent::Finished {
-                robot: name.clone(),
-                phase: Phase::Intervals,
-                summary: intervals_summary(&intervals),
-            });
+            self.intervals_phase(r, &scene, &free.timing, progress)?;
         }
 
         progress(&ProgressEvent::Started {

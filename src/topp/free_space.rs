@@ -1,14 +1,13 @@
 //! Solving the free-space problem (5) end to end: sampling, checks, transcription, solve,
 //! timing, independent check.
 
-use super::check::{check_trajectory, CheckReport, CheckSettings};
+use super::check::{CheckReport, CheckSettings};
 use super::error::ToppError;
-use super::feasibility::{check_admissible, start_profile};
-use super::grid::Grid;
+use super::feasibility::start_profile;
 use super::limits::Limits;
-use super::sampling::sample_path;
+use super::pipeline;
 use super::trajectory::Timing;
-use super::transcription::{build_free_space_nlp, lower_limits};
+use super::transcription::build_free_space_nlp;
 use crate::nlp::{
     Multipliers, NlpSolver, NoMonitor, SolveMonitor, SolveStatus, SolveTiming, StartPoint,
 };
@@ -144,83 +143,24 @@ pub fn solve_free_space_with(
     settings: &FreeSpaceSettings,
     monitor: &mut dyn SolveMonitor,
 ) -> Result<FreeSpaceSolution, ToppError> {
-    let started = std::time::Instant::now();
-    if model.dof() == 0 {
-        return Err(ToppError::InvalidSetting {
-            field: "robot".to_string(),
-            reason: format!("robot '{}' has no movable joint", model.name()),
-        });
-    }
-    limits.validate(model.dof())?;
-    if !(settings.tolerance.is_finite() && settings.tolerance >= 0.0) {
-        return Err(ToppError::InvalidSetting {
-            field: "tolerance".to_string(),
-            reason: format!("{} must be a number >= 0", settings.tolerance),
-        });
-    }
-    let grid = match &settings.grid {
-        GridSpec::Uniform(n) => Grid::uniform(*n)?,
-        GridSpec::Nodes(nodes) => Grid::from_nodes(nodes.clone())?,
-    };
-    let samples = sample_path(model, path, &grid, limits)?;
-    let lowered = lower_limits(&grid, &samples, limits);
-    check_admissible(&grid, &lowered, settings.start_speed, settings.end_speed).map_err(
-        |e| match e {
-            ToppError::GravityExceedsTorque {
-                s,
-                joint,
-                lower,
-                upper,
-                gravity_torque,
-                ..
-            } => {
-                let joint_name = model.joints()[joint].name().to_string();
-                ToppError::GravityExceedsTorque {
-                    s,
-                    joint,
-                    joint_name,
-                    gravity_torque,
-                    lower,
-                    upper,
-                }
-            }
-            other => other,
-        },
-    )?;
-    let b_start = start_profile(&grid, &lowered, settings.start_speed, settings.end_speed);
+    let prepared = pipeline::prepare(model, path, limits, settings, std::time::Instant::now())?;
+    let (grid, lowered) = (&prepared.grid, &prepared.lowered);
+    let b_start = start_profile(grid, lowered, settings.start_speed, settings.end_speed);
     let problem = build_free_space_nlp(
-        &grid,
-        &lowered,
+        grid,
+        lowered,
         settings.start_speed,
         settings.end_speed,
         &b_start,
     )?;
     let solution = solver.solve_monitored(&problem.nlp, &StartPoint::default(), monitor)?;
-
     let b: Vec<f64> = problem.b.indices().map(|i| solution.x[i]).collect();
-    let timing = Timing::new(&grid, &b)?;
-    let midpoint_torques = samples
-        .midpoints
-        .iter()
-        .enumerate()
-        .map(|(k, p)| {
-            let b_mid = 0.5 * (timing.b[k] + timing.b[k + 1]);
-            (0..model.dof())
-                .map(|i| p.m[i] * timing.a[k] + p.c[i] * b_mid + p.g[i])
-                .collect()
-        })
-        .collect();
-    let check = check_trajectory(model, path, &timing, limits, &settings.check)?;
-    Ok(FreeSpaceSolution {
+    let outcome = pipeline::BackendOutcome {
+        backend: "Ipopt",
         status: solution.status,
-        duration: timing.duration(),
-        timing,
-        midpoint_torques,
         iterations: solution.iterations,
-        solve_timing: solution.timing,
-        total_seconds: started.elapsed().as_secs_f64(),
+        timing: solution.timing,
         multipliers: solution.multipliers,
-        check,
-        tolerance: settings.tolerance,
-    })
+    };
+    pipeline::finish(model, path, limits, settings, &prepared, &b, outcome)
 }

@@ -1,10 +1,10 @@
 //! The steps every free-space backend shares: before the solve (validation, grid, sampling,
 //! lowering, admissibility) and after it (timing, midpoint torques, the independent check).
 //!
-//! [`super::solve_free_space_with`] (Ipopt and any [`crate::nlp::NlpSolver`]) runs the same
-//! steps inline; the native ([`super::reachability`]) and conic ([`super::socp`]) backends use
-//! these helpers, so that every backend sees exactly the same grid, rows and bounds and is
-//! judged by the same checker.
+//! [`super::solve_free_space_with`] (Ipopt and any [`crate::nlp::NlpSolver`]), the native
+//! ([`super::reachability`]) and the conic ([`super::socp`]) backends all use these helpers, so
+//! that every backend sees exactly the same grid, rows and bounds and is judged by the same
+//! checker.
 
 use std::time::Instant;
 
