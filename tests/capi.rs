@@ -168,6 +168,17 @@ fn samples(
     (t, s, sdot, q, qd, qdd, tau)
 }
 
+/// Two solves of the same problem agree to round-off: MUMPS's SCOTCH ordering (the default,
+/// see `IpoptOptions::with_banded_mumps`) is multi-threaded and not bit-reproducible, so
+/// repeated solves may differ in the last bits (measured: 4e-16 relative on box_conveyor's T).
+/// A plumbing error (wrong robot, setting or field) differs by far more.
+fn assert_same_solve(c_api: f64, rust_api: f64) {
+    assert!(
+        (c_api - rust_api).abs() <= 1e-12 * rust_api.abs().max(1e-3),
+        "C API {c_api} vs Rust API {rust_api}"
+    );
+}
+
 #[test]
 fn a_free_space_solve_gives_the_rust_api_result_and_samples() {
     let h = from_string(UR5);
@@ -180,8 +191,8 @@ fn a_free_space_solve_gives_the_rust_api_result_and_samples() {
     assert_eq!(r.status, RobotStatus::Certified);
     assert_eq!(status(&h), ToppathStatus::Certified);
     assert_eq!(robot_status(&h, 0), ToppathStatus::Certified);
-    // The same NLP, solved the same way: equal to the last bit.
-    assert_eq!(duration(&h, 0), r.duration);
+    // The same NLP, solved the same way.
+    assert_same_solve(duration(&h, 0), r.duration);
     let (mut iterations, mut clearance) = (0, 0.0);
     unsafe {
         assert_eq!(
@@ -202,15 +213,29 @@ fn a_free_space_solve_gives_the_rust_api_result_and_samples() {
     let (t, s, sdot, q, qd, qdd, tau) = samples(&h, 0, rate);
     assert_eq!(t.len(), expected.len());
     let dof = 6;
+    let close = |a: &[f64], b: &[f64], what: &str, i: usize| {
+        assert_eq!(a.len(), b.len());
+        for (x, y) in a.iter().zip(b) {
+            assert!(
+                (x - y).abs() <= 1e-9 * y.abs().max(1.0),
+                "{what} at sample {i}: {x} vs {y}"
+            );
+        }
+    };
     for (i, e) in expected.iter().enumerate() {
-        assert_eq!((t[i], s[i], sdot[i]), (e.path.t, e.path.s, e.path.sdot));
+        close(
+            &[t[i], s[i], sdot[i]],
+            &[e.path.t, e.path.s, e.path.sdot],
+            "t, s, sdot",
+            i,
+        );
         let row = i * dof..(i + 1) * dof;
-        assert_eq!(&q[row.clone()], e.q.as_slice());
-        assert_eq!(&qd[row.clone()], e.qdot.as_slice());
-        assert_eq!(&qdd[row.clone()], e.qddot.as_slice());
-        assert_eq!(&tau[row], e.tau.as_slice());
+        close(&q[row.clone()], e.q.as_slice(), "q", i);
+        close(&qd[row.clone()], e.qdot.as_slice(), "qdot", i);
+        close(&qdd[row.clone()], e.qddot.as_slice(), "qddot", i);
+        close(&tau[row], e.tau.as_slice(), "tau", i);
     }
-    assert_eq!(t[t.len() - 1], r.duration);
+    assert_same_solve(t[t.len() - 1], r.duration);
 
     // The JSON is the scenario result's.
     let mut length = 0;
@@ -226,7 +251,7 @@ fn a_free_space_solve_gives_the_rust_api_result_and_samples() {
     assert_eq!(code, ToppathCode::Ok);
     let json: serde_json::Value =
         serde_json::from_slice(&buffer[..length]).expect("the copy is JSON");
-    assert_eq!(json["robots"][0]["T"], serde_json::json!(r.duration));
+    assert_eq!(json["robots"][0]["T"], serde_json::json!(duration(&h, 0)));
     assert_eq!(json["certified"], true);
 }
 
@@ -240,7 +265,7 @@ fn box_conveyor_through_the_c_api_is_the_rust_api_result() {
         .unwrap();
     let r = reference.robot("panda").unwrap();
     assert_eq!(status(&h), ToppathStatus::Certified);
-    assert_eq!(duration(&h, 0), r.duration);
+    assert_same_solve(duration(&h, 0), r.duration);
     let mut clearance = 0.0;
     unsafe {
         assert_eq!(
@@ -248,7 +273,7 @@ fn box_conveyor_through_the_c_api_is_the_rust_api_result() {
             ToppathCode::Ok
         );
     }
-    assert_eq!(clearance, r.min_clearance());
+    assert_same_solve(clearance, r.min_clearance());
     assert!(clearance >= 0.01 - 1e-4, "{clearance}");
     // The README's figure: T = 1.5579 s.
     assert!((r.duration - 1.5579).abs() < 1e-3, "{}", r.duration);
@@ -330,7 +355,7 @@ fn options_are_validated_and_applied_and_discard_results() {
             .robots[0]
             .clone()
     };
-    assert_eq!(duration(&h, 0), solve_text(UR5).duration);
+    assert_same_solve(duration(&h, 0), solve_text(UR5).duration);
 
     // A valid option discards the result; the next solve uses it.
     unsafe {
@@ -354,7 +379,7 @@ fn options_are_validated_and_applied_and_discard_results() {
     unsafe { assert_eq!(toppath_set_max_iterations(h.0, 3000), ToppathCode::Ok) };
     solve(&h);
     let n30 = solve_text(&UR5.replace("intervals = 20", "intervals = 30"));
-    assert_eq!(duration(&h, 0), n30.duration);
+    assert_same_solve(duration(&h, 0), n30.duration);
     assert_ne!(n30.duration, solve_text(UR5).duration);
 }
 

@@ -45,5 +45,10 @@ fn the_cpp_example_prints_the_rust_api_result() {
         .solve(&mut |_| {})
         .unwrap();
     let expected = result.robot("panda").unwrap().duration;
-    assert_eq!(printed, expected, "the C++ program's T is the Rust API's");
+    // Equal to round-off: two solves may differ in the last bits (MUMPS's threaded SCOTCH
+    // ordering, see `IpoptOptions::with_banded_mumps`).
+    assert!(
+        (printed - expected).abs() <= 1e-12 * expected,
+        "the C++ program's T {printed} is the Rust API's {expected}"
+    );
 }

@@ -16,8 +16,8 @@ use crate::robot::RobotModel;
 use crate::solvers::ipopt::{IpoptOptions, IpoptSolver, MuStrategy};
 use crate::topp::{
     check_admissible, check_times, check_trajectory, lower_limits, sample_path,
-    solve_free_space_with, CheckReport, CheckSettings, FreeSpaceSettings, Grid, GridSpec, Limits,
-    Timing,
+    solve_free_space_by, CheckReport, CheckSettings, FreeSpaceBackend, FreeSpaceSettings, Grid,
+    GridSpec, Limits, Timing,
 };
 
 use super::clearance::{scan_clearance, ClearanceScan, PairClearance};
@@ -46,8 +46,9 @@ pub struct CollisionSettings {
     /// Coarse grid of the interval search (intervals in `s`). Default 10.
     pub coarse_intervals: usize,
     /// A pair is critical at a coarse `s` where the robot body there comes closer than
-    /// `ε + margin` (m) to the obstacle at the free-space time or at any time of the obstacle's
-    /// motion up to 1.5 times the start duration. Default 0.1.
+    /// `ε + margin` (m) to the obstacle at any time the motion may pass `s`: between the
+    /// free-space and the collision-free start timings, widened by a tenth of the start
+    /// duration. Default 0.1.
     pub interval_margin: f64,
     /// Certification tolerance: a motion is certified when every pair keeps `ε − tolerance`
     /// (m) on the fine time grid. Default 1e-4.
@@ -61,13 +62,21 @@ pub struct CollisionSettings {
     /// The timing the first collision solve starts from. Default
     /// [`CollisionStart::ClearedFreeSpace`].
     pub start: CollisionStart,
+    /// The solver of the free-space step (problem (5) on the same grid and limits), whose
+    /// timing gives the collision intervals and the collision-free start. Default
+    /// [`FreeSpaceBackend::Reachability`] (the native solver: same `T` as Ipopt to 1e-10 on
+    /// these grids, 0.02 ms instead of 8 ms at N = 50, `BENCHMARKS.md`); the free-space Ipopt
+    /// options are [`crate::topp::FreeSpaceSettings::default_ipopt`].
+    pub free_space: FreeSpaceBackend,
     /// Ipopt options of the collision solve. Default [`CollisionSettings::default_ipopt`].
     pub ipopt: IpoptOptions,
 }
 
 impl CollisionSettings {
     /// Ipopt options for problem (13): `tol = 1e-8`, `bound_relax_factor = 0` (b, e ≥ 0 kept
-    /// exactly; DESIGN.md §4), adaptive barrier, 1000 iterations at most.
+    /// exactly; DESIGN.md §4), adaptive barrier, 1000 iterations at most, and MUMPS tuned for
+    /// banded systems ([`IpoptOptions::with_banded_mumps`]; box_conveyor `γ_t = 1`: 4.5 ->
+    /// 2.2 ms per iteration, same iterations and solution, `examples/bench_collision.rs`).
     pub fn default_ipopt() -> IpoptOptions {
         IpoptOptions {
             tolerance: 1e-8,
@@ -76,6 +85,7 @@ impl CollisionSettings {
             max_iterations: 1000,
             ..IpoptOptions::default()
         }
+        .with_banded_mumps()
     }
 }
 
@@ -95,6 +105,7 @@ impl Default for CollisionSettings {
             check: CheckSettings::default(),
             max_rounds: 8,
             start: CollisionStart::ClearedFreeSpace,
+            free_space: FreeSpaceBackend::Reachability,
             ipopt: Self::default_ipopt(),
         }
     }
@@ -258,15 +269,7 @@ pub fn solve_collision_with(
         tolerance: settings.limit_tolerance,
         ..FreeSpaceSettings::default()
     };
-    let fs_solver = IpoptSolver::new(fs_settings.ipopt.clone())?;
-    let free = solve_free_space_with(
-        &fs_solver,
-        model,
-        path,
-        limits,
-        &fs_settings,
-        &mut NoMonitor,
-    )?;
+    let free = solve_free_space_by(&settings.free_space, model, path, limits, &fs_settings)?;
     if !free.status.is_success() {
         return Err(CollisionError::InvalidSetting {
             field: "limits".to_string(),
@@ -380,11 +383,11 @@ pub fn solve_collision_with(
     };
 
     // 2–3. Collision intervals on a coarse grid in s: where a robot body at q(s) comes within
-    // ε + margin of the obstacle at any time the motion may pass there (the free-space time at
-    // s, and a sweep over the obstacle's motion up to 1.5 times the slower of the start and
-    // free-space durations), since the solution passes each s at a time that is not known yet.
+    // ε + margin of the obstacle at any time the motion may pass s. No timing passes s earlier
+    // than the time-optimal free-space one, and the solution starts from the collision-free
+    // start timing and speeds up from there, so the times that matter lie between the two
+    // (widened a little); certification catches the rare solution that leaves the window.
     let active = if settings.use_intervals {
-        let horizon = 1.5 * start.duration().max(free.duration);
         collision_intervals(
             model,
             path,
@@ -392,7 +395,7 @@ pub fn solve_collision_with(
             settings,
             &disc.grid,
             &free.timing,
-            horizon,
+            &start,
         )?
     } else {
         vec![vec![true; n + 1]; scene.pairs.len()]
@@ -598,12 +601,17 @@ pub fn solve_collision_with(
     )
 }
 
-/// Time samples of the interval search's sweep over the obstacle motions.
-const SWEEP_SAMPLES: usize = 200;
+/// Time samples of the interval search's sweep over the obstacle motions, per coarse point.
+const SWEEP_SAMPLES: usize = 50;
+
+/// The interval search's time window at `s` is `[t_free(s), t_start(s)]` widened by this
+/// fraction of the start duration on each side.
+const SWEEP_PAD: f64 = 0.1;
 
 /// The nodes to constrain per pair: for each coarse point `s_j` where the pair comes within
-/// `ε + interval_margin` at the free-space time or at any of [`SWEEP_SAMPLES`] times in
-/// `[0, horizon]` (one time for a static obstacle), the nodes of `[s_{j−1}, s_{j+1}]`.
+/// `ε + interval_margin` at any of [`SWEEP_SAMPLES`] times spanning the window
+/// `[t_free(s_j), t_start(s_j)]` (widened by [`SWEEP_PAD`]; one time for a static obstacle),
+/// the nodes of `[s_{j−1}, s_{j+1}]`.
 fn collision_intervals(
     model: &RobotModel,
     path: &dyn GeometricPath,
@@ -611,7 +619,7 @@ fn collision_intervals(
     settings: &CollisionSettings,
     grid: &Grid,
     free: &Timing,
-    horizon: f64,
+    start: &Timing,
 ) -> Result<Vec<Vec<bool>>, CollisionError> {
     let coarse: Vec<f64> = (0..=settings.coarse_intervals)
         .map(|j| j as f64 / settings.coarse_intervals as f64)
@@ -619,18 +627,21 @@ fn collision_intervals(
     let mut active = vec![vec![false; grid.nodes().len()]; scene.pairs.len()];
     let mut data = RobotData::new(model);
     let mut point = PathPoint::zeros(model.dof());
+    let pad = SWEEP_PAD * start.duration().max(free.duration());
     for (j, &s) in coarse.iter().enumerate() {
         path.evaluate_into(s, &mut point)
             .map_err(|e| CollisionError::Evaluation(format!("path at s = {s}: {e}")))?;
         let poses = scene.body_poses(model, &mut data, point.q.as_slice())?;
-        let t_free = free.time_at_s(s);
+        let (t_free, t_start) = (free.time_at_s(s), start.time_at_s(s));
+        let earliest = (t_free.min(t_start) - pad).max(0.0);
+        let latest = t_free.max(t_start) + pad;
         for (i, p) in scene.pairs.iter().enumerate() {
             let motion = scene.obstacles[p.obstacle].motion();
             let times: Vec<f64> = if matches!(motion, Motion::Static(_)) {
                 vec![0.0]
             } else {
-                std::iter::once(t_free)
-                    .chain((0..=SWEEP_SAMPLES).map(|m| horizon * m as f64 / SWEEP_SAMPLES as f64))
+                (0..=SWEEP_SAMPLES)
+                    .map(|m| earliest + (latest - earliest) * m as f64 / SWEEP_SAMPLES as f64)
                     .collect()
             };
             let near = times.iter().any(|&t| {

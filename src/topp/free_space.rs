@@ -48,9 +48,9 @@ impl FreeSpaceSettings {
     /// `tol = 1e-9`, `bound_relax_factor = 0` (iterates stay inside `b ≥ 0`), adaptive barrier
     /// update, no automatic NLP scaling (the transcription scales
     /// rows and objective itself; Ipopt's gradient-based scaling made it stop 7e-6 short of the
-    /// optimum at N = 1000), and MUMPS without its own matrix scaling
-    /// (`mumps_scaling = 0`, `mumps_permuting_scaling = 0`; the rows are already scaled to O(1),
-    /// and MUMPS's scaling cost more than half of each iteration at N = 1000, measured with
+    /// optimum at N = 1000), and MUMPS tuned for banded systems
+    /// ([`IpoptOptions::with_banded_mumps`]: nested-dissection ordering, no matrix scaling, no
+    /// unneeded refinement; 3x faster per iteration at N = 1000, measured with
     /// `examples/bench_free_space.rs`).
     pub fn default_ipopt() -> IpoptOptions {
         IpoptOptions {
@@ -61,8 +61,7 @@ impl FreeSpaceSettings {
         }
         .with_option("nlp_scaling_method", OptionValue::Str("none".to_string()))
         .with_option("mehrotra_algorithm", OptionValue::Str("yes".to_string()))
-        .with_option("mumps_scaling", OptionValue::Int(0))
-        .with_option("mumps_permuting_scaling", OptionValue::Int(0))
+        .with_banded_mumps()
     }
 
     /// `N` uniform intervals, other fields default.

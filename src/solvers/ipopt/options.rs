@@ -149,6 +149,33 @@ impl IpoptOptions {
         self
     }
 
+    /// Adds the MUMPS settings measured fastest on toppath's KKT systems (banded timing rows
+    /// plus small dual blocks, rows scaled to O(1) by the transcriptions), with Debian's
+    /// Ipopt 3.11 and MUMPS 5.5 on the project's 2-core machine:
+    ///
+    /// - `mumps_pivot_order = 3` (SCOTCH nested dissection instead of MUMPS's automatic
+    ///   choice, AMD here): an assembly tree of few, larger fronts instead of a chain of
+    ///   thousands of tiny ones, whose per-front overhead dominated MUMPS's factorisation and
+    ///   solve; free space N = 50 / 1000 per iteration 1.8 / 21.9 ms -> 1.0 / 6.0 ms;
+    /// - `min_refinement_steps = 0`: no iterative-refinement back-solve when the first solve's
+    ///   residual already meets `residual_ratio_max` (Ipopt still refines when it does not);
+    ///   about a third of the back-solves;
+    /// - `mumps_scaling = 0`, `mumps_permuting_scaling = 0`: no matrix scaling by MUMPS (the
+    ///   rows are scaled already); the collision problem's factorisation 1.25 -> 0.6 ms.
+    ///
+    /// Iteration counts and solutions are unchanged on the benchmark problems (same `T` to
+    /// the printed digits); see `BENCHMARKS.md`. SCOTCH orders with threads, so repeated
+    /// solves agree to round-off but not always to the last bit (box_conveyor's `T` varies by
+    /// 4e-16 relative between runs). For bit-reproducible runs, put
+    /// `mumps_pivot_order = 7` after this (MUMPS's automatic, deterministic choice; about 1.5x
+    /// slower per iteration here).
+    pub fn with_banded_mumps(self) -> Self {
+        self.with_option("mumps_pivot_order", OptionValue::Int(3))
+            .with_option("min_refinement_steps", OptionValue::Int(0))
+            .with_option("mumps_scaling", OptionValue::Int(0))
+            .with_option("mumps_permuting_scaling", OptionValue::Int(0))
+    }
+
     /// Checks the typed fields; Ipopt checks the rest when the solve starts.
     pub fn validate(&self) -> Result<(), SolveError> {
         let positive = |name: &str, v: f64| {
