@@ -168,10 +168,10 @@ fn samples(
     (t, s, sdot, q, qd, qdd, tau)
 }
 
-/// Two solves of the same problem agree to round-off: MUMPS's SCOTCH ordering (the default,
-/// see `IpoptOptions::with_banded_mumps`) is multi-threaded and not bit-reproducible, so
-/// repeated solves may differ in the last bits (measured: 4e-16 relative on box_conveyor's T).
-/// A plumbing error (wrong robot, setting or field) differs by far more.
+/// Two solves of the same problem agree to round-off. The free-space solves order MUMPS's
+/// KKT systems with SCOTCH (`IpoptOptions::with_nested_dissection`), which is multi-threaded
+/// and not bit-reproducible in general (bit-identical in every measured free-space run, but
+/// not guaranteed); a plumbing error (wrong robot, setting or field) differs by far more.
 fn assert_same_solve(c_api: f64, rust_api: f64) {
     assert!(
         (c_api - rust_api).abs() <= 1e-12 * rust_api.abs().max(1e-3),

@@ -46,7 +46,7 @@ fn the_cpp_example_prints_the_rust_api_result() {
         .unwrap();
     let expected = result.robot("panda").unwrap().duration;
     // Equal to round-off: two solves may differ in the last bits (MUMPS's threaded SCOTCH
-    // ordering, see `IpoptOptions::with_banded_mumps`).
+    // ordering of the free-space solves, see `IpoptOptions::with_nested_dissection`).
     assert!(
         (printed - expected).abs() <= 1e-12 * expected,
         "the C++ program's T {printed} is the Rust API's {expected}"

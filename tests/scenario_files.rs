@@ -270,7 +270,7 @@ fn toppath_check_prints_the_model_and_the_intervals() {
     assert!(text.contains("pairs: 1"), "{text}");
     assert!(text.contains("free space: T = 0.8751"), "{text}");
     assert!(text.contains("collision intervals"), "{text}");
-    assert!(text.contains("s in [0.40, 1.00]"), "{text}");
+    assert!(text.contains("s in [0.40, 0.90]"), "{text}");
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.contains("[panda] free space"), "{err}");
 }

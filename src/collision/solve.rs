@@ -13,7 +13,7 @@ use crate::geometry::{distance, separating_duals_placed, Motion};
 use crate::nlp::{NlpSolver, NoMonitor, SolveMonitor, SolveStatus, StartPoint};
 use crate::path::{GeometricPath, PathPoint};
 use crate::robot::RobotModel;
-use crate::solvers::ipopt::{IpoptOptions, IpoptSolver, MuStrategy};
+use crate::solvers::ipopt::{IpoptOptions, IpoptSolver, MuStrategy, OptionValue};
 use crate::topp::{
     check_admissible, check_times, check_trajectory, lower_limits, sample_path,
     solve_free_space_by, CheckReport, CheckSettings, FreeSpaceBackend, FreeSpaceSettings, Grid,
@@ -48,7 +48,9 @@ pub struct CollisionSettings {
     /// A pair is critical at a coarse `s` where the robot body there comes closer than
     /// `ε + margin` (m) to the obstacle at any time the motion may pass `s`: between the
     /// free-space and the collision-free start timings, widened by a tenth of the start
-    /// duration. Default 0.1.
+    /// duration. Default 0.05 (two_robots: 88 constrained (pair, node)s instead of 124 with
+    /// 0.1, and 74 / 69 Ipopt iterations instead of 76 / 85 for the two priorities; a pair
+    /// that comes closer elsewhere is added by certification).
     pub interval_margin: f64,
     /// Certification tolerance: a motion is certified when every pair keeps `ε − tolerance`
     /// (m) on the fine time grid. Default 1e-4.
@@ -74,9 +76,14 @@ pub struct CollisionSettings {
 
 impl CollisionSettings {
     /// Ipopt options for problem (13): `tol = 1e-8`, `bound_relax_factor = 0` (b, e ≥ 0 kept
-    /// exactly; DESIGN.md §4), adaptive barrier, 1000 iterations at most, and MUMPS tuned for
-    /// banded systems ([`IpoptOptions::with_banded_mumps`]; box_conveyor `γ_t = 1`: 4.5 ->
-    /// 2.2 ms per iteration, same iterations and solution, `examples/bench_collision.rs`).
+    /// exactly; DESIGN.md §4), adaptive barrier, 1000 iterations at most, and MUMPS without
+    /// its own scaling or unneeded refinement ([`IpoptOptions::with_lean_mumps`]), but with its
+    /// deterministic ordering: SCOTCH's ([`IpoptOptions::with_nested_dissection`]) would be
+    /// about 1.7x faster per iteration here but makes iterates and iteration counts depend on
+    /// the run. `mu_min = 1e-9`, a tenth of `tol`, instead of Ipopt's 1e-11: the adaptive
+    /// barrier update otherwise drops to 1e-11 while the dual infeasibility of the degenerate
+    /// dual variables still stalls near 1e-3 (box_conveyor `γ_t = 1`: 82 → 66 iterations;
+    /// two_robots with intervals 74 / 69 → 70 / 68 for the two priorities).
     pub fn default_ipopt() -> IpoptOptions {
         IpoptOptions {
             tolerance: 1e-8,
@@ -85,7 +92,8 @@ impl CollisionSettings {
             max_iterations: 1000,
             ..IpoptOptions::default()
         }
-        .with_banded_mumps()
+        .with_lean_mumps()
+        .with_option("mu_min", OptionValue::Num(1e-9))
     }
 }
 
@@ -99,7 +107,7 @@ impl Default for CollisionSettings {
             end_speed: 0.0,
             use_intervals: true,
             coarse_intervals: 10,
-            interval_margin: 0.1,
+            interval_margin: 0.05,
             clearance_tolerance: 1e-4,
             limit_tolerance: 1e-4,
             check: CheckSettings::default(),

@@ -434,7 +434,7 @@ pub struct ProblemEntry {
     pub use_intervals: bool,
     /// Coarse grid of the interval search. Default 10.
     pub coarse_intervals: i64,
-    /// Margin of the interval search (m). Default 0.1.
+    /// Margin of the interval search (m). Default 0.05 ([`CollisionSettings::interval_margin`]).
     pub interval_margin: f64,
     /// Certification tolerance on clearances (m). Default 1e-4.
     pub clearance_tolerance: f64,

@@ -46,14 +46,15 @@
 //! [`crate::geometry::Waypoints`] motion is constant after its last time). Grid: [`INTERVALS`]
 //! = 50 path intervals for both robots.
 //!
-//! Collision intervals ([`collision_settings`]): the library's default margin, 0.1 m. The
+//! Collision intervals ([`collision_settings`]): the library's default margin, 0.05 m. The
 //! follower does not pass the crossing when its free-space timing would (there both robots
 //! reach it together, s = 0.4–0.6): it waits earlier on its path, at s ≈ 0.22, where the
 //! leader's end effector sweeps past it at 0.02 m. The interval search therefore looks at each
-//! coarse s against the leader over its whole motion (not only at the follower's free-space
-//! time at s), which flags s ∈ [0.1, 0.4] as well; 134 of the 204 (pair, node) combinations
-//! are constrained. (Measured before that change, with only the free-space time: margin 0.1 →
-//! Ipopt's iteration limit in round 5, clearance −0.071 m; only margins of 0.35–0.5 m worked.)
+//! coarse s against the leader at every time the follower may pass s, from its free-space
+//! time to its (3.25× slower) collision-free start time, not only at the free-space time;
+//! 88 of the 204 (pair, node) combinations are constrained. (Measured before the window, with
+//! only the free-space time: margin 0.1 → Ipopt's iteration limit in round 5, clearance
+//! −0.071 m; only margins of 0.35–0.5 m worked.)
 
 use std::f64::consts::PI;
 
@@ -101,7 +102,7 @@ pub const INTERVALS: usize = 50;
 /// Margin of the collision intervals (m, [`CollisionSettings::interval_margin`], the library's
 /// default): a pair is constrained near the coarse nodes where it comes closer than
 /// `EPS + INTERVAL_MARGIN` (see the module documentation).
-pub const INTERVAL_MARGIN: f64 = 0.1;
+pub const INTERVAL_MARGIN: f64 = 0.05;
 /// Rate at which the leader's body poses are sampled for the follower's obstacles (Hz).
 pub const SAMPLE_RATE_HZ: f64 = 1000.0;
 

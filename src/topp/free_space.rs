@@ -49,9 +49,9 @@ impl FreeSpaceSettings {
     /// update, no automatic NLP scaling (the transcription scales
     /// rows and objective itself; Ipopt's gradient-based scaling made it stop 7e-6 short of the
     /// optimum at N = 1000), and MUMPS tuned for banded systems
-    /// ([`IpoptOptions::with_banded_mumps`]: nested-dissection ordering, no matrix scaling, no
-    /// unneeded refinement; 3x faster per iteration at N = 1000, measured with
-    /// `examples/bench_free_space.rs`).
+    /// ([`IpoptOptions::with_lean_mumps`], [`IpoptOptions::with_nested_dissection`]: no matrix
+    /// scaling, no unneeded refinement, nested-dissection ordering; 3.5x faster per iteration
+    /// at N = 1000, measured with `examples/bench_free_space.rs`).
     pub fn default_ipopt() -> IpoptOptions {
         IpoptOptions {
             tolerance: 1e-9,
@@ -61,7 +61,8 @@ impl FreeSpaceSettings {
         }
         .with_option("nlp_scaling_method", OptionValue::Str("none".to_string()))
         .with_option("mehrotra_algorithm", OptionValue::Str("yes".to_string()))
-        .with_banded_mumps()
+        .with_lean_mumps()
+        .with_nested_dissection()
     }
 
     /// `N` uniform intervals, other fields default.

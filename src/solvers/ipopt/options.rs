@@ -149,31 +149,39 @@ impl IpoptOptions {
         self
     }
 
-    /// Adds the MUMPS settings measured fastest on toppath's KKT systems (banded timing rows
-    /// plus small dual blocks, rows scaled to O(1) by the transcriptions), with Debian's
-    /// Ipopt 3.11 and MUMPS 5.5 on the project's 2-core machine:
+    /// Adds MUMPS settings for toppath's KKT systems, whose rows the transcriptions scale to
+    /// O(1) themselves (measured with Debian's Ipopt 3.11 and MUMPS 5.5 on the project's
+    /// 2-core machine, `examples/bench_free_space.rs`, `examples/bench_collision.rs`):
     ///
-    /// - `mumps_pivot_order = 3` (SCOTCH nested dissection instead of MUMPS's automatic
-    ///   choice, AMD here): an assembly tree of few, larger fronts instead of a chain of
-    ///   thousands of tiny ones, whose per-front overhead dominated MUMPS's factorisation and
-    ///   solve; free space N = 50 / 1000 per iteration 1.8 / 21.9 ms -> 1.0 / 6.0 ms;
+    /// - `mumps_scaling = 0`, `mumps_permuting_scaling = 0`: no matrix scaling by MUMPS; it
+    ///   cost more than half of each free-space iteration at N = 1000, and the collision
+    ///   problem's factorisation took twice as long with it;
     /// - `min_refinement_steps = 0`: no iterative-refinement back-solve when the first solve's
     ///   residual already meets `residual_ratio_max` (Ipopt still refines when it does not);
-    ///   about a third of the back-solves;
-    /// - `mumps_scaling = 0`, `mumps_permuting_scaling = 0`: no matrix scaling by MUMPS (the
-    ///   rows are scaled already); the collision problem's factorisation 1.25 -> 0.6 ms.
+    ///   about a third of the back-solves.
     ///
-    /// Iteration counts and solutions are unchanged on the benchmark problems (same `T` to
-    /// the printed digits); see `BENCHMARKS.md`. SCOTCH orders with threads, so repeated
-    /// solves agree to round-off but not always to the last bit (box_conveyor's `T` varies by
-    /// 4e-16 relative between runs). For bit-reproducible runs, put
-    /// `mumps_pivot_order = 7` after this (MUMPS's automatic, deterministic choice; about 1.5x
-    /// slower per iteration here).
-    pub fn with_banded_mumps(self) -> Self {
-        self.with_option("mumps_pivot_order", OptionValue::Int(3))
-            .with_option("min_refinement_steps", OptionValue::Int(0))
+    /// Deterministic: the same problem gives the same iterates bit for bit.
+    pub fn with_lean_mumps(self) -> Self {
+        self.with_option("min_refinement_steps", OptionValue::Int(0))
             .with_option("mumps_scaling", OptionValue::Int(0))
             .with_option("mumps_permuting_scaling", OptionValue::Int(0))
+    }
+
+    /// Orders the KKT system with SCOTCH's nested dissection (`mumps_pivot_order = 3`)
+    /// instead of MUMPS's automatic choice (AMD here). On banded systems AMD gives a chain of
+    /// thousands of tiny fronts whose per-front overhead dominates MUMPS; SCOTCH's amalgamated
+    /// blocks cut the free-space problem's time per iteration from 1.8 / 21.9 ms to 1.0 / 6.0 ms
+    /// at N = 50 / 1000 (with [`IpoptOptions::with_lean_mumps`]).
+    ///
+    /// Not bit-reproducible in general: SCOTCH 7 orders with threads and its own random state,
+    /// so the ordering, and with it the last bits of the iterates, can depend on the run and on
+    /// the solves before it in the process. On the free-space problem (a band) the solutions
+    /// were bit-identical over 18 solves at each of N = 50, 100, 500, 1000; on the collision
+    /// problem they were not (`T` varied by 4e-16 relative and the two_robots all-nodes solve
+    /// took 80 or 88 iterations), which is why [`crate::collision::CollisionSettings`] does not
+    /// use it.
+    pub fn with_nested_dissection(self) -> Self {
+        self.with_option("mumps_pivot_order", OptionValue::Int(3))
     }
 
     /// Checks the typed fields; Ipopt checks the rest when the solve starts.
