@@ -77,18 +77,23 @@ fn run() -> Result<ExitCode, String> {
     Ok(ExitCode::SUCCESS)
 }
 
-/// One table row: rounds, iterations and free-space iterations of the first run, median solve
-/// and pipeline times.
+/// One table row: rounds, iterations and free-space iterations of the first run ("native" for
+/// the default free-space step, which has none), median solve and pipeline times.
 fn print_row(name: &str, runs: &[CollisionSolution]) {
     let solve = median(runs.iter().map(|r| r.solve_seconds).collect());
     let pipeline = median(runs.iter().map(|r| r.total_seconds).collect());
     let first = &runs[0];
+    // The free-space step's Ipopt iterations; the native default has none.
+    let free_space_iterations = match first.free_space_iterations {
+        0 => "native".to_string(),
+        n => n.to_string(),
+    };
     println!(
         "{:<26} {:>6} {:>6} {:>7} {:>11.1} {:>9.2} {:>13.1} {:>10}",
         name,
         first.rounds.len(),
         first.iterations,
-        first.free_space_iterations,
+        free_space_iterations,
         1e3 * solve,
         1e3 * solve / first.iterations.max(1) as f64,
         1e3 * pipeline,

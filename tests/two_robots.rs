@@ -3,7 +3,8 @@
 //! grid and no faster than its free-space one; collision intervals save iterations and lose no
 //! time; swapping the priority gives the same times (the scene is symmetric).
 //!
-//! The reference figures (T_B = 1.3376 s, 40 against 122 iterations) were measured with
+//! The reference figures (T_B = 1.3336 s, 70 against 88 iterations for priority A, 68 against 106
+//! for priority B, on 2026-12-13) were measured with
 //! `cargo run --release --example two_robots` and are documented in the scenario module; the
 //! tests assert the properties, not the figures, except the symmetric swap.
 

@@ -25,7 +25,7 @@
 //! in time and meet head on at mid-motion: the end-effector tubes overlap by 0.062 m (fine-grid
 //! clearance −0.0621 m). With priority A, B waits before the crossing (around s = 0.22, where
 //! A's end effector passes 0.0227 m from B's at t ≈ 0.67 s) and follows A through it:
-//! T_B = 1.3376 s. The scene is symmetric under the exchange of the robots (the rotation by π
+//! T_B = 1.3336 s. The scene is symmetric under the exchange of the robots (the rotation by π
 //! about the vertical axis through (0.6, 0, 0)), so both priority orders give the same times,
 //! as the paper notes for its example.
 //!
