@@ -275,6 +275,38 @@ fn toppath_check_prints_the_model_and_the_intervals() {
     assert!(err.contains("[panda] free space"), "{err}");
 }
 
+/// `toppath … | head`: standard output and error closed before the program writes to them.
+/// The solve still finishes, writes its files and reports through the exit code; no panic
+/// (exit code 101).
+#[test]
+fn toppath_survives_closed_output_pipes() {
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("scenario_files_closed_pipes");
+    let _ = std::fs::remove_dir_all(&dir);
+    for args in [
+        vec!["check", "scenarios/ur5_free_space.toml"],
+        vec![
+            "solve",
+            "scenarios/ur5_free_space.toml",
+            "-o",
+            dir.to_str().unwrap(),
+        ],
+    ] {
+        let mut child = Command::new(env!("CARGO_BIN_EXE_toppath"))
+            .args(&args)
+            .current_dir(common::repo())
+            .stdout(std::process::Stdio::piped())
+            .stderr(std::process::Stdio::piped())
+            .spawn()
+            .expect("the toppath binary runs");
+        // Close the reading ends: every write of the child fails with a broken pipe.
+        drop(child.stdout.take());
+        drop(child.stderr.take());
+        let status = child.wait().unwrap();
+        assert_eq!(status.code(), Some(0), "toppath {args:?}");
+    }
+    assert!(dir.join("result.json").is_file());
+}
+
 #[test]
 fn the_free_space_scenarios_solve_and_certify() {
     // The UR5 file through the CLI.

@@ -58,6 +58,21 @@ enum Command {
     },
 }
 
+/// `println!` that does not panic when standard output is closed (`toppath … | head`): the
+/// text is best effort, the files and the exit code report the solve.
+macro_rules! out {
+    ($($arg:tt)*) => {{
+        let _ = writeln!(std::io::stdout().lock(), $($arg)*);
+    }};
+}
+
+/// `eprintln!` that does not panic when standard error is closed.
+macro_rules! err {
+    ($($arg:tt)*) => {{
+        let _ = writeln!(std::io::stderr().lock(), $($arg)*);
+    }};
+}
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let code = match cli.command {
@@ -73,7 +88,7 @@ fn main() -> ExitCode {
 }
 
 fn fail(e: &ScenarioError) -> i32 {
-    eprintln!("error: {e}");
+    err!("error: {e}");
     e.exit_code()
 }
 
@@ -120,7 +135,7 @@ fn solve(file: &Path, out: Option<PathBuf>, quiet: bool, verbose: bool) -> i32 {
     }
     let out = out.unwrap_or_else(|| Path::new("out").join(scenario.name()));
     if !quiet {
-        eprintln!(
+        err!(
             "toppath: solving {} ({} robot(s)); outputs to {}",
             file.display(),
             scenario.robots().len(),
@@ -144,21 +159,26 @@ fn solve(file: &Path, out: Option<PathBuf>, quiet: bool, verbose: bool) -> i32 {
             } else {
                 "no motion".to_string()
             };
-            print!(
-                "{}: {:?}, {t}, {} iterations, {:.2} s",
-                r.name, r.status, r.iterations, r.total_seconds
+            let clearance = if r.clearances.is_empty() {
+                String::new()
+            } else {
+                format!(", min clearance {:.5} m", r.min_clearance())
+            };
+            out!(
+                "{}: {:?}, {t}, {} iterations, {:.2} s{clearance}, worst limit excess {:+.2e}",
+                r.name,
+                r.status,
+                r.iterations,
+                r.total_seconds,
+                r.worst_limit_excess()
             );
-            if !r.clearances.is_empty() {
-                print!(", min clearance {:.5} m", r.min_clearance());
-            }
-            println!(", worst limit excess {:+.2e}", r.worst_limit_excess());
         }
         for path in &written {
-            println!("wrote {}", path.display());
+            out!("wrote {}", path.display());
         }
     }
     for r in result.robots.iter().filter(|r| !r.is_certified()) {
-        eprintln!("error: robot `{}`: {:?}: {}", r.name, r.status, r.message);
+        err!("error: robot `{}`: {:?}: {}", r.name, r.status, r.message);
     }
     code
 }
@@ -181,7 +201,7 @@ fn check(file: &Path, quiet: bool) -> i32 {
         .iter()
         .map(|&i| scenario.robots()[i].name())
         .collect();
-    println!(
+    out!(
         "scenario `{}` ({}): {} robot(s), solve order {}, N = {}",
         scenario.name(),
         scenario.file(),
@@ -193,7 +213,7 @@ fn check(file: &Path, quiet: bool) -> i32 {
         }
     );
     for r in &summary.robots {
-        println!(
+        out!(
             "robot `{}`: {} dof, chain {} -> {} (joints {})",
             r.name,
             r.dof,
@@ -201,7 +221,7 @@ fn check(file: &Path, quiet: bool) -> i32 {
             r.chain.1,
             r.joints.join(", ")
         );
-        println!(
+        out!(
             "  bodies: {}",
             if r.bodies.is_empty() {
                 "none".to_string()
@@ -209,7 +229,7 @@ fn check(file: &Path, quiet: bool) -> i32 {
                 r.bodies.join(", ")
             }
         );
-        println!(
+        out!(
             "  obstacles: {}",
             if r.obstacles.is_empty() {
                 "none (free-space problem)".to_string()
@@ -217,11 +237,11 @@ fn check(file: &Path, quiet: bool) -> i32 {
                 r.obstacles.join(", ")
             }
         );
-        println!("  pairs: {}", r.pairs.len());
+        out!("  pairs: {}", r.pairs.len());
         for (name, eps) in &r.pairs {
-            println!("    {name} (eps = {eps} m)");
+            out!("    {name} (eps = {eps} m)");
         }
-        println!(
+        out!(
             "  free space: T = {:.6} s, {} iterations, limits {}",
             r.free_space_duration,
             r.free_space_iterations,
@@ -232,7 +252,7 @@ fn check(file: &Path, quiet: bool) -> i32 {
             }
         );
         if !r.intervals.is_empty() {
-            println!(
+            out!(
                 "  collision intervals at the free-space timing (coarse grid of {} intervals{}):",
                 scenario.collision_settings().coarse_intervals,
                 if r.approximate {
@@ -251,9 +271,11 @@ fn check(file: &Path, quiet: bool) -> i32 {
                         .collect::<Vec<_>>()
                         .join(", ")
                 };
-                println!(
+                out!(
                     "    {}: min distance {:+.4} m (eps {} m), {ranges}",
-                    p.pair, p.min_distance, p.eps
+                    p.pair,
+                    p.min_distance,
+                    p.eps
                 );
             }
         }
