@@ -297,3 +297,21 @@ fn cold_starts_converge_from_a_clear_timing_and_never_certify_from_a_colliding_o
         colliding.message
     );
 }
+
+/// The same problem solved again, after other solves in the same process, gives the same
+/// motion to the last bit and the same iterations: the collision solve's Ipopt/MUMPS settings
+/// are deterministic (MUMPS's SCOTCH ordering was not: its threads made `T` and the iteration
+/// counts depend on the run and on the solves before, see `IpoptOptions::with_nested_dissection`).
+#[test]
+fn repeated_collision_solves_are_bit_identical() {
+    let scene = box_conveyor::scene(model()).unwrap();
+    let first = solve(&scene, &settings(0.0, 0.0));
+    // Other work in between (the Table I cases, possibly from other tests in this process).
+    let _ = table();
+    let again = solve(&scene, &settings(0.0, 0.0));
+    assert_eq!(first.duration.to_bits(), again.duration.to_bits());
+    assert_eq!(first.energy.to_bits(), again.energy.to_bits());
+    assert_eq!(first.iterations, again.iterations);
+    assert_eq!(first.timing.b, again.timing.b);
+    assert_eq!(first.min_clearance().to_bits(), again.min_clearance().to_bits());
+}
