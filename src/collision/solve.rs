@@ -20,7 +20,7 @@ use crate::topp::{
     GridSpec, Limits, Timing,
 };
 
-use super::clearance::{scan_clearance, ClearanceScan, PairClearance};
+use super::clearance::{scan_clearance, ClearanceEvaluator, ClearanceScan, PairClearance};
 use super::error::CollisionError;
 use super::scene::CollisionScene;
 use super::transcription::{
@@ -340,8 +340,7 @@ pub fn solve_collision_with(
             let clear = |factor: f64| -> Result<Option<Timing>, CollisionError> {
                 let candidate = slowed(&disc.grid, &free.timing, factor)?;
                 let times = check_times(&candidate, &settings.check);
-                let scan = scan_clearance(model, path, &candidate, scene, &times)?;
-                Ok((scan.worst_margin() >= 0.0).then_some(candidate))
+                Ok(keeps_clear(model, path, &candidate, scene, &times)?.then_some(candidate))
             };
             let factors = [1.0, 1.25, 1.5, 2.0, 2.5, 3.0, 4.0, 6.0, 8.0];
             let mut below = 1.0;
@@ -607,6 +606,38 @@ pub fn solve_collision_with(
         current,
         (iterations, solve_seconds, rounds),
     )
+}
+
+/// Every this many samples first: where a timing collides, the collision usually lasts many
+/// samples, and a coarse pass finds it at a fraction of the cost of the full scan.
+const CLEAR_STRIDE: usize = 8;
+
+/// Whether every pair keeps its `ε` at every time of `times` along `timing` (the criterion of
+/// `scan_clearance(..).worst_margin() >= 0`), stopping at the first shortfall: every
+/// [`CLEAR_STRIDE`]-th time first, then the others. The collision-free start's search tries
+/// slowdowns that mostly collide; the full scan is only needed for the ones that do not.
+fn keeps_clear(
+    model: &RobotModel,
+    path: &dyn GeometricPath,
+    timing: &Timing,
+    scene: &CollisionScene,
+    times: &[f64],
+) -> Result<bool, CollisionError> {
+    let mut evaluator = ClearanceEvaluator::new(model, path, scene);
+    let mut distances = Vec::with_capacity(scene.pairs.len());
+    let coarse = times.iter().step_by(CLEAR_STRIDE);
+    let rest = times
+        .iter()
+        .enumerate()
+        .filter(|(j, _)| j % CLEAR_STRIDE != 0)
+        .map(|(_, t)| t);
+    for &t in coarse.chain(rest) {
+        evaluator.distances_at(timing, t, &mut distances)?;
+        if distances.iter().zip(&scene.pairs).any(|(&d, p)| d < p.eps) {
+            return Ok(false);
+        }
+    }
+    Ok(true)
 }
 
 /// Time samples of the interval search's sweep over the obstacle motions, per coarse point.
