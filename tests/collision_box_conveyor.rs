@@ -313,5 +313,8 @@ fn repeated_collision_solves_are_bit_identical() {
     assert_eq!(first.energy.to_bits(), again.energy.to_bits());
     assert_eq!(first.iterations, again.iterations);
     assert_eq!(first.timing.b, again.timing.b);
-    assert_eq!(first.min_clearance().to_bits(), again.min_clearance().to_bits());
+    assert_eq!(
+        first.min_clearance().to_bits(),
+        again.min_clearance().to_bits()
+    );
 }
