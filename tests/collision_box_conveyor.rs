@@ -318,3 +318,57 @@ fn repeated_collision_solves_are_bit_identical() {
         again.min_clearance().to_bits()
     );
 }
+
+/// Algorithm I's first steps through the public functions the solve and `toppath check` share:
+/// the collision-free start keeps every pair clear on the fine grid and is within 5 % of the
+/// smallest clear uniform slowdown (5 % faster collides); the interval search constrains the
+/// tube–box pair where the box crosses the path (s in [0.4, 0.9] on the coarse grid of 10) and
+/// is what the collision solve reports it used.
+#[test]
+fn the_start_and_the_intervals_are_the_solves() {
+    use toppath::collision::{collision_free_start, collision_ranges, scan_clearance};
+    use toppath::topp::{check_times, solve_free_space_by, CheckSettings, FreeSpaceBackend, Grid};
+
+    let model = model();
+    let path = box_conveyor::path();
+    let limits = box_conveyor::limits(model);
+    let scene = box_conveyor::scene(model).unwrap();
+    // The solve's free-space step: the native solver by default.
+    let free = solve_free_space_by(
+        &FreeSpaceBackend::Reachability,
+        model,
+        &path,
+        &limits,
+        &FreeSpaceSettings::with_intervals(50),
+    )
+    .unwrap()
+    .timing;
+    let check = CheckSettings::default();
+    let (start, factor) = collision_free_start(model, &path, &scene, &free, &check)
+        .unwrap()
+        .expect("a slower timing lets the box pass");
+    assert!(factor > 1.0, "the free-space timing collides");
+    assert!((start.duration() / free.duration() - factor).abs() < 1e-9);
+    let worst = |timing: &Timing| {
+        scan_clearance(model, &path, timing, &scene, &check_times(timing, &check))
+            .unwrap()
+            .worst_margin()
+    };
+    assert!(worst(&start) >= 0.0);
+    let grid = Grid::from_nodes(free.s.clone()).unwrap();
+    let faster_factor = factor / 1.05;
+    let faster_b: Vec<f64> = free.b.iter().map(|b| b / faster_factor.powi(2)).collect();
+    assert!(worst(&Timing::new(&grid, &faster_b).unwrap()) < 0.0);
+
+    let settings = CollisionSettings::default();
+    let ranges = collision_ranges(model, &path, &scene, &settings, &free, &start).unwrap();
+    assert_eq!(ranges.len(), 1);
+    assert_eq!(ranges[0].ranges, vec![(0.4, 0.9)]);
+    assert!(
+        ranges[0].min_distance < 0.0,
+        "the box crosses the free-space motion"
+    );
+    let solved = solve(&scene, &settings);
+    assert_eq!(solved.intervals, ranges);
+    assert!((solved.start_slowdown - factor).abs() < 1e-9);
+}

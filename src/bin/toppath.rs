@@ -252,8 +252,17 @@ fn check(file: &Path, quiet: bool) -> i32 {
             }
         );
         if !r.intervals.is_empty() {
+            let window = if r.start_slowdown.is_finite() {
+                format!(
+                    "times from the free-space timing to the collision-free start, {:.2}x slower",
+                    r.start_slowdown
+                )
+            } else {
+                "no collision-free slowdown up to 8x: times around the free-space timing"
+                    .to_string()
+            };
             out!(
-                "  collision intervals at the free-space timing (coarse grid of {} intervals{}):",
+                "  collision intervals (coarse grid of {} intervals; {window}{}):",
                 scenario.collision_settings().coarse_intervals,
                 if r.approximate {
                     "; other robots at their free-space timing"
@@ -272,10 +281,10 @@ fn check(file: &Path, quiet: bool) -> i32 {
                         .join(", ")
                 };
                 out!(
-                    "    {}: min distance {:+.4} m (eps {} m), {ranges}",
+                    "    {}: {ranges} (eps {} m; min distance {:+.4} m at the free-space timing)",
                     p.pair,
-                    p.min_distance,
-                    p.eps
+                    p.eps,
+                    p.min_distance
                 );
             }
         }

@@ -36,6 +36,7 @@ pub use clearance::{
 pub use error::CollisionError;
 pub use scene::{CollisionScene, PairSpec};
 pub use solve::{
-    energy_of, solve_collision, solve_collision_with, CollisionSettings, CollisionSolution,
-    CollisionStart, CollisionStatus, RoundReport,
+    collision_free_start, collision_ranges, energy_of, solve_collision, solve_collision_with,
+    CollisionSettings, CollisionSolution, CollisionStart, CollisionStatus, CriticalRanges,
+    RoundReport,
 };

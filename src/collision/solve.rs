@@ -191,7 +191,7 @@ pub struct CollisionSolution {
     pub free_space_duration: f64,
     /// Iterations over all rounds (collision solves only).
     pub iterations: usize,
-    /// Iterations of the free-space solve.
+    /// Iterations of the free-space solve (0 with the native default, which does not iterate).
     pub free_space_iterations: usize,
     /// Wall time of the collision solves (s).
     pub solve_seconds: f64,
@@ -205,6 +205,10 @@ pub struct CollisionSolution {
     pub check: CheckReport,
     /// Slowdown factor of the collision-free start timing (1 = the free-space timing).
     pub start_slowdown: f64,
+    /// Per pair: where the interval search found it critical, i.e. where the first round
+    /// constrained it ([`collision_ranges`]; `[(0, 1)]` for every pair without intervals;
+    /// empty when the search did not run).
+    pub intervals: Vec<CriticalRanges>,
 }
 
 impl CollisionSolution {
@@ -333,47 +337,11 @@ pub fn solve_collision_with(
 
     let (start, start_slowdown) = match settings.start {
         CollisionStart::ClearedFreeSpace => {
-            // A collision-free start: the free-space timing, slowed until the fine check is
-            // clear.
-            let mut start_slowdown = f64::NAN;
-            let mut start = free.timing.clone();
-            let clear = |factor: f64| -> Result<Option<Timing>, CollisionError> {
-                let candidate = slowed(&disc.grid, &free.timing, factor)?;
-                let times = check_times(&candidate, &settings.check);
-                Ok(keeps_clear(model, path, &candidate, scene, &times)?.then_some(candidate))
-            };
-            let factors = [1.0, 1.25, 1.5, 2.0, 2.5, 3.0, 4.0, 6.0, 8.0];
-            let mut below = 1.0;
-            for factor in factors {
-                if let Some(candidate) = clear(factor)? {
-                    start = candidate;
-                    start_slowdown = factor;
-                    break;
-                }
-                below = factor;
-            }
-            if start_slowdown > 1.0 {
-                // Bisect to within 5 % of the smallest clear slowdown: the closer the start is to the
-                // optimum, the fewer iterations.
-                let mut above = start_slowdown;
-                while above / below > 1.05 {
-                    let mid = 0.5 * (below + above);
-                    match clear(mid)? {
-                        Some(candidate) => {
-                            start = candidate;
-                            above = mid;
-                        }
-                        None => below = mid,
-                    }
-                }
-                start_slowdown = above;
-            }
-            if start_slowdown.is_nan() {
+            match collision_free_start(model, path, scene, &free.timing, &settings.check)? {
+                Some(found) => found,
                 // No slowed timing clears: start from a slow one and let the solver try.
-                start = slowed(&disc.grid, &free.timing, 3.0)?;
-                start_slowdown = 3.0;
+                None => (slowed(&disc.grid, &free.timing, 3.0)?, 3.0),
             }
-            (start, start_slowdown)
         }
         CollisionStart::ConstantSpeed(sdot) => {
             // A cold start: constant path speed (within the speed bounds), boundary speeds kept.
@@ -394,19 +362,18 @@ pub fn solve_collision_with(
     // than the time-optimal free-space one, and the solution starts from the collision-free
     // start timing and speeds up from there, so the times that matter lie between the two
     // (widened a little); certification catches the rare solution that leaves the window.
-    let active = if settings.use_intervals {
-        collision_intervals(
-            model,
-            path,
-            scene,
-            settings,
-            &disc.grid,
-            &free.timing,
-            &start,
-        )?
+    let intervals = if settings.use_intervals {
+        collision_ranges(model, path, scene, settings, &free.timing, &start)?
     } else {
-        vec![vec![true; n + 1]; scene.pairs.len()]
+        vec![
+            CriticalRanges {
+                ranges: vec![(0.0, 1.0)],
+                min_distance: f64::NAN,
+            };
+            scene.pairs.len()
+        ]
     };
+    let active = nodes_in_ranges(&disc.grid, &intervals);
 
     let torque_scale: Vec<f64> = (0..model.dof())
         .map(|i| {
@@ -426,6 +393,7 @@ pub fn solve_collision_with(
         settings,
         free: &free,
         start_slowdown,
+        intervals,
         started,
     };
     let mut rounds = Vec::new();
@@ -608,6 +576,47 @@ pub fn solve_collision_with(
     )
 }
 
+/// Algorithm I's collision-free start: the free-space timing `free` slowed uniformly (`ṡ`
+/// divided by the factor) by the smallest factor at which every pair of `scene` keeps its `ε`
+/// on the fine time grid `check`: the first clear one of 1, 1.25, 1.5, 2, 2.5, 3, 4, 6 and 8,
+/// then bisected against the last colliding one to within 5 % (the closer the start is to the
+/// optimum, the fewer iterations). Returns the timing and its factor, or `None` when even 8×
+/// slower collides (e.g. an obstacle that waits on the path).
+pub fn collision_free_start(
+    model: &RobotModel,
+    path: &dyn GeometricPath,
+    scene: &CollisionScene,
+    free: &Timing,
+    check: &CheckSettings,
+) -> Result<Option<(Timing, f64)>, CollisionError> {
+    let grid = Grid::from_nodes(free.s.clone())?;
+    let clear = |factor: f64| -> Result<Option<Timing>, CollisionError> {
+        let candidate = slowed(&grid, free, factor)?;
+        let times = check_times(&candidate, check);
+        Ok(keeps_clear(model, path, &candidate, scene, &times)?.then_some(candidate))
+    };
+    let mut below = 1.0;
+    for factor in [1.0, 1.25, 1.5, 2.0, 2.5, 3.0, 4.0, 6.0, 8.0] {
+        let Some(mut start) = clear(factor)? else {
+            below = factor;
+            continue;
+        };
+        let mut above = factor;
+        while factor > 1.0 && above / below > 1.05 {
+            let mid = 0.5 * (below + above);
+            match clear(mid)? {
+                Some(candidate) => {
+                    start = candidate;
+                    above = mid;
+                }
+                None => below = mid,
+            }
+        }
+        return Ok(Some((start, above)));
+    }
+    Ok(None)
+}
+
 /// Every this many samples first: where a timing collides, the collision usually lasts many
 /// samples, and a coarse pass finds it at a fraction of the cost of the full scan.
 const CLEAR_STRIDE: usize = 8;
@@ -647,23 +656,44 @@ const SWEEP_SAMPLES: usize = 50;
 /// fraction of the start duration on each side.
 const SWEEP_PAD: f64 = 0.1;
 
-/// The nodes to constrain per pair: for each coarse point `s_j` where the pair comes within
-/// `ε + interval_margin` at any of [`SWEEP_SAMPLES`] times spanning the window
-/// `[t_free(s_j), t_start(s_j)]` (widened by [`SWEEP_PAD`]; one time for a static obstacle),
-/// the nodes of `[s_{j−1}, s_{j+1}]`.
-fn collision_intervals(
+/// Algorithm I's collision intervals (steps 2–3) of one pair, from [`collision_ranges`].
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct CriticalRanges {
+    /// The `s`-ranges where the pair is critical, merged and increasing: `[s_{j−1}, s_{j+1}]`
+    /// around every coarse point `s_j` where it comes within `ε + interval_margin`; empty when
+    /// it never does. The collision solve constrains the pair at the nodes inside them.
+    pub ranges: Vec<(f64, f64)>,
+    /// The smallest distance seen at the coarse points over their time windows (m; negative:
+    /// penetration depth; NaN when the search did not run, e.g. without intervals).
+    pub min_distance: f64,
+}
+
+/// Algorithm I's interval search: per pair of `scene`, where on the path it is critical. At
+/// each point `s_j` of a coarse grid (`settings.coarse_intervals` intervals) the robot's
+/// bodies at `q(s_j)` are compared with the obstacles at 51 times spanning every time the
+/// motion may pass `s_j`: from the free-space time `free(s_j)` (no timing is earlier) to the
+/// collision-free start's `start(s_j)` (the solve starts there and speeds up), widened by a
+/// tenth of the start duration on each side; a static obstacle at one time.
+/// A pair that comes closer elsewhere in the solution is added by certification.
+pub fn collision_ranges(
     model: &RobotModel,
     path: &dyn GeometricPath,
     scene: &CollisionScene,
     settings: &CollisionSettings,
-    grid: &Grid,
     free: &Timing,
     start: &Timing,
-) -> Result<Vec<Vec<bool>>, CollisionError> {
-    let coarse: Vec<f64> = (0..=settings.coarse_intervals)
-        .map(|j| j as f64 / settings.coarse_intervals as f64)
+) -> Result<Vec<CriticalRanges>, CollisionError> {
+    let intervals = settings.coarse_intervals.max(1);
+    let coarse: Vec<f64> = (0..=intervals)
+        .map(|j| j as f64 / intervals as f64)
         .collect();
-    let mut active = vec![vec![false; grid.nodes().len()]; scene.pairs.len()];
+    let mut out = vec![
+        CriticalRanges {
+            ranges: Vec::new(),
+            min_distance: f64::INFINITY,
+        };
+        scene.pairs.len()
+    ];
     let mut data = RobotData::new(model);
     let mut point = PathPoint::zeros(model.dof());
     let pad = SWEEP_PAD * start.duration().max(free.duration());
@@ -683,28 +713,44 @@ fn collision_intervals(
                     .map(|m| earliest + (latest - earliest) * m as f64 / SWEEP_SAMPLES as f64)
                     .collect()
             };
-            let near = times.iter().any(|&t| {
-                let d = distance(
-                    scene.robot_part(p),
-                    &poses[p.body],
-                    scene.obstacle_part(p),
-                    &motion.pose_at(t),
-                )
-                .distance;
-                d < p.eps + settings.interval_margin
-            });
-            if near {
+            let closest = times
+                .iter()
+                .map(|&t| {
+                    distance(
+                        scene.robot_part(p),
+                        &poses[p.body],
+                        scene.obstacle_part(p),
+                        &motion.pose_at(t),
+                    )
+                    .distance
+                })
+                .fold(f64::INFINITY, f64::min);
+            let pair = &mut out[i];
+            pair.min_distance = pair.min_distance.min(closest);
+            if closest < p.eps + settings.interval_margin {
                 let lo = coarse[j.saturating_sub(1)];
-                let hi = coarse[(j + 1).min(settings.coarse_intervals)];
-                for (k, &s) in grid.nodes().iter().enumerate() {
-                    if s >= lo && s <= hi {
-                        active[i][k] = true;
-                    }
+                let hi = coarse[(j + 1).min(intervals)];
+                match pair.ranges.last_mut() {
+                    Some(last) if lo <= last.1 => last.1 = last.1.max(hi),
+                    _ => pair.ranges.push((lo, hi)),
                 }
             }
         }
     }
-    Ok(active)
+    Ok(out)
+}
+
+/// The nodes of `grid` to constrain per pair: those inside the pair's critical ranges.
+fn nodes_in_ranges(grid: &Grid, ranges: &[CriticalRanges]) -> Vec<Vec<bool>> {
+    ranges
+        .iter()
+        .map(|pair| {
+            grid.nodes()
+                .iter()
+                .map(|&s| pair.ranges.iter().any(|&(lo, hi)| s >= lo && s <= hi))
+                .collect()
+        })
+        .collect()
 }
 
 /// What [`tighten`] asks for.
@@ -911,6 +957,7 @@ fn cannot_be_avoided(
         clearances: Vec::new(),
         check: free.check.clone(),
         start_slowdown: f64::NAN,
+        intervals: Vec::new(),
     }
 }
 
@@ -924,6 +971,7 @@ struct Ending<'a> {
     settings: &'a CollisionSettings,
     free: &'a crate::topp::FreeSpaceSolution,
     start_slowdown: f64,
+    intervals: Vec<CriticalRanges>,
     started: Instant,
 }
 
@@ -998,6 +1046,7 @@ impl Ending<'_> {
             clearances: scan.pairs,
             check,
             start_slowdown: self.start_slowdown,
+            intervals: self.intervals.clone(),
         })
     }
 }

@@ -9,8 +9,8 @@ use super::result::{RobotResult, RobotStatus, ScenarioResult};
 use super::{Scenario, ScenarioPath, ScenarioRobot};
 use crate::algorithm::RobotData;
 use crate::collision::{
-    energy_of, solve_collision_with, ClearanceEvaluator, CollisionError, CollisionScene,
-    CollisionStatus, PairSpec,
+    collision_free_start, collision_ranges, energy_of, solve_collision_with, ClearanceEvaluator,
+    CollisionError, CollisionScene, CollisionStatus, PairSpec,
 };
 use crate::geometry::{Motion, Obstacle};
 use crate::nlp::{Control, IterationRecord, SolveError};
@@ -26,8 +26,9 @@ use crate::topp::{
 pub enum Phase {
     /// The free-space problem (5): the reference timing.
     FreeSpace,
-    /// Distances on the coarse grid at the free-space timing: the critical pairs and
-    /// `s`-intervals of Algorithm I.
+    /// Algorithm I's collision-free start and interval search from the free-space timing: the
+    /// critical pairs and `s`-intervals ([`Scenario::check`]; `solve` reports them with the
+    /// collision solve, which runs the same search).
     Intervals,
     /// The collision problem (13), all solve–certify rounds (iteration events come from here).
     CollisionSolve,
@@ -77,17 +78,20 @@ pub enum ProgressEvent {
     },
 }
 
-/// The coarse-grid distances of one pair at the free-space timing (Algorithm I, steps 2–3).
+/// Algorithm I's collision intervals of one pair (steps 2–3), as the collision solve finds
+/// them.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct PairIntervals {
     /// The pair's name (`body[part] – obstacle[part]`).
     pub pair: String,
     /// Its minimal distance `ε` (m).
     pub eps: f64,
-    /// The smallest distance at the coarse points (m; negative: penetration).
+    /// The smallest distance at the coarse points at the free-space timing (m; negative: the
+    /// motion without avoidance collides).
     pub min_distance: f64,
-    /// The `s`-intervals where the pair is critical (distance below `ε + margin` at a coarse
-    /// point, widened to the neighbouring points), merged; empty when never critical.
+    /// The `s`-intervals where the pair is critical and the collision solve constrains it,
+    /// merged; empty when never critical: [`crate::collision::collision_ranges`] between the
+    /// free-space and the collision-free start timings, the same search the solve runs.
     pub ranges: Vec<(f64, f64)>,
 }
 
@@ -116,6 +120,9 @@ pub struct RobotCheck {
     pub free_space_certified: bool,
     /// Per pair: the coarse-grid intervals at the free-space timing.
     pub intervals: Vec<PairIntervals>,
+    /// The collision-free start's slowdown of the free-space timing (Algorithm I's first
+    /// collision solve starts there; NaN when no slowdown up to 8× clears, or without pairs).
+    pub start_slowdown: f64,
     /// `true` when another robot's motion is an obstacle here and that robot itself avoids
     /// obstacles: `check` takes its free-space timing, not the timing its collision solve
     /// would give.
@@ -369,73 +376,80 @@ impl Scenario {
         })
     }
 
-    /// The intervals phase of robot `r`: [`Self::coarse_intervals`] between its progress events.
+    /// The intervals phase of robot `r` (in [`Scenario::check`]): the collision-free start
+    /// and the interval search of Algorithm I from the free-space `timing`, between progress
+    /// events. Returns the pairs' intervals and the start's slowdown (NaN when no slowdown up to
+    /// 8× clears).
     fn intervals_phase(
         &self,
         r: usize,
         scene: &CollisionScene,
         timing: &Timing,
         progress: &mut dyn FnMut(&ProgressEvent),
-    ) -> R<Vec<PairIntervals>> {
+    ) -> R<(Vec<PairIntervals>, f64)> {
         let robot = &self.robots[r];
         progress(&ProgressEvent::Started {
             robot: robot.name.clone(),
             phase: Phase::Intervals,
         });
-        let intervals = self
-            .coarse_intervals(robot, scene, timing)
+        let (intervals, slowdown) = self
+            .pair_intervals(robot, scene, timing)
             .map_err(|e| self.collision_error(r, e))?;
         progress(&ProgressEvent::Finished {
             robot: robot.name.clone(),
             phase: Phase::Intervals,
-            summary: intervals_summary(&intervals),
+            summary: intervals_summary(&intervals, slowdown),
         });
-        Ok(intervals)
+        Ok((intervals, slowdown))
     }
 
-    /// Algorithm I steps 2–3 at `timing`: per pair, the coarse points where it is critical.
-    fn coarse_intervals(
+    /// Algorithm I steps 2–3 from the free-space `timing`: the collision-free start
+    /// ([`collision_free_start`]), the critical ranges ([`collision_ranges`]) and, per pair,
+    /// the smallest distance at the coarse points at `timing`.
+    fn pair_intervals(
         &self,
         robot: &ScenarioRobot,
         scene: &CollisionScene,
         timing: &Timing,
-    ) -> Result<Vec<PairIntervals>, CollisionError> {
-        let c = self.collision.coarse_intervals;
-        let coarse: Vec<f64> = (0..=c).map(|j| j as f64 / c as f64).collect();
+    ) -> Result<(Vec<PairIntervals>, f64), CollisionError> {
         let path: &ScenarioPath = &robot.path;
+        let settings = &self.collision;
+        let (start, slowdown) =
+            match collision_free_start(&robot.model, path, scene, timing, &settings.check)? {
+                Some((start, factor)) => (start, factor),
+                None => (timing.clone(), f64::NAN),
+            };
+        let ranges = collision_ranges(&robot.model, path, scene, settings, timing, &start)?;
+        let c = settings.coarse_intervals;
         let mut evaluator = ClearanceEvaluator::new(&robot.model, path, scene);
-        let mut out: Vec<PairIntervals> = scene
-            .pairs
-            .iter()
-            .map(|p| PairIntervals {
-                pair: p.name.clone(),
-                eps: p.eps,
-                min_distance: f64::INFINITY,
-                ranges: Vec::new(),
-            })
-            .collect();
+        let mut min_distance = vec![f64::INFINITY; scene.pairs.len()];
         let mut distances = Vec::new();
-        for (j, &s) in coarse.iter().enumerate() {
+        for j in 0..=c {
+            let s = j as f64 / c as f64;
             evaluator.distances_at(timing, timing.time_at_s(s), &mut distances)?;
-            for (i, p) in scene.pairs.iter().enumerate() {
-                let d = distances[i];
-                out[i].min_distance = out[i].min_distance.min(d);
-                if d < p.eps + self.collision.interval_margin {
-                    let lo = coarse[j.saturating_sub(1)];
-                    let hi = coarse[(j + 1).min(c)];
-                    match out[i].ranges.last_mut() {
-                        Some(last) if lo <= last.1 => last.1 = last.1.max(hi),
-                        _ => out[i].ranges.push((lo, hi)),
-                    }
-                }
+            for (m, &d) in min_distance.iter_mut().zip(&distances) {
+                *m = m.min(d);
             }
         }
-        Ok(out)
+        let intervals = scene
+            .pairs
+            .iter()
+            .zip(ranges)
+            .zip(min_distance)
+            .map(|((p, r), min_distance)| PairIntervals {
+                pair: p.name.clone(),
+                eps: p.eps,
+                min_distance,
+                ranges: r.ranges,
+            })
+            .collect();
+        Ok((intervals, slowdown))
     }
 
     /// Validates the problems against the limits, solves every robot's free-space problem and
-    /// computes the collision intervals at that timing (Algorithm I steps 1–3), without the
-    /// collision solve. Another robot's motion is taken at its free-space timing.
+    /// runs Algorithm I's collision-free start and interval search from that timing (steps
+    /// 1–3, the library's [`collision_free_start`] and [`collision_ranges`], as the solve does),
+    /// without the collision solve. Another robot's motion is taken at its free-space timing.
     ///
     /// # Errors
     /// [`ScenarioError::Infeasible`] for limits the path cannot satisfy,
@@ -467,8 +481,8 @@ impl Scenario {
                     }
                     ObstacleSource::Given(_) => false,
                 });
-            let intervals = if scene.pairs.is_empty() {
-                Vec::new()
+            let (intervals, start_slowdown) = if scene.pairs.is_empty() {
+                (Vec::new(), f64::NAN)
             } else {
                 self.intervals_phase(r, &scene, &free.timing, progress)?
             };
@@ -500,6 +514,7 @@ impl Scenario {
                 free_space_iterations: free.iterations,
                 free_space_certified: free.is_certified(),
                 intervals,
+                start_slowdown,
                 approximate,
             });
         }
@@ -656,10 +671,6 @@ impl Scenario {
             return Ok(result);
         }
 
-        if self.collision.use_intervals {
-            self.intervals_phase(r, &scene, &free.timing, progress)?;
-        }
-
         progress(&ProgressEvent::Started {
             robot: name.clone(),
             phase: Phase::CollisionSolve,
@@ -692,11 +703,24 @@ impl Scenario {
             robot: name.clone(),
             phase: Phase::CollisionSolve,
             summary: format!(
-                "{:?}, {} iterations in {} round(s), {:.2} s in Ipopt",
+                "{:?}, {} iterations in {} round(s), {:.2} s in Ipopt; start {:.2}x slower than \
+                 free space; constrained {}",
                 solution.status,
                 solution.iterations,
                 solution.rounds.len(),
-                solution.solve_seconds
+                solution.solve_seconds,
+                solution.start_slowdown,
+                if self.collision.use_intervals {
+                    ranges_summary(
+                        scene
+                            .pairs
+                            .iter()
+                            .zip(&solution.intervals)
+                            .map(|(p, c)| (p.name.as_str(), c.ranges.as_slice())),
+                    )
+                } else {
+                    "every pair at every node".to_string()
+                }
             ),
         });
         progress(&ProgressEvent::Started {
@@ -754,23 +778,44 @@ fn free_space_summary(free: &FreeSpaceSolution) -> String {
     )
 }
 
-fn intervals_summary(intervals: &[PairIntervals]) -> String {
+fn intervals_summary(intervals: &[PairIntervals], start_slowdown: f64) -> String {
+    let start = if start_slowdown.is_finite() {
+        format!("start {start_slowdown:.2}x slower than free space")
+    } else {
+        "no collision-free slowdown up to 8x".to_string()
+    };
     let parts: Vec<String> = intervals
         .iter()
-        .map(|p| {
-            let ranges = if p.ranges.is_empty() {
+        .map(|p| format!("{}: min {:+.4} m", p.pair, p.min_distance))
+        .collect();
+    format!(
+        "{start}; at the free-space timing {}; constrained {}",
+        parts.join(", "),
+        ranges_summary(
+            intervals
+                .iter()
+                .map(|p| (p.pair.as_str(), p.ranges.as_slice()))
+        )
+    )
+}
+
+/// `pair: s in [a, b], …; pair: never critical` for the pairs' critical ranges.
+fn ranges_summary<'a>(pairs: impl Iterator<Item = (&'a str, &'a [(f64, f64)])>) -> String {
+    pairs
+        .map(|(name, ranges)| {
+            let ranges = if ranges.is_empty() {
                 "never critical".to_string()
             } else {
-                p.ranges
+                ranges
                     .iter()
                     .map(|(a, b)| format!("s in [{a:.2}, {b:.2}]"))
                     .collect::<Vec<_>>()
                     .join(", ")
             };
-            format!("{}: min {:+.4} m, {ranges}", p.pair, p.min_distance)
+            format!("{name}: {ranges}")
         })
-        .collect();
-    parts.join("; ")
+        .collect::<Vec<_>>()
+        .join("; ")
 }
 
 fn certification_summary(r: &RobotResult) -> String {
