@@ -18,9 +18,11 @@ CAPI_CXXFLAGS := -std=c++17 -O1 -g -Wall -Wextra -Wpedantic -Werror -Iinclude
 CAPI_SHARED_LINK := -L$(CAPI_LIB_DIR) -ltoppath -Wl,-rpath,$(CAPI_LIB_DIR)
 CAPI_STATIC_LINK := $(CAPI_LIB_DIR)/libtoppath.a -lipopt -lgcc_s -lutil -lrt -lpthread -lm -ldl -lc
 # Memcheck: any error or definite/possible leak fails; examples/cpp/valgrind.supp silences
-# only third-party noise (see the file).
-VALGRIND := valgrind --error-exitcode=1 --leak-check=full --errors-for-leak-kinds=definite,possible \
-	--suppressions=examples/cpp/valgrind.supp
+# only third-party noise (see the file). --fair-sched=yes: MUMPS's SCOTCH ordering (the
+# free-space solves) spin-waits between its threads, which valgrind's default scheduler starves
+# (box_conveyor ran for more than 6 minutes instead of 23 s).
+VALGRIND := valgrind --fair-sched=yes --error-exitcode=1 --leak-check=full \
+	--errors-for-leak-kinds=definite,possible --suppressions=examples/cpp/valgrind.supp
 
 deps:
 	@missing=""; for p in $(APT_PACKAGES); do \

@@ -159,6 +159,9 @@ fn infeasible_path_names_the_node_where_the_controllable_set_empties() {
     )
     .unwrap_err();
     assert_eq!(socp, err);
+    // Ipopt is not started on it (it would run to its iteration limit and end NotSolved).
+    let ipopt = solve(&FreeSpaceBackend::Ipopt, &infeasible_limits(), &settings).unwrap_err();
+    assert_eq!(ipopt, err);
 }
 
 #[test]
@@ -177,6 +180,10 @@ fn a_start_that_cannot_be_continued_gives_the_controllable_start_speeds() {
         }
         other => panic!("{other}"),
     }
+    assert_eq!(
+        solve(&FreeSpaceBackend::Ipopt, &limits, &settings).unwrap_err(),
+        err
+    );
     let ok = FreeSpaceSettings {
         start_speed: 0.3,
         ..settings

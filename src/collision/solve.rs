@@ -48,9 +48,9 @@ pub struct CollisionSettings {
     /// A pair is critical at a coarse `s` where the robot body there comes closer than
     /// `ε + margin` (m) to the obstacle at any time the motion may pass `s`: between the
     /// free-space and the collision-free start timings, widened by a tenth of the start
-    /// duration. Default 0.05 (two_robots: 88 constrained (pair, node)s instead of 124 with
-    /// 0.1, and 74 / 69 Ipopt iterations instead of 76 / 85 for the two priorities; a pair
-    /// that comes closer elsewhere is added by certification).
+    /// duration. Default 0.05 (two_robots: 88 of 204 (pair, node)s constrained instead of 124
+    /// with 0.1, and fewer iterations than constraining every node for both priorities; a
+    /// pair that comes closer elsewhere is added by certification).
     pub interval_margin: f64,
     /// Certification tolerance: a motion is certified when every pair keeps `ε − tolerance`
     /// (m) on the fine time grid. Default 1e-4.

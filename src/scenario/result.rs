@@ -60,7 +60,7 @@ pub struct RobotResult {
     pub iterations: usize,
     /// Free-space `T` on the same grid and limits (s).
     pub free_space_duration: f64,
-    /// Iterations of the free-space solve.
+    /// Iterations of the free-space phase's solve (Ipopt with the scenario's solver options).
     pub free_space_iterations: usize,
     /// Wall time in the solver (s).
     pub solve_seconds: f64,

@@ -741,8 +741,10 @@ impl Scenario {
             duration: solution.duration,
             energy: solution.energy,
             iterations: solution.iterations,
-            free_space_duration: solution.free_space_duration,
-            free_space_iterations: solution.free_space_iterations,
+            // The free-space phase's solve (reported in its progress event); Algorithm I's own
+            // free-space step (native by default) has the same T to round-off.
+            free_space_duration: free.duration,
+            free_space_iterations: free.iterations,
             solve_seconds: solution.solve_seconds,
             total_seconds: started.elapsed().as_secs_f64(),
             rounds: solution.rounds,

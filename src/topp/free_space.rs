@@ -6,6 +6,7 @@ use super::error::ToppError;
 use super::feasibility::start_profile;
 use super::limits::Limits;
 use super::pipeline;
+use super::reachability::reachability_profile;
 use super::trajectory::Timing;
 use super::transcription::build_free_space_nlp;
 use crate::nlp::{
@@ -133,8 +134,10 @@ pub fn solve_free_space(
 }
 
 /// Solves problem (5) with any NLP solver: validates the inputs, samples the path, checks that
-/// every grid point and the boundary speeds are admissible, transcribes, solves from a feasible
-/// start and checks the resulting motion independently.
+/// every grid point and the boundary speeds are admissible and that the limits admit a motion
+/// ([`super::reachability_profile`]: an infeasible problem is [`ToppError::NotControllable`] or
+/// [`ToppError::BoundarySpeed`] before any solve), transcribes, solves from a feasible start and
+/// checks the resulting motion independently.
 pub fn solve_free_space_with(
     solver: &dyn NlpSolver,
     model: &RobotModel,
@@ -145,6 +148,11 @@ pub fn solve_free_space_with(
 ) -> Result<FreeSpaceSolution, ToppError> {
     let prepared = pipeline::prepare(model, path, limits, settings, std::time::Instant::now())?;
     let (grid, lowered) = (&prepared.grid, &prepared.lowered);
+    // Whether the limits admit a motion at all: the reachability analysis's backward pass
+    // (linear in N, exact on these rows, 0.3 ms at N = 1000) names the node where the
+    // controllable set empties or the start speeds that can be continued, where Ipopt would
+    // run to its iteration limit on an infeasible problem.
+    reachability_profile(grid, lowered, settings.start_speed, settings.end_speed)?;
     let b_start = start_profile(grid, lowered, settings.start_speed, settings.end_speed);
     let problem = build_free_space_nlp(
         grid,

@@ -179,7 +179,8 @@ impl IpoptOptions {
     /// were bit-identical over 18 solves at each of N = 50, 100, 500, 1000; on the collision
     /// problem they were not (`T` varied by 4e-16 relative and the two_robots all-nodes solve
     /// took 80 or 88 iterations), which is why [`crate::collision::CollisionSettings`] does not
-    /// use it.
+    /// use it. Its threads spin-wait for each other: under valgrind run with `--fair-sched=yes`
+    /// (the default scheduler starves them; a box_conveyor solve took minutes instead of 23 s).
     pub fn with_nested_dissection(self) -> Self {
         self.with_option("mumps_pivot_order", OptionValue::Int(3))
     }
