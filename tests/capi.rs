@@ -894,40 +894,6 @@ fn sampling_checks_rates_and_buffer_sizes() {
     );
 }
 
-/// Robot A cannot avoid a static post; B, which must avoid A's motion, is skipped (the scenario
-/// of tests/scenario_files.rs `a_robot_behind_an_uncertified_priority_robot_is_skipped`).
-const SKIPPED: &str = r#"version = 1
-[[robots]]
-name = "A"
-builtin = "panda"
-path.joint_line = { start = [-0.9, 0.2, 0.0, -1.8, 0.0, 2.0, 0.785],
-                    end   = [ 0.9, 0.2, 0.0, -1.8, 0.0, 2.0, 0.785] }
-[[robots.bodies]]
-name = "tube"
-frame = "panda_link7"
-shape.tube = { from = [0.0, 0.0, 0.0], to = [0.0, 0.0, 0.2], radius = 0.05 }
-[[robots]]
-name = "B"
-builtin = "panda"
-base_pose = { xyz = [1.1, 0.0, 0.0], rpy = [0.0, 0.0, 3.141592653589793] }
-path.joint_line = { start = [ 0.9, 0.2, 0.0, -1.8, 0.0, 2.0, 0.785],
-                    end   = [-0.9, 0.2, 0.0, -1.8, 0.0, 2.0, 0.785] }
-[[robots.bodies]]
-name = "tube"
-frame = "panda_link7"
-shape.tube = { from = [0.0, 0.0, 0.0], to = [0.0, 0.0, 0.2], radius = 0.05 }
-[[obstacles]]
-name = "post"
-shape.box = { half_extents = [0.1, 0.7, 0.5] }
-motion.static = { xyz = [0.6, 0.0, 0.3] }
-applies_to = ["A"]
-[[obstacles]]
-name = "arm A"
-robot = "A"
-[problem]
-intervals = 20
-"#;
-
 #[test]
 fn infeasible_unavoidable_and_skipped_robots_are_statuses() {
     // Gravity above a torque limit: found before solving, toppath_solve fails.
@@ -981,7 +947,7 @@ fn infeasible_unavoidable_and_skipped_robots_are_statuses() {
     }
 
     // The robot behind it is skipped; the scenario's status is the most severe one.
-    let h = from_string(SKIPPED);
+    let h = from_file("tests/scenario_files/skipped_behind_unavoidable.toml");
     solve(&h);
     assert_eq!(robot_status(&h, 0), ToppathStatus::CannotBeAvoided);
     assert_eq!(robot_status(&h, 1), ToppathStatus::Skipped);

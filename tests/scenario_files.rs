@@ -461,39 +461,10 @@ fn the_readme_example_file_is_a_valid_scenario() {
 #[test]
 fn a_robot_behind_an_uncertified_priority_robot_is_skipped() {
     // A cannot avoid a static post; B, which must avoid A's motion, is not solved.
-    let text = r#"
-version = 1
-[[robots]]
-name = "A"
-builtin = "panda"
-path.joint_line = { start = [-0.9, 0.2, 0.0, -1.8, 0.0, 2.0, 0.785],
-                    end   = [ 0.9, 0.2, 0.0, -1.8, 0.0, 2.0, 0.785] }
-[[robots.bodies]]
-name = "tube"
-frame = "panda_link7"
-shape.tube = { from = [0.0, 0.0, 0.0], to = [0.0, 0.0, 0.2], radius = 0.05 }
-[[robots]]
-name = "B"
-builtin = "panda"
-base_pose = { xyz = [1.1, 0.0, 0.0], rpy = [0.0, 0.0, 3.141592653589793] }
-path.joint_line = { start = [ 0.9, 0.2, 0.0, -1.8, 0.0, 2.0, 0.785],
-                    end   = [-0.9, 0.2, 0.0, -1.8, 0.0, 2.0, 0.785] }
-[[robots.bodies]]
-name = "tube"
-frame = "panda_link7"
-shape.tube = { from = [0.0, 0.0, 0.0], to = [0.0, 0.0, 0.2], radius = 0.05 }
-[[obstacles]]
-name = "post"
-shape.box = { half_extents = [0.1, 0.7, 0.5] }
-motion.static = { xyz = [0.6, 0.0, 0.3] }
-applies_to = ["A"]
-[[obstacles]]
-name = "arm A"
-robot = "A"
-[problem]
-intervals = 20
-"#;
-    let s = Scenario::from_str(text, &common::repo(), "skipped.toml").unwrap();
+    let s = Scenario::from_path(&common::repo_path(
+        "tests/scenario_files/skipped_behind_unavoidable.toml",
+    ))
+    .unwrap();
     assert_eq!(s.solve_order(), &[0, 1]);
     let result = s.solve(&mut |_| {}).unwrap();
     assert_eq!(result.robots[0].status, RobotStatus::CannotBeAvoided);
