@@ -25,21 +25,7 @@ use toppath::topp::{
 
 #[path = "support/mod.rs"]
 mod support;
-use support::median;
-
-fn count_arg(args: &[String], name: &str, default: usize) -> usize {
-    match args.iter().position(|a| a == name) {
-        Some(i) => args
-            .get(i + 1)
-            .and_then(|v| v.parse().ok())
-            .filter(|&r| r > 0)
-            .unwrap_or_else(|| {
-                eprintln!("error: {name} needs a positive integer");
-                std::process::exit(2)
-            }),
-        None => default,
-    }
-}
+use support::{count_arg, median};
 
 /// toppra's (setup, solve, total) medians in ms for `n` intervals, if the fixture exists.
 fn toppra_timing(n: usize) -> Option<(f64, f64, f64)> {

@@ -73,6 +73,22 @@ pub fn repeats(default: usize) -> usize {
     })
 }
 
+/// The value of `name` in `args` (`--name N`, a positive integer; `default` when absent);
+/// anything else after the flag prints an error and exits with code 2.
+pub fn count_arg(args: &[String], name: &str, default: usize) -> usize {
+    match args.iter().position(|a| a == name) {
+        Some(i) => args
+            .get(i + 1)
+            .and_then(|v| v.parse().ok())
+            .filter(|&r| r > 0)
+            .unwrap_or_else(|| {
+                eprintln!("error: {name} needs a positive integer");
+                std::process::exit(2)
+            }),
+        None => default,
+    }
+}
+
 /// The median of `values` (the mean of the middle two for an even count).
 pub fn median(mut values: Vec<f64>) -> f64 {
     values.sort_by(|a, b| a.total_cmp(b));

@@ -17,7 +17,7 @@ use crate::nlp::{Control, IterationRecord, SolveError};
 use crate::path::{GeometricPath, PathPoint};
 use crate::solvers::ipopt::IpoptSolver;
 use crate::topp::{
-    check_admissible, controller_times, lower_limits, sample_path, solve_free_space,
+    check_admissible_named, controller_times, lower_limits, sample_path, solve_free_space,
     FreeSpaceSolution, Grid, GridSpec, Timing, ToppError,
 };
 
@@ -230,33 +230,36 @@ impl Scenario {
             let samples = sample_path(&robot.model, path, &grid, &robot.limits)
                 .map_err(|e| self.topp_error(r, e))?;
             let lowered = lower_limits(&grid, &samples, &robot.limits);
-            check_admissible(
+            check_admissible_named(
+                &robot.model,
                 &grid,
                 &lowered,
                 self.free_space.start_speed,
                 self.free_space.end_speed,
             )
-            .map_err(|e| match e {
-                ToppError::GravityExceedsTorque {
-                    s,
-                    joint,
-                    lower,
-                    upper,
-                    gravity_torque,
-                    ..
-                } => ToppError::GravityExceedsTorque {
-                    s,
-                    joint,
-                    joint_name: robot.model.joints()[joint].name().to_string(),
-                    gravity_torque,
-                    lower,
-                    upper,
-                },
-                other => other,
-            })
             .map_err(|e| self.topp_error(r, e))?;
         }
         Ok(())
+    }
+
+    /// The free-space phase of robot `r`: [`Self::free_space`] between its progress events.
+    fn free_space_phase(
+        &self,
+        r: usize,
+        progress: &mut dyn FnMut(&ProgressEvent),
+    ) -> R<FreeSpaceSolution> {
+        let robot = &self.robots[r].name;
+        progress(&ProgressEvent::Started {
+            robot: robot.clone(),
+            phase: Phase::FreeSpace,
+        });
+        let free = self.free_space(r)?;
+        progress(&ProgressEvent::Finished {
+            robot: robot.clone(),
+            phase: Phase::FreeSpace,
+            summary: free_space_summary(&free),
+        });
+        Ok(free)
     }
 
     fn free_space(&self, r: usize) -> R<FreeSpaceSolution> {
@@ -461,16 +464,7 @@ impl Scenario {
         for &r in &self.order {
             let robot = &self.robots[r];
             let name = robot.name.clone();
-            progress(&ProgressEvent::Started {
-                robot: name.clone(),
-                phase: Phase::FreeSpace,
-            });
-            let free = self.free_space(r)?;
-            progress(&ProgressEvent::Finished {
-                robot: name.clone(),
-                phase: Phase::FreeSpace,
-                summary: free_space_summary(&free),
-            });
+            let free = self.free_space_phase(r, progress)?;
             timings[r] = Some(free.timing.clone());
             let scene = self.scene_for(r, &timings)?;
             // Another robot's free-space timing is its final one unless it avoids obstacles.
@@ -567,16 +561,7 @@ impl Scenario {
         let robot = &self.robots[r];
         let name = robot.name.clone();
         let path: &ScenarioPath = &robot.path;
-        progress(&ProgressEvent::Started {
-            robot: name.clone(),
-            phase: Phase::FreeSpace,
-        });
-        let free = self.free_space(r)?;
-        progress(&ProgressEvent::Finished {
-            robot: name.clone(),
-            phase: Phase::FreeSpace,
-            summary: free_space_summary(&free),
-        });
+        let free = self.free_space_phase(r, progress)?;
         let energy = |timing: &Timing| {
             energy_of(timing, &robot.model, path, &robot.limits)
                 .map_err(|e| self.collision_error(r, e))

@@ -84,6 +84,35 @@ fn half_planes(rows: &[&IntervalRow]) -> Vec<HalfPlanes> {
         .collect()
 }
 
+/// [`check_admissible`], with the name of the joint (from `model`) in a gravity error, which
+/// `check_admissible` can only give by index.
+pub(crate) fn check_admissible_named(
+    model: &crate::robot::RobotModel,
+    grid: &Grid,
+    lowered: &LoweredLimits,
+    sdot_start: f64,
+    sdot_end: f64,
+) -> Result<(), ToppError> {
+    check_admissible(grid, lowered, sdot_start, sdot_end).map_err(|e| match e {
+        ToppError::GravityExceedsTorque {
+            s,
+            joint,
+            lower,
+            upper,
+            gravity_torque,
+            ..
+        } => ToppError::GravityExceedsTorque {
+            s,
+            joint,
+            joint_name: model.joints()[joint].name().to_string(),
+            gravity_torque,
+            lower,
+            upper,
+        },
+        other => other,
+    })
+}
+
 /// Checks every evaluation point, and the boundary speeds at `s = 0` and `s = 1`.
 pub fn check_admissible(
     grid: &Grid,

@@ -43,6 +43,7 @@ pub mod transcription;
 pub use backends::{solve_free_space_by, solve_free_space_warm, FreeSpaceBackend};
 pub use check::{check_times, check_trajectory, CheckReport, CheckSettings, WorstSample};
 pub use error::ToppError;
+pub(crate) use feasibility::check_admissible_named;
 pub use feasibility::{check_admissible, start_profile};
 pub use free_space::{
     solve_free_space, solve_free_space_with, FreeSpaceSettings, FreeSpaceSolution, GridSpec,

@@ -10,7 +10,7 @@ use std::time::Instant;
 
 use super::check::check_trajectory;
 use super::error::ToppError;
-use super::feasibility::check_admissible;
+use super::feasibility::check_admissible_named;
 use super::free_space::{FreeSpaceSettings, FreeSpaceSolution, GridSpec};
 use super::grid::Grid;
 use super::limits::Limits;
@@ -60,25 +60,12 @@ pub(crate) fn prepare(
     };
     let samples = sample_path(model, path, &grid, limits)?;
     let lowered = lower_limits(&grid, &samples, limits);
-    check_admissible(&grid, &lowered, settings.start_speed, settings.end_speed).map_err(
-        |e| match e {
-            ToppError::GravityExceedsTorque {
-                s,
-                joint,
-                lower,
-                upper,
-                gravity_torque,
-                ..
-            } => ToppError::GravityExceedsTorque {
-                s,
-                joint,
-                joint_name: model.joints()[joint].name().to_string(),
-                gravity_torque,
-                lower,
-                upper,
-            },
-            other => other,
-        },
+    check_admissible_named(
+        model,
+        &grid,
+        &lowered,
+        settings.start_speed,
+        settings.end_speed,
     )?;
     Ok(Prepared {
         started,
