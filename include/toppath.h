@@ -89,6 +89,12 @@ enum ToppathCode
    * before the call.
    */
   TOPPATH_CODE_INTERNAL = 13,
+  /**
+   * The robot's motion is not certified (status not certified or solver failed): a limit
+   * or a clearance may be violated, so `toppath_sample` does not hand it out;
+   * `toppath_sample_uncertified` gives it to a caller who asks for it explicitly.
+   */
+  TOPPATH_CODE_NOT_CERTIFIED = 14,
 };
 #ifndef __cplusplus
 #if __STDC_VERSION__ >= 202311L
@@ -412,8 +418,8 @@ ToppathCode toppath_sample_count(const struct ToppathProblem *problem,
                                  size_t *count);
 
 /**
- * Samples robot `robot`'s motion at `rate_hz` (the times of `toppath_sample_count`) into the
- * caller's arrays.
+ * Samples robot `robot`'s certified motion at `rate_hz` (the times of `toppath_sample_count`)
+ * into the caller's arrays.
  *
  * `samples`: the number of rows every array has room for, at least `toppath_sample_count`
  * (rows past the count are left untouched). `joints`: the row length of the joint arrays,
@@ -422,7 +428,10 @@ ToppathCode toppath_sample_count(const struct ToppathProblem *problem,
  * m/s²) and `tau` (N m or N, from inverse dynamics) hold `samples * joints` values,
  * row-major: sample `i`, joint `j` at `[i * joints + j]`. Any array may be NULL to skip it.
  *
- * Returns `TOPPATH_CODE_OK`; `TOPPATH_CODE_BUFFER_TOO_SMALL` (`samples` below the count;
+ * Returns `TOPPATH_CODE_OK`; `TOPPATH_CODE_NOT_CERTIFIED` (the motion is not certified:
+ * status `TOPPATH_STATUS_NOT_CERTIFIED` or `TOPPATH_STATUS_SOLVER_FAILED`; it may violate a
+ * limit or a clearance and is not handed out, nothing is written; see
+ * `toppath_sample_uncertified`); `TOPPATH_CODE_BUFFER_TOO_SMALL` (`samples` below the count;
  * nothing written); `TOPPATH_CODE_SIZE_MISMATCH` (`joints` is not the robot's dof, or
  * `samples * joints` overflows); `TOPPATH_CODE_EVALUATION` (the path cannot be evaluated at
  * a sample; the arrays are then partly written); and as `toppath_sample_count`.
@@ -443,6 +452,29 @@ ToppathCode toppath_sample(const struct ToppathProblem *problem,
                            double *qdot,
                            double *qddot,
                            double *tau);
+
+/**
+ * `toppath_sample` for any motion, certified or not: the caller opts in to a motion that may
+ * violate a limit or a clearance (status `TOPPATH_STATUS_NOT_CERTIFIED` or
+ * `TOPPATH_STATUS_SOLVER_FAILED`), to plot or diagnose it; never send it to a robot without a
+ * check of your own. Same arguments and codes as `toppath_sample`, except that it never
+ * returns `TOPPATH_CODE_NOT_CERTIFIED`.
+ *
+ * # Safety
+ * As `toppath_sample`.
+ */
+ToppathCode toppath_sample_uncertified(const struct ToppathProblem *problem,
+                                       size_t robot,
+                                       double rate_hz,
+                                       size_t samples,
+                                       size_t joints,
+                                       double *t,
+                                       double *s,
+                                       double *sdot,
+                                       double *q,
+                                       double *qdot,
+                                       double *qddot,
+                                       double *tau);
 
 /**
  * Copies the whole result as JSON (UTF-8; the content of `toppath solve`'s `result.json`:

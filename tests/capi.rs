@@ -1055,7 +1055,7 @@ fn codes_statuses_and_the_version_have_names() {
         name(toppath_code_name(ToppathCode::Internal as i32)),
         "TOPPATH_CODE_INTERNAL"
     );
-    assert_eq!(name(toppath_code_name(14)), "unknown");
+    assert_eq!(name(toppath_code_name(15)), "unknown");
     assert_eq!(name(toppath_code_name(-1)), "unknown");
     assert_eq!(name(toppath_status_name(0)), "TOPPATH_STATUS_CERTIFIED");
     assert_eq!(

@@ -11,7 +11,7 @@ use std::sync::OnceLock;
 
 use toppath::collision::{solve_collision, CollisionSettings, CollisionSolution};
 use toppath::geometry::distance;
-use toppath::scenario::{RobotStatus, Scenario};
+use toppath::scenario::{RobotStatus, Scenario, UncertifiedMotions};
 use toppath::scenarios::box_conveyor;
 
 fn scenario(name: &str) -> PathBuf {
@@ -346,8 +346,11 @@ fn the_free_space_scenarios_solve_and_certify() {
     assert_eq!(r.check.cartesian_speed.len(), 1);
     assert!(r.check.cartesian_speed[0].relative_excess <= 1e-4);
     assert!(r.duration > 0.3 && r.duration < 3.0, "T = {}", r.duration);
-    let written = result.write_outputs(dir.path()).unwrap();
-    assert!(written.iter().any(|p| p.ends_with("panda.csv")));
+    let dir = tempfile::tempdir().unwrap();
+    let written = result
+        .write_outputs(dir.path(), UncertifiedMotions::Omit)
+        .unwrap();
+    assert!(written.written.iter().any(|p| p.ends_with("panda.csv")));
 }
 
 #[test]
@@ -478,8 +481,11 @@ fn a_robot_behind_an_uncertified_priority_robot_is_skipped() {
     assert_eq!(result.exit_code(), 3);
     // Only the result and the scene are written: neither robot has a motion to export.
     let dir = tempfile::tempdir().unwrap();
-    let written = result.write_outputs(dir.path()).unwrap();
+    let written = result
+        .write_outputs(dir.path(), UncertifiedMotions::Omit)
+        .unwrap();
     let mut names: Vec<String> = written
+        .written
         .iter()
         .map(|p| p.file_name().unwrap().to_string_lossy().into_owned())
         .collect();

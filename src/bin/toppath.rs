@@ -6,7 +6,10 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
-use toppath::scenario::{ProgressEvent, Scenario, ScenarioError};
+use toppath::scenario::{
+    motion_file_name, uncertified_motion_file_name, ProgressEvent, Scenario, ScenarioError,
+    UncertifiedMotions,
+};
 
 const EXIT_CODES: &str = "\
 Exit codes:
@@ -18,7 +21,10 @@ Exit codes:
      obstacle that cannot be avoided
   4  solver failure (Ipopt stopped without a solution, or could not run)
 
-Nothing is written for a scenario that fails validation or is infeasible.";
+Nothing is written for a scenario that fails validation or is infeasible. A motion is written
+as ROBOT.csv only when it is certified; an uncertified one only with --keep-uncertified, as
+ROBOT.uncertified.csv (result.json and the plots carry the diagnosis either way), and a
+ROBOT.csv of an earlier run is removed when this run does not certify that robot.";
 
 /// Time-optimal path following with moving-obstacle avoidance (Debrouwere et al. 2013).
 #[derive(Parser, Debug)]
@@ -45,6 +51,10 @@ enum Command {
         /// Also print Ipopt's own log (print_level 5) on standard output.
         #[arg(long)]
         verbose: bool,
+        /// Also write a motion that is not certified (it may violate a limit or a clearance),
+        /// as ROBOT.uncertified.csv, to inspect it; never as ROBOT.csv.
+        #[arg(long)]
+        keep_uncertified: bool,
     },
     /// Validate a scenario and print the model summary, the free-space T and the collision
     /// intervals at that timing, without the collision solve.
@@ -81,7 +91,15 @@ fn main() -> ExitCode {
             out,
             quiet,
             verbose,
-        } => solve(&scenario, out, quiet, verbose),
+            keep_uncertified,
+        } => {
+            let uncertified = if keep_uncertified {
+                UncertifiedMotions::WriteMarked
+            } else {
+                UncertifiedMotions::Omit
+            };
+            solve(&scenario, out, quiet, verbose, uncertified)
+        }
         Command::Check { scenario, quiet } => check(&scenario, quiet),
     };
     ExitCode::from(code.clamp(0, 255) as u8)
@@ -125,7 +143,13 @@ fn reporter(quiet: bool) -> impl FnMut(&ProgressEvent) {
     }
 }
 
-fn solve(file: &Path, out: Option<PathBuf>, quiet: bool, verbose: bool) -> i32 {
+fn solve(
+    file: &Path,
+    out: Option<PathBuf>,
+    quiet: bool,
+    verbose: bool,
+    uncertified: UncertifiedMotions,
+) -> i32 {
     let mut scenario = match Scenario::from_path(file) {
         Ok(s) => s,
         Err(e) => return fail(&e),
@@ -147,7 +171,7 @@ fn solve(file: &Path, out: Option<PathBuf>, quiet: bool, verbose: bool) -> i32 {
         Ok(r) => r,
         Err(e) => return fail(&e),
     };
-    let written = match result.write_outputs(&out) {
+    let written = match result.write_outputs(&out, uncertified) {
         Ok(w) => w,
         Err(e) => return fail(&e),
     };
@@ -173,12 +197,33 @@ fn solve(file: &Path, out: Option<PathBuf>, quiet: bool, verbose: bool) -> i32 {
                 r.worst_limit_excess()
             );
         }
-        for path in &written {
+        for path in &written.written {
             out!("wrote {}", path.display());
+        }
+        for path in &written.removed {
+            out!(
+                "removed {} (an earlier run's motion; this run does not certify it)",
+                path.display()
+            );
         }
     }
     for r in result.robots.iter().filter(|r| !r.is_certified()) {
         err!("error: robot `{}`: {:?}: {}", r.name, r.status, r.message);
+        if r.has_motion() && result.output_settings().trajectory_csv {
+            let note = match uncertified {
+                UncertifiedMotions::Omit => format!(
+                    "its motion is not written as {} (not certified); --keep-uncertified \
+                     writes it as {} for inspection",
+                    motion_file_name(&r.name),
+                    uncertified_motion_file_name(&r.name)
+                ),
+                UncertifiedMotions::WriteMarked => format!(
+                    "its uncertified motion is {} (do not send it to a robot)",
+                    uncertified_motion_file_name(&r.name)
+                ),
+            };
+            err!("note: robot `{}`: {note}", r.name);
+        }
     }
     code
 }
@@ -271,6 +316,21 @@ fn check(file: &Path, quiet: bool) -> i32 {
                 }
             );
             for p in &r.intervals {
+                if p.at_rest {
+                    out!(
+                        "    {}: obstacle at rest, decided before any solve: min distance {:+.5} m \
+                         over the path (eps {} m): {}",
+                        p.pair,
+                        p.min_distance,
+                        p.eps,
+                        if p.unavoidable {
+                            "CANNOT be avoided by any timing"
+                        } else {
+                            "clear, never constrained"
+                        }
+                    );
+                    continue;
+                }
                 let ranges = if p.ranges.is_empty() {
                     "never within eps + margin".to_string()
                 } else {

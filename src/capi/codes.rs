@@ -49,6 +49,10 @@ pub enum ToppathCode {
     /// please report it with the message. The handle stays valid with the results it had
     /// before the call.
     Internal = 13,
+    /// The robot's motion is not certified (status not certified or solver failed): a limit
+    /// or a clearance may be violated, so `toppath_sample` does not hand it out;
+    /// `toppath_sample_uncertified` gives it to a caller who asks for it explicitly.
+    NotCertified = 14,
 }
 
 impl ToppathCode {
@@ -69,6 +73,7 @@ impl ToppathCode {
             ToppathCode::NoMotion => c"TOPPATH_CODE_NO_MOTION",
             ToppathCode::Evaluation => c"TOPPATH_CODE_EVALUATION",
             ToppathCode::Internal => c"TOPPATH_CODE_INTERNAL",
+            ToppathCode::NotCertified => c"TOPPATH_CODE_NOT_CERTIFIED",
         }
     }
 
@@ -79,7 +84,7 @@ impl ToppathCode {
 }
 
 /// Every code, in numerical order.
-pub(crate) const ALL_CODES: [ToppathCode; 14] = [
+pub(crate) const ALL_CODES: [ToppathCode; 15] = [
     ToppathCode::Ok,
     ToppathCode::NullPointer,
     ToppathCode::InvalidUtf8,
@@ -94,6 +99,7 @@ pub(crate) const ALL_CODES: [ToppathCode; 14] = [
     ToppathCode::NoMotion,
     ToppathCode::Evaluation,
     ToppathCode::Internal,
+    ToppathCode::NotCertified,
 ];
 
 /// How the solve of a scenario, or of one of its robots, ended.

@@ -593,8 +593,8 @@ pub unsafe extern "C" fn toppath_sample_count(
     })
 }
 
-/// Samples robot `robot`'s motion at `rate_hz` (the times of `toppath_sample_count`) into the
-/// caller's arrays.
+/// Samples robot `robot`'s certified motion at `rate_hz` (the times of `toppath_sample_count`)
+/// into the caller's arrays.
 ///
 /// `samples`: the number of rows every array has room for, at least `toppath_sample_count`
 /// (rows past the count are left untouched). `joints`: the row length of the joint arrays,
@@ -603,7 +603,10 @@ pub unsafe extern "C" fn toppath_sample_count(
 /// m/s²) and `tau` (N m or N, from inverse dynamics) hold `samples * joints` values,
 /// row-major: sample `i`, joint `j` at `[i * joints + j]`. Any array may be NULL to skip it.
 ///
-/// Returns `TOPPATH_CODE_OK`; `TOPPATH_CODE_BUFFER_TOO_SMALL` (`samples` below the count;
+/// Returns `TOPPATH_CODE_OK`; `TOPPATH_CODE_NOT_CERTIFIED` (the motion is not certified:
+/// status `TOPPATH_STATUS_NOT_CERTIFIED` or `TOPPATH_STATUS_SOLVER_FAILED`; it may violate a
+/// limit or a clearance and is not handed out, nothing is written; see
+/// `toppath_sample_uncertified`); `TOPPATH_CODE_BUFFER_TOO_SMALL` (`samples` below the count;
 /// nothing written); `TOPPATH_CODE_SIZE_MISMATCH` (`joints` is not the robot's dof, or
 /// `samples * joints` overflows); `TOPPATH_CODE_EVALUATION` (the path cannot be evaluated at
 /// a sample; the arrays are then partly written); and as `toppath_sample_count`.
@@ -628,58 +631,127 @@ pub unsafe extern "C" fn toppath_sample(
     tau: *mut f64,
 ) -> ToppathCode {
     guard("toppath_sample", || {
-        let p = problem_ref(problem)?;
-        let count = p.sample_count(robot, rate_hz)?;
-        let dof = p.robot_dof(robot)?;
-        if joints != dof {
-            return Err(CapiError::new(
-                ToppathCode::SizeMismatch,
-                format!("joints = {joints}, but robot {robot} has {dof} joints"),
-            ));
-        }
-        let joint_len = samples.checked_mul(joints).ok_or_else(|| {
-            CapiError::new(
-                ToppathCode::SizeMismatch,
-                format!("samples * joints = {samples} * {joints} overflows size_t"),
-            )
-        })?;
-        if samples < count {
-            return Err(CapiError::new(
-                ToppathCode::BufferTooSmall,
-                format!(
-                    "samples = {samples} rows are too few: the motion has {count} samples at \
-                     {rate_hz} Hz (see toppath_sample_count)"
-                ),
-            ));
-        }
-        // SAFETY: the caller guarantees each non-NULL array holds the documented length.
-        let slice = |ptr: *mut f64, len: usize| {
-            (!ptr.is_null()).then(|| unsafe { std::slice::from_raw_parts_mut(ptr, len) })
+        let request = SampleRequest {
+            robot,
+            rate_hz,
+            allow_uncertified: false,
+            samples,
+            joints,
         };
-        let (mut t, mut s, mut sdot) = (slice(t, samples), slice(s, samples), slice(sdot, samples));
-        let mut joint_arrays = [
-            slice(q, joint_len),
-            slice(qdot, joint_len),
-            slice(qddot, joint_len),
-            slice(tau, joint_len),
-        ];
-        p.for_each_sample(robot, rate_hz, |i, state| {
-            for (array, value) in [
-                (&mut t, state.path.t),
-                (&mut s, state.path.s),
-                (&mut sdot, state.path.sdot),
-            ] {
-                if let Some(a) = array {
-                    a[i] = value;
-                }
+        // SAFETY: forwarded with the caller's guarantees.
+        unsafe { sample_into(problem, &request, [t, s, sdot], [q, qdot, qddot, tau]) }
+    })
+}
+
+/// `toppath_sample` for any motion, certified or not: the caller opts in to a motion that may
+/// violate a limit or a clearance (status `TOPPATH_STATUS_NOT_CERTIFIED` or
+/// `TOPPATH_STATUS_SOLVER_FAILED`), to plot or diagnose it; never send it to a robot without a
+/// check of your own. Same arguments and codes as `toppath_sample`, except that it never
+/// returns `TOPPATH_CODE_NOT_CERTIFIED`.
+///
+/// # Safety
+/// As `toppath_sample`.
+#[no_mangle]
+#[allow(clippy::too_many_arguments)]
+pub unsafe extern "C" fn toppath_sample_uncertified(
+    problem: *const ToppathProblem,
+    robot: usize,
+    rate_hz: f64,
+    samples: usize,
+    joints: usize,
+    t: *mut f64,
+    s: *mut f64,
+    sdot: *mut f64,
+    q: *mut f64,
+    qdot: *mut f64,
+    qddot: *mut f64,
+    tau: *mut f64,
+) -> ToppathCode {
+    guard("toppath_sample_uncertified", || {
+        let request = SampleRequest {
+            robot,
+            rate_hz,
+            allow_uncertified: true,
+            samples,
+            joints,
+        };
+        // SAFETY: forwarded with the caller's guarantees.
+        unsafe { sample_into(problem, &request, [t, s, sdot], [q, qdot, qddot, tau]) }
+    })
+}
+
+/// The scalar arguments of `toppath_sample` and `toppath_sample_uncertified`.
+struct SampleRequest {
+    robot: usize,
+    rate_hz: f64,
+    allow_uncertified: bool,
+    samples: usize,
+    joints: usize,
+}
+
+/// The body of `toppath_sample` and `toppath_sample_uncertified`: `path_arrays` are `t`, `s`,
+/// `sdot`; `joint_arrays` are `q`, `qdot`, `qddot`, `tau`.
+///
+/// # Safety
+/// As `toppath_sample`.
+unsafe fn sample_into(
+    problem: *const ToppathProblem,
+    request: &SampleRequest,
+    path_arrays: [*mut f64; 3],
+    joint_arrays: [*mut f64; 4],
+) -> Result<(), CapiError> {
+    let &SampleRequest {
+        robot,
+        rate_hz,
+        allow_uncertified,
+        samples,
+        joints,
+    } = request;
+    // SAFETY: the caller guarantees `problem` is NULL or a live handle.
+    let p = unsafe { problem_ref(problem) }?;
+    p.sampleable_motion(robot, allow_uncertified)?;
+    let count = p.sample_count(robot, rate_hz)?;
+    let dof = p.robot_dof(robot)?;
+    if joints != dof {
+        return Err(CapiError::new(
+            ToppathCode::SizeMismatch,
+            format!("joints = {joints}, but robot {robot} has {dof} joints"),
+        ));
+    }
+    let joint_len = samples.checked_mul(joints).ok_or_else(|| {
+        CapiError::new(
+            ToppathCode::SizeMismatch,
+            format!("samples * joints = {samples} * {joints} overflows size_t"),
+        )
+    })?;
+    if samples < count {
+        return Err(CapiError::new(
+            ToppathCode::BufferTooSmall,
+            format!(
+                "samples = {samples} rows are too few: the motion has {count} samples at \
+                 {rate_hz} Hz (see toppath_sample_count)"
+            ),
+        ));
+    }
+    // SAFETY: the caller guarantees each non-NULL array holds the documented length.
+    let slice = |ptr: *mut f64, len: usize| {
+        (!ptr.is_null()).then(|| unsafe { std::slice::from_raw_parts_mut(ptr, len) })
+    };
+    let mut path_arrays = path_arrays.map(|a| slice(a, samples));
+    let mut joint_arrays = joint_arrays.map(|a| slice(a, joint_len));
+    p.for_each_sample(robot, rate_hz, allow_uncertified, |i, state| {
+        let values = [state.path.t, state.path.s, state.path.sdot];
+        for (array, value) in path_arrays.iter_mut().zip(values) {
+            if let Some(a) = array {
+                a[i] = value;
             }
-            let rows = [&state.q, &state.qdot, &state.qddot, &state.tau];
-            for (array, row) in joint_arrays.iter_mut().zip(rows) {
-                if let Some(a) = array {
-                    a[i * joints..(i + 1) * joints].copy_from_slice(row.as_slice());
-                }
+        }
+        let rows = [&state.q, &state.qdot, &state.qddot, &state.tau];
+        for (array, row) in joint_arrays.iter_mut().zip(rows) {
+            if let Some(a) = array {
+                a[i * joints..(i + 1) * joints].copy_from_slice(row.as_slice());
             }
-        })
+        }
     })
 }
 

@@ -279,15 +279,39 @@ impl Problem {
         Ok(sample_times(r, rate_hz)?.len())
     }
 
+    /// The result of robot `robot` if its motion may be sampled: it has one, and it is
+    /// certified unless `allow_uncertified` (`NotCertified` otherwise).
+    pub fn sampleable_motion(
+        &self,
+        robot: usize,
+        allow_uncertified: bool,
+    ) -> Result<&RobotResult, CapiError> {
+        let r = self.motion(robot)?;
+        if r.is_certified() || allow_uncertified {
+            Ok(r)
+        } else {
+            Err(CapiError::new(
+                ToppathCode::NotCertified,
+                format!(
+                    "robot `{}`: the motion is not certified ({:?}: {}); it is not handed out \
+                     as a result (toppath_sample_uncertified gives it for inspection)",
+                    r.name, r.status, r.message
+                ),
+            ))
+        }
+    }
+
     /// Evaluates robot `robot`'s motion at `rate_hz` and hands each sample to `row` with its
-    /// index, in time order (the values of [`RobotResult::sample`]).
+    /// index, in time order (the values of [`RobotResult::sample`]); an uncertified motion only
+    /// with `allow_uncertified` ([`Problem::sampleable_motion`]).
     pub fn for_each_sample(
         &self,
         robot: usize,
         rate_hz: f64,
+        allow_uncertified: bool,
         mut row: impl FnMut(usize, &JointState),
     ) -> Result<(), CapiError> {
-        let r = self.motion(robot)?;
+        let r = self.sampleable_motion(robot, allow_uncertified)?;
         let times = sample_times(r, rate_hz)?;
         let path: &ScenarioPath = r.path();
         let mut evaluator = MotionEvaluator::new(r.model(), path);

@@ -6,6 +6,8 @@ use thiserror::Error;
 use crate::nlp::{NlpBuildError, SolveError};
 use crate::topp::ToppError;
 
+use super::work::{WorkEstimate, WorkLimit};
+
 /// Why a collision-avoidance problem could not be set up or solved.
 #[derive(Debug, Clone, PartialEq, Error)]
 pub enum CollisionError {
@@ -29,4 +31,21 @@ pub enum CollisionError {
     /// The solver could not run.
     #[error(transparent)]
     Solver(#[from] SolveError),
+    /// The problem is estimated to need more time or memory than the limit allows; refused
+    /// before it is built ([`crate::collision::WorkEstimate`]).
+    #[error(
+        "{}; the limit is {:.0} s and {:.1} GiB: use N <= {largest_intervals}, fewer moving \
+         pairs or bodies with fewer faces, or raise the time limit",
+        estimate.summary(),
+        limit.max_seconds,
+        limit.max_memory_bytes / (1024.0 * 1024.0 * 1024.0)
+    )]
+    TooMuchWork {
+        /// The estimate.
+        estimate: WorkEstimate,
+        /// The limit it exceeds.
+        limit: WorkLimit,
+        /// The largest grid (intervals) within the limit for the same pairs (0: none).
+        largest_intervals: usize,
+    },
 }

@@ -12,7 +12,11 @@
 //! where the robot side is known from the path and the obstacle side depends on the node time
 //! `t_k`, a variable of the problem: the NLP is nonconvex ([`transcription`]).
 //!
-//! [`solve_collision`] runs Algorithm I: the free-space problem (5); a collision-free start
+//! [`solve_collision`] runs Algorithm I: the free-space problem (5); pairs whose obstacle is at
+//! rest decided on a fine grid in `s` before any NLP (their distance does not depend on the
+//! timing: clear, or the obstacle cannot be avoided; [`rest_clearances`]), so that only pairs
+//! with a moving obstacle enter problem (13), and a scene without one is answered by the
+//! free-space motion; a collision-free start
 //! (the free-space timing slowed until the fine check is clear, with dual values of a
 //! separating plane); the collision intervals, from distances on a coarse grid in `s` against
 //! the obstacles at the free-space time and over their whole motion (the solution passes each
@@ -24,12 +28,17 @@
 //! exact expression of the interval's speeds, [`transcription::InteriorPoint`]); until
 //! certified or a clear status says which pair, where and by how much.
 
+mod at_rest;
 mod clearance;
 mod error;
 mod scene;
 mod solve;
 pub mod transcription;
+mod work;
 
+pub use at_rest::{
+    rest_check_points, rest_clearances, split_at_rest, unavoidable_pair, AtRestSplit, RestClearance,
+};
 pub use clearance::{
     pair_distances_at, scan_clearance, ClearanceEvaluator, ClearanceScan, PairClearance,
 };
@@ -40,3 +49,4 @@ pub use solve::{
     CollisionSettings, CollisionSolution, CollisionStart, CollisionStatus, CriticalRanges,
     RoundReport,
 };
+pub use work::{WorkEstimate, WorkLimit};

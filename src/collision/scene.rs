@@ -132,6 +132,16 @@ impl CollisionScene {
         Ok(())
     }
 
+    /// The same bodies and obstacles with only the pairs `keep` (indices into
+    /// [`CollisionScene::pairs`], in that order).
+    pub fn with_pairs(&self, keep: &[usize]) -> CollisionScene {
+        CollisionScene {
+            bodies: self.bodies.clone(),
+            obstacles: self.obstacles.clone(),
+            pairs: keep.iter().map(|&i| self.pairs[i].clone()).collect(),
+        }
+    }
+
     /// The robot part of pair `p`.
     pub fn robot_part(&self, p: &PairSpec) -> &ConvexPolyhedron {
         &self.bodies[p.body].parts()[p.body_part]

@@ -9,7 +9,7 @@ use std::sync::Arc;
 use std::time::Instant;
 
 use crate::algorithm::RobotData;
-use crate::geometry::{distance, separating_duals_placed, Motion};
+use crate::geometry::{distance, separating_duals_placed};
 use crate::nlp::{NlpSolver, NoMonitor, SolveMonitor, SolveStatus, StartPoint};
 use crate::path::{GeometricPath, PathPoint};
 use crate::robot::RobotModel;
@@ -20,12 +20,14 @@ use crate::topp::{
     GridSpec, Limits, Timing,
 };
 
+use super::at_rest::split_at_rest;
 use super::clearance::{scan_clearance, ClearanceEvaluator, ClearanceScan, PairClearance};
 use super::error::CollisionError;
 use super::scene::CollisionScene;
 use super::transcription::{
     build_collision_nlp, ActiveConstraint, CollisionProblemData, InteriorPoint,
 };
+use super::work::{WorkEstimate, WorkLimit};
 
 /// Settings of the collision-avoidance problem. Every field documents its default.
 #[derive(Debug, Clone, PartialEq)]
@@ -72,6 +74,10 @@ pub struct CollisionSettings {
     pub free_space: FreeSpaceBackend,
     /// Ipopt options of the collision solve. Default [`CollisionSettings::default_ipopt`].
     pub ipopt: IpoptOptions,
+    /// The most work a collision solve may take: a problem estimated above it is refused
+    /// before it is built ([`WorkEstimate`], [`CollisionError::TooMuchWork`]). Default
+    /// [`WorkLimit::default`] (600 s, 4 GiB).
+    pub work_limit: WorkLimit,
 }
 
 impl CollisionSettings {
@@ -115,6 +121,7 @@ impl Default for CollisionSettings {
             start: CollisionStart::ClearedFreeSpace,
             free_space: FreeSpaceBackend::Reachability,
             ipopt: Self::default_ipopt(),
+            work_limit: WorkLimit::default(),
         }
     }
 }
@@ -140,7 +147,7 @@ pub enum CollisionStatus {
     SolverFailed(SolveStatus),
     /// The rounds ran out before the fine check certified the motion.
     NotCertified,
-    /// No timing keeps a pair apart: a static obstacle overlaps the path.
+    /// No timing keeps a pair apart: an obstacle at rest comes closer than `ε` to the path.
     CannotBeAvoided,
 }
 
@@ -203,11 +210,14 @@ pub struct CollisionSolution {
     pub clearances: Vec<PairClearance>,
     /// The limit check of the final motion.
     pub check: CheckReport,
-    /// Slowdown factor of the collision-free start timing (1 = the free-space timing).
+    /// Slowdown factor of the collision-free start timing (1 = the free-space timing, also
+    /// when every obstacle is at rest and no collision solve ran; NaN when no solve ran for
+    /// another reason, or for a cold start).
     pub start_slowdown: f64,
     /// Per pair: where the interval search found it critical, i.e. where the first round
-    /// constrained it ([`collision_ranges`]; `[(0, 1)]` for every pair without intervals;
-    /// empty when the search did not run).
+    /// constrained it ([`collision_ranges`]; `[(0, 1)]` for every moving pair without
+    /// intervals; no range for a pair at rest, [`CriticalRanges::at_rest`]; empty when the
+    /// search did not run).
     pub intervals: Vec<CriticalRanges>,
 }
 
@@ -271,6 +281,8 @@ pub fn solve_collision_with(
         GridSpec::Nodes(nodes) => Grid::from_nodes(nodes.clone())?,
     };
     let n = grid.intervals();
+    // Up front: a problem (13) out of reach is refused before anything is solved.
+    WorkEstimate::of(scene, n, model.dof()).check(&settings.work_limit)?;
 
     // 1. Free-space solve on the same grid.
     let fs_settings = FreeSpaceSettings {
@@ -291,49 +303,52 @@ pub fn solve_collision_with(
             ),
         });
     }
+    // Pairs whose obstacle is at rest: decided here, on a fine grid in s, once; they never
+    // enter the NLP.
+    let split = split_at_rest(
+        model,
+        path,
+        scene,
+        &grid,
+        &settings.check,
+        settings.clearance_tolerance,
+    )?;
+    if let Some((i, c)) = split.unavoidable {
+        let p = &scene.pairs[i];
+        return Ok(cannot_be_avoided(
+            &free,
+            &p.name,
+            c.s,
+            c.min_distance,
+            p.eps,
+            started,
+        ));
+    }
+    let full_scene = scene;
+    let scene = &split.moving_scene;
+    if scene.pairs.is_empty() {
+        // Every obstacle is at rest and clear: the free-space motion is the answer.
+        let ending = Ending {
+            model,
+            path,
+            limits,
+            scene: full_scene,
+            settings,
+            free: &free,
+            start_slowdown: 1.0,
+            intervals: split.full_ranges(Vec::new()),
+            started,
+        };
+        return ending.finish(
+            CollisionStatus::Certified,
+            String::new(),
+            free.timing.clone(),
+            (0, 0.0, Vec::new()),
+        );
+    }
     let disc = Discretisation::new(model, path, limits, scene, grid, settings)?;
     let mut data = RobotData::new(model);
     let mut point_buffer = PathPoint::zeros(model.dof());
-
-    // A static obstacle overlapping the path at some s cannot be avoided by any timing: look
-    // at every node and 9 points between consecutive nodes.
-    let static_pairs: Vec<usize> = (0..scene.pairs.len())
-        .filter(|&i| {
-            matches!(
-                scene.obstacles[scene.pairs[i].obstacle].motion(),
-                Motion::Static(_)
-            )
-        })
-        .collect();
-    if !static_pairs.is_empty() {
-        const PER_INTERVAL: usize = 10;
-        for j in 0..=n * PER_INTERVAL {
-            let (k, r) = (j / PER_INTERVAL, j % PER_INTERVAL);
-            let s = if k == n {
-                1.0
-            } else {
-                let (a, b) = (disc.grid.nodes()[k], disc.grid.nodes()[k + 1]);
-                a + (b - a) * r as f64 / PER_INTERVAL as f64
-            };
-            path.evaluate_into(s, &mut point_buffer)
-                .map_err(|e| CollisionError::Evaluation(format!("path at s = {s}: {e}")))?;
-            let poses = scene.body_poses(model, &mut data, point_buffer.q.as_slice())?;
-            for &i in &static_pairs {
-                let p = &scene.pairs[i];
-                let pose = scene.obstacles[p.obstacle].motion().pose_at(0.0);
-                let d = distance(
-                    scene.robot_part(p),
-                    &poses[p.body],
-                    scene.obstacle_part(p),
-                    &pose,
-                )
-                .distance;
-                if d < p.eps - settings.clearance_tolerance {
-                    return Ok(cannot_be_avoided(&free, &p.name, s, d, p.eps, started));
-                }
-            }
-        }
-    }
 
     let (start, start_slowdown) = match settings.start {
         CollisionStart::ClearedFreeSpace => {
@@ -369,6 +384,7 @@ pub fn solve_collision_with(
             CriticalRanges {
                 ranges: vec![(0.0, 1.0)],
                 min_distance: f64::NAN,
+                at_rest: false,
             };
             scene.pairs.len()
         ]
@@ -389,11 +405,11 @@ pub fn solve_collision_with(
         model,
         path,
         limits,
-        scene,
+        scene: full_scene,
         settings,
         free: &free,
         start_slowdown,
-        intervals,
+        intervals: split.full_ranges(intervals),
         started,
     };
     let mut rounds = Vec::new();
@@ -661,11 +677,16 @@ const SWEEP_PAD: f64 = 0.1;
 pub struct CriticalRanges {
     /// The `s`-ranges where the pair is critical, merged and increasing: `[s_{j−1}, s_{j+1}]`
     /// around every coarse point `s_j` where it comes within `ε + interval_margin`; empty when
-    /// it never does. The collision solve constrains the pair at the nodes inside them.
+    /// it never does, and for a pair at rest. The collision solve constrains the pair at the
+    /// nodes inside them.
     pub ranges: Vec<(f64, f64)>,
     /// The smallest distance seen at the coarse points over their time windows (m; negative:
-    /// penetration depth; NaN when the search did not run, e.g. without intervals).
+    /// penetration depth; NaN when the search did not run, e.g. without intervals); for a pair
+    /// at rest, its smallest distance over the path ([`super::rest_clearances`]).
     pub min_distance: f64,
+    /// The pair's obstacle is at rest: its distance does not depend on the timing, it was
+    /// decided (clear) before any NLP and is never constrained.
+    pub at_rest: bool,
 }
 
 /// Algorithm I's interval search: per pair of `scene`, where on the path it is critical. At
@@ -673,7 +694,7 @@ pub struct CriticalRanges {
 /// bodies at `q(s_j)` are compared with the obstacles at 51 times spanning every time the
 /// motion may pass `s_j`: from the free-space time `free(s_j)` (no timing is earlier) to the
 /// collision-free start's `start(s_j)` (the solve starts there and speeds up), widened by a
-/// tenth of the start duration on each side; a static obstacle at one time.
+/// tenth of the start duration on each side; an obstacle at rest at one time.
 /// A pair that comes closer elsewhere in the solution is added by certification.
 pub fn collision_ranges(
     model: &RobotModel,
@@ -691,6 +712,7 @@ pub fn collision_ranges(
         CriticalRanges {
             ranges: Vec::new(),
             min_distance: f64::INFINITY,
+            at_rest: false,
         };
         scene.pairs.len()
     ];
@@ -706,7 +728,7 @@ pub fn collision_ranges(
         let latest = t_free.max(t_start) + pad;
         for (i, p) in scene.pairs.iter().enumerate() {
             let motion = scene.obstacles[p.obstacle].motion();
-            let times: Vec<f64> = if matches!(motion, Motion::Static(_)) {
+            let times: Vec<f64> = if motion.rest_pose().is_some() {
                 vec![0.0]
             } else {
                 (0..=SWEEP_SAMPLES)
@@ -928,6 +950,19 @@ fn validate(settings: &CollisionSettings) -> Result<(), CollisionError> {
     if settings.max_rounds < 1 {
         return bad("max_rounds", "must be at least 1".to_string());
     }
+    let WorkLimit {
+        max_seconds,
+        max_memory_bytes,
+    } = settings.work_limit;
+    if !(max_seconds > 0.0 && max_memory_bytes > 0.0) {
+        return bad(
+            "work_limit",
+            format!(
+                "{max_seconds} s and {max_memory_bytes} bytes must both be > 0 (infinity for no \
+                 limit)"
+            ),
+        );
+    }
     Ok(())
 }
 
@@ -942,8 +977,9 @@ fn cannot_be_avoided(
     CollisionSolution {
         status: CollisionStatus::CannotBeAvoided,
         message: format!(
-            "pair {pair} cannot be avoided: a static obstacle is {d:.4} m from the robot at s = {s:.4} \
-             (needs {eps} m) whatever the timing; change the path or the obstacle"
+            "pair {pair} cannot be avoided: the obstacle is at rest and {d:.5} m from the robot at \
+             s = {s:.4} (needs eps = {eps} m) whatever the timing; change the path, the \
+             obstacle or eps"
         ),
         duration: f64::NAN,
         energy: f64::NAN,

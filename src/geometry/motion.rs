@@ -81,6 +81,37 @@ impl Motion {
         })
     }
 
+    /// The one pose of a motion that never moves, if it never does: a static motion, a
+    /// constant velocity of zero (linear and angular), or waypoints that all have the same pose
+    /// (held before the first and after the last time). Such an obstacle's distance to a robot
+    /// body depends on the path position `s` only, never on the timing.
+    ///
+    /// # Example
+    /// ```
+    /// use nalgebra::Vector3;
+    /// use toppath::geometry::Motion;
+    /// use toppath::spatial::Pose;
+    /// let p = Pose::from_translation(Vector3::new(0.5, 0.0, 0.2));
+    /// let parked = Motion::waypoints(vec![0.0, 2.0], vec![p, p]).unwrap();
+    /// assert_eq!(parked.rest_pose(), Some(p));
+    /// let moving = Motion::constant_velocity(p, Vector3::x(), Vector3::zeros()).unwrap();
+    /// assert_eq!(moving.rest_pose(), None);
+    /// ```
+    pub fn rest_pose(&self) -> Option<Pose<f64>> {
+        match self {
+            Motion::Static(pose) => Some(*pose),
+            Motion::ConstantVelocity {
+                start,
+                linear,
+                angular,
+            } => (*linear == Vector3::zeros() && *angular == Vector3::zeros()).then_some(*start),
+            Motion::Waypoints(w) => {
+                let first = w.poses[0];
+                w.poses.iter().all(|p| *p == first).then_some(first)
+            }
+        }
+    }
+
     /// The placement of the obstacle frame in the world at time `t` (s).
     ///
     /// Generic over the scalar: with a dual number `t`, the derivative parts of the result are

@@ -49,7 +49,9 @@ pub const VERSION: i64 = 1;
 pub struct ScenarioFile {
     /// Format version; must be 1.
     pub version: i64,
-    /// A name for reports (default: the file name without extension).
+    /// A name for reports and the CLI's default output folder `out/NAME`: 1 to 64 ASCII
+    /// letters, digits, `_`, `-` and `.`, not `.` or `..` (so it can name no other folder).
+    /// Default: the file name without extension.
     #[serde(default)]
     pub name: Option<String>,
     /// Free text.
@@ -99,7 +101,7 @@ pub struct PoseEntry {
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields, expecting = "a robot table")]
 pub struct RobotEntry {
-    /// Unique name (letters, digits, `_`, `-`; used in output file names).
+    /// Unique name (1 to 64 ASCII letters, digits, `_`, `-`; it names the output files).
     pub name: String,
     /// A builtin description; give exactly one of `builtin` and `urdf`.
     #[serde(default)]
@@ -481,6 +483,12 @@ pub struct SolverEntry {
     /// `print_level` 0..=12 (Ipopt's log on standard output).
     #[serde(default)]
     pub print_level: Option<i64>,
+    /// The longest a robot's collision solve may take (s, > 0). Default 600. A problem whose
+    /// estimate exceeds it (or 4 GiB of memory) is refused before anything is solved, with
+    /// the estimate and the largest `N` that fits ([`crate::collision::WorkEstimate`]); each
+    /// Ipopt solve is also stopped after this much CPU time (`max_cpu_time`).
+    #[serde(default)]
+    pub max_seconds: Option<f64>,
 }
 
 /// Outputs of `toppath solve`.

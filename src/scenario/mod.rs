@@ -51,7 +51,10 @@ use std::path::Path;
 use std::sync::Arc;
 
 pub use error::{ErrorClass, Location, ScenarioError};
-pub use result::{RobotResult, RobotStatus, ScenarioResult};
+pub use output::{
+    motion_file_name, uncertified_motion_file_name, UncertifiedMotions, WrittenOutputs,
+};
+pub use result::{RobotResult, RobotStatus, SampleError, ScenarioResult};
 pub use solve::{PairIntervals, Phase, ProgressEvent, RobotCheck, ScenarioCheck};
 
 use crate::collision::CollisionSettings;
@@ -61,6 +64,32 @@ use crate::robot::RobotModel;
 use crate::topp::{FreeSpaceSettings, Limits};
 
 use resolve::{ObstacleSpec, PairOverride};
+
+/// The name of a scenario without a `name` key: the file name without extension, with every
+/// character that a scenario name may not have (see the `name` key) replaced by `_` and cut
+/// to the longest name, or `scenario` when nothing usable is left (e.g. `..toml`).
+fn default_name(file: &Path) -> String {
+    let stem = file
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let name: String = stem
+        .chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || matches!(c, '_' | '-' | '.') {
+                c
+            } else {
+                '_'
+            }
+        })
+        .take(resolve::MAX_NAME_LEN)
+        .collect();
+    if resolve::name_problem(&name, true).is_none() {
+        name
+    } else {
+        "scenario".to_string()
+    }
+}
 
 /// The path of a robot of a scenario: one of the path kinds of [`crate::path`].
 #[derive(Debug, Clone, PartialEq)]
@@ -170,11 +199,7 @@ impl Scenario {
             reason: e.to_string(),
         })?;
         let base_dir = path.parent().unwrap_or(Path::new("."));
-        let default_name = path
-            .file_stem()
-            .map(|s| s.to_string_lossy().into_owned())
-            .unwrap_or_else(|| "scenario".to_string());
-        resolve::resolve(&text, base_dir, &label, &default_name)
+        resolve::resolve(&text, base_dir, &label, &default_name(path))
     }
 
     /// Validates scenario `text`; relative file names in it (URDF files) are relative to
@@ -189,14 +214,17 @@ impl Scenario {
         base_dir: &Path,
         file_label: &str,
     ) -> Result<Scenario, ScenarioError> {
-        let default_name = Path::new(file_label)
-            .file_stem()
-            .map(|s| s.to_string_lossy().into_owned())
-            .unwrap_or_else(|| "scenario".to_string());
-        resolve::resolve(text, base_dir, file_label, &default_name)
+        resolve::resolve(
+            text,
+            base_dir,
+            file_label,
+            &default_name(Path::new(file_label)),
+        )
     }
 
-    /// The scenario's name (the file's `name`, or the file name without extension).
+    /// The scenario's name: the file's `name` (ASCII letters, digits, `_`, `-`, `.`; not `.` or
+    /// `..`; at most 64 characters: it is the CLI's default output folder `out/NAME`), or the
+    /// file name without extension with other characters replaced by `_`.
     pub fn name(&self) -> &str {
         &self.name
     }

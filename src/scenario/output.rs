@@ -38,11 +38,18 @@ impl ScenarioResult {
         })
     }
 
-    /// The output files and their contents, without writing anything.
+    /// The output files and their contents, without writing anything. A robot's motion is
+    /// `ROBOT.csv` only when it is certified; an uncertified one (not certified, solver failed)
+    /// is left out, or written as `ROBOT.uncertified.csv` with
+    /// [`UncertifiedMotions::WriteMarked`]. Its plots and `result.json` (status and diagnosis)
+    /// are written either way.
     ///
     /// # Errors
     /// [`ScenarioError::Output`] when a trajectory cannot be evaluated.
-    pub fn render_outputs(&self) -> Result<Vec<(String, Vec<u8>)>, ScenarioError> {
+    pub fn render_outputs(
+        &self,
+        uncertified: UncertifiedMotions,
+    ) -> Result<Vec<(String, Vec<u8>)>, ScenarioError> {
         let o = &self.output;
         let mut files = Vec::new();
         for r in self.robots.iter().filter(|r| r.has_motion()) {
@@ -50,13 +57,20 @@ impl ScenarioResult {
                 path: format!("{}.csv", r.name),
                 reason: e,
             };
-            if o.trajectory_csv {
+            let csv_name = match (r.is_certified(), uncertified) {
+                (true, _) => Some(motion_file_name(&r.name)),
+                (false, UncertifiedMotions::WriteMarked) => {
+                    Some(uncertified_motion_file_name(&r.name))
+                }
+                (false, UncertifiedMotions::Omit) => None,
+            };
+            if let (true, Some(csv_name)) = (o.trajectory_csv, csv_name) {
                 let mut buf = Vec::new();
                 let path: &ScenarioPath = &r.path;
                 let mut evaluator = MotionEvaluator::new(&r.model, path);
                 write_csv(&mut buf, &r.timing, &mut evaluator, o.rate_hz)
                     .map_err(|e| fail(e.to_string()))?;
-                files.push((format!("{}.csv", r.name), buf));
+                files.push((csv_name, buf));
             }
             if o.plots {
                 files.push((format!("{}_sdot.svg", r.name), sdot_plot(r).into_bytes()));
@@ -92,26 +106,43 @@ impl ScenarioResult {
     }
 
     /// Writes the outputs selected by the scenario's `[output]` table into `dir` (created if
-    /// missing) and returns their paths:
+    /// missing):
     /// - `ROBOT.csv`: the motion at the controller rate (`t`, `s`, `ṡ`, then per joint `q`,
-    ///   `q̇`, `q̈`, `τ`, units in the header; [`crate::topp::write_csv`]);
+    ///   `q̇`, `q̈`, `τ`, units in the header; [`crate::topp::write_csv`]), for a certified robot
+    ///   only; an uncertified motion only as `ROBOT.uncertified.csv`, and only with
+    ///   [`UncertifiedMotions::WriteMarked`];
     /// - `ROBOT_sdot.svg` (`ṡ(s)` with the free-space one), `ROBOT_torques.svg` (per joint
     ///   `τ(s)` with its limits), `ROBOT_clearance.svg` (per pair distance vs `s` with `ε`);
     /// - `scene.svg`: bodies and obstacles in a top and a side view at several instants;
     /// - `result.json` ([`ScenarioResult::to_json`]).
     ///
-    /// Robots without a motion (cannot be avoided, skipped) get no CSV and no plots. Every file
-    /// is rendered first and written under a temporary name, then renamed: on an error nothing
-    /// new is left in `dir`.
+    /// Robots without a motion (cannot be avoided, skipped) get no CSV and no plots. A
+    /// `ROBOT.csv` left in `dir` by an earlier run for a robot whose motion is not certified
+    /// now is removed, so that the folder never offers a motion under the certified name that
+    /// this result does not certify. Every file is rendered first and written under a
+    /// temporary name, then renamed: on an error nothing new is left in `dir`. Every name is
+    /// one plain file name inside `dir` (robot names are validated when the scenario is read).
     ///
     /// # Errors
     /// [`ScenarioError::Output`] naming the file or folder.
-    pub fn write_outputs(&self, dir: &Path) -> Result<Vec<PathBuf>, ScenarioError> {
-        let files = self.render_outputs()?;
+    pub fn write_outputs(
+        &self,
+        dir: &Path,
+        uncertified: UncertifiedMotions,
+    ) -> Result<WrittenOutputs, ScenarioError> {
+        let files = self.render_outputs(uncertified)?;
         let io = |path: &Path, e: std::io::Error| ScenarioError::Output {
             path: path.display().to_string(),
             reason: e.to_string(),
         };
+        for (name, _) in &files {
+            if !is_plain_file_name(name) {
+                return Err(ScenarioError::Output {
+                    path: dir.join(name).display().to_string(),
+                    reason: "internal: an output name is not one plain file name".to_string(),
+                });
+            }
+        }
         std::fs::create_dir_all(dir).map_err(|e| io(dir, e))?;
         let pid = std::process::id();
         let mut staged: Vec<(PathBuf, PathBuf)> = Vec::new();
@@ -129,16 +160,65 @@ impl ScenarioResult {
             }
             staged.push((tmp, dir.join(name)));
         }
-        let mut written = Vec::new();
+        let mut out = WrittenOutputs::default();
         for (k, (tmp, target)) in staged.iter().enumerate() {
             if let Err(e) = std::fs::rename(tmp, target) {
                 cleanup(&staged[k..]);
                 return Err(io(target, e));
             }
-            written.push(target.clone());
+            out.written.push(target.clone());
         }
-        Ok(written)
+        for r in self.robots.iter().filter(|r| !r.is_certified()) {
+            let stale = dir.join(motion_file_name(&r.name));
+            match std::fs::symlink_metadata(&stale) {
+                Ok(meta) if meta.is_file() || meta.file_type().is_symlink() => {
+                    std::fs::remove_file(&stale).map_err(|e| io(&stale, e))?;
+                    out.removed.push(stale);
+                }
+                _ => {}
+            }
+        }
+        Ok(out)
     }
+}
+
+/// Whether [`ScenarioResult::write_outputs`] writes uncertified motions.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum UncertifiedMotions {
+    /// Not at all (the default): only certified motions are written, as `ROBOT.csv`.
+    #[default]
+    Omit,
+    /// As `ROBOT.uncertified.csv` (the CLI's `--keep-uncertified`), to inspect a motion that
+    /// failed its certification; never under the certified name.
+    WriteMarked,
+}
+
+/// What [`ScenarioResult::write_outputs`] did in the output folder.
+#[derive(Debug, Clone, Default, PartialEq, Eq)]
+pub struct WrittenOutputs {
+    /// The files written, in order.
+    pub written: Vec<PathBuf>,
+    /// Motions `ROBOT.csv` of an earlier run that were removed because this run does not
+    /// certify that robot's motion.
+    pub removed: Vec<PathBuf>,
+}
+
+/// The file of a certified motion: `ROBOT.csv`.
+pub fn motion_file_name(robot: &str) -> String {
+    format!("{robot}.csv")
+}
+
+/// The file of an uncertified motion kept on request: `ROBOT.uncertified.csv`.
+pub fn uncertified_motion_file_name(robot: &str) -> String {
+    format!("{robot}.uncertified.csv")
+}
+
+/// `true` for a name that is one normal path component (no separator, not `.`/`..`, no NUL).
+fn is_plain_file_name(name: &str) -> bool {
+    let mut parts = Path::new(name).components();
+    matches!(parts.next(), Some(std::path::Component::Normal(_)))
+        && parts.next().is_none()
+        && !name.contains(['/', '\\', '\0'])
 }
 
 fn robot_json(r: &RobotResult) -> serde_json::Value {
@@ -203,7 +283,7 @@ fn sdot_plot(r: &RobotResult) -> String {
 }
 
 fn torque_plots(r: &RobotResult, rate_hz: f64) -> Result<String, String> {
-    let states = r.sample(rate_hz).map_err(|e| e.to_string())?;
+    let states = r.sample_uncertified(rate_hz).map_err(|e| e.to_string())?;
     let plots: Vec<String> = r
         .model
         .joints()

@@ -106,11 +106,61 @@ fn pose_of(p: &PoseEntry) -> Pose<f64> {
     }
 }
 
-fn valid_name(name: &str) -> bool {
-    !name.is_empty()
-        && name
-            .chars()
-            .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-')
+/// Longest robot or scenario name (bytes; every allowed character is one byte): names become
+/// file and folder names, which file systems limit to 255 bytes with the suffixes added.
+pub(crate) const MAX_NAME_LEN: usize = 64;
+
+/// Why `name` cannot name an output file (robot names: `ROBOT.csv`) or, with `dots`, an output
+/// folder (the scenario name: `out/NAME`), if it cannot. Allowed: ASCII letters, digits, `_`,
+/// `-` (and `.` with `dots`, but not `.` or `..` alone), 1 to [`MAX_NAME_LEN`] characters; so
+/// no separator, no NUL, no absolute path and no parent folder can come from a file's content.
+pub(crate) fn name_problem(name: &str, dots: bool) -> Option<String> {
+    let shown: String = name
+        .chars()
+        .take(MAX_NAME_LEN)
+        .flat_map(char::escape_debug)
+        .collect();
+    let shown = if name.chars().count() > MAX_NAME_LEN {
+        format!("{shown}…")
+    } else {
+        shown
+    };
+    let allowed = if dots {
+        "letters, digits, `_`, `-` and `.`"
+    } else {
+        "letters, digits, `_` and `-`"
+    };
+    if name.is_empty() {
+        return Some(format!(
+            "name is empty: give 1 to {MAX_NAME_LEN} characters"
+        ));
+    }
+    if name.len() > MAX_NAME_LEN {
+        return Some(format!(
+            "name `{shown}` has {} bytes; at most {MAX_NAME_LEN} are allowed",
+            name.len()
+        ));
+    }
+    if let Some(c) = name
+        .chars()
+        .find(|&c| !(c.is_ascii_alphanumeric() || c == '_' || c == '-' || (dots && c == '.')))
+    {
+        return Some(format!(
+            "name `{shown}` contains {}: use only {allowed}",
+            match c {
+                '/' | '\\' => format!("the path separator `{c}`"),
+                '\0' => "a NUL character".to_string(),
+                c => format!("`{}`", c.escape_debug()),
+            }
+        ));
+    }
+    if name == "." || name == ".." {
+        return Some(format!(
+            "name `{name}` would name the folder itself or its parent: use a name with \
+             letters or digits"
+        ));
+    }
+    None
 }
 
 fn list(names: impl IntoIterator<Item = impl AsRef<str>>) -> String {
@@ -156,17 +206,24 @@ impl Resolver<'_> {
                 "the scenario has no robot; add a [[robots]] entry",
             ));
         }
+        if let Some(name) = &doc.name {
+            if let Some(problem) = name_problem(name, true) {
+                return Err(self.invalid(
+                    "name",
+                    format!(
+                        "scenario {problem} (the scenario name is the default output folder \
+                         out/NAME, so it must be one plain folder name)"
+                    ),
+                ));
+            }
+        }
         let mut seen = HashSet::new();
         for (i, r) in doc.robots.iter().enumerate() {
             let field = format!("robots[{i}].name");
-            if !valid_name(&r.name) {
+            if let Some(problem) = name_problem(&r.name, false) {
                 return Err(self.invalid(
                     &field,
-                    format!(
-                        "robot name `{}` must be non-empty and use only letters, digits, `_` and \
-                         `-` (it names output files)",
-                        r.name
-                    ),
+                    format!("robot {problem} (the robot name names its output files)"),
                 ));
             }
             if !seen.insert(r.name.clone()) {
@@ -951,7 +1008,10 @@ impl Resolver<'_> {
                         if Some(r) == own {
                             return Err(self.invalid(
                                 &field,
-                                format!("robot `{n}` cannot avoid its own motion"),
+                                format!(
+                                    "robot `{n}` cannot avoid its own motion (self-collision is \
+                                     not supported yet); name another robot"
+                                ),
                             ));
                         }
                         if robots[r].bodies.is_empty() {
@@ -968,6 +1028,33 @@ impl Resolver<'_> {
                     flags
                 }
             };
+            let concerned = applies_to
+                .iter()
+                .zip(robots)
+                .any(|(&applies, r)| applies && !r.bodies.is_empty());
+            if !concerned {
+                // Nothing would avoid it: say so instead of ignoring the entry.
+                return Err(match own {
+                    Some(r) => self.invalid(
+                        &at("robot"),
+                        format!(
+                            "obstacle `{}` is robot `{}`'s own motion and no other robot with \
+                             bodies avoids it: a robot cannot be its own obstacle \
+                             (self-collision is not supported yet); remove the obstacle or add \
+                             the robot that must avoid `{}`",
+                            o.name, robots[r].name, robots[r].name
+                        ),
+                    ),
+                    None => self.invalid(
+                        &format!("obstacles[{j}]"),
+                        format!(
+                            "obstacle `{}` concerns no robot: no robot has collision bodies to \
+                             keep away from it; add [[robots.bodies]] or remove the obstacle",
+                            o.name
+                        ),
+                    ),
+                });
+            }
             out.push(ObstacleSpec {
                 name: o.name.clone(),
                 source,
@@ -1115,6 +1202,11 @@ impl Resolver<'_> {
             collision.ipopt.tolerance = t;
             free_space.ipopt.tolerance = t;
         }
+        if let Some(seconds) = s.max_seconds {
+            let seconds = self.positive("solver.max_seconds", seconds, "time limit")?;
+            collision.work_limit.max_seconds = seconds;
+        }
+        collision.ipopt.max_cpu_seconds = Some(collision.work_limit.max_seconds);
         if let Some(l) = s.print_level {
             if !(0..=12).contains(&l) {
                 return Err(self.invalid(

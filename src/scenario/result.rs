@@ -139,27 +139,115 @@ impl RobotResult {
         &self.scene
     }
 
-    /// The joint state at time `t` (s, clamped to `[0, T]`): `q`, `q̇`, `q̈`, `τ` (size `n`).
+    /// The joint state of the certified motion at time `t` (s, clamped to `[0, T]`): `q`, `q̇`,
+    /// `q̈`, `τ` (size `n`).
     ///
     /// # Errors
-    /// [`ToppError::Evaluation`] if the path cannot be evaluated there.
-    pub fn joint_state_at(&self, t: f64) -> Result<JointState, ToppError> {
-        let path: &ScenarioPath = &self.path;
-        MotionEvaluator::new(&self.model, path).joint_state(self.timing.state_at(t))
+    /// [`SampleError::NotCertified`] when the motion is not certified (use
+    /// [`RobotResult::joint_state_at_uncertified`] to inspect it), [`SampleError::NoMotion`]
+    /// without a motion, [`SampleError::Evaluation`] if the path cannot be evaluated there.
+    pub fn joint_state_at(&self, t: f64) -> Result<JointState, SampleError> {
+        self.require_certified()?;
+        self.joint_state_at_uncertified(t)
     }
 
-    /// The joint states at `rate_hz` from 0 to `T` (the end included).
+    /// The joint states of the certified motion at `rate_hz` from 0 to `T` (the end included;
+    /// [`controller_times`]).
     ///
     /// # Errors
     /// As [`RobotResult::joint_state_at`].
-    pub fn sample(&self, rate_hz: f64) -> Result<Vec<JointState>, ToppError> {
+    pub fn sample(&self, rate_hz: f64) -> Result<Vec<JointState>, SampleError> {
+        self.require_certified()?;
+        self.sample_uncertified(rate_hz)
+    }
+
+    /// [`RobotResult::joint_state_at`] for any motion, certified or not: the caller opts in to
+    /// a motion that may violate a limit or a clearance (to plot or diagnose it, never to
+    /// send it to a robot without its own check).
+    ///
+    /// # Errors
+    /// [`SampleError::NoMotion`] (cannot be avoided, skipped), [`SampleError::Evaluation`].
+    pub fn joint_state_at_uncertified(&self, t: f64) -> Result<JointState, SampleError> {
+        self.require_motion()?;
+        let path: &ScenarioPath = &self.path;
+        MotionEvaluator::new(&self.model, path)
+            .joint_state(self.timing.state_at(t))
+            .map_err(SampleError::Evaluation)
+    }
+
+    /// [`RobotResult::sample`] for any motion, certified or not (see
+    /// [`RobotResult::joint_state_at_uncertified`]).
+    ///
+    /// # Errors
+    /// As [`RobotResult::joint_state_at_uncertified`].
+    pub fn sample_uncertified(&self, rate_hz: f64) -> Result<Vec<JointState>, SampleError> {
+        self.require_motion()?;
         let path: &ScenarioPath = &self.path;
         let mut evaluator = MotionEvaluator::new(&self.model, path);
         controller_times(self.timing.duration(), rate_hz)
             .into_iter()
             .map(|t| evaluator.joint_state(self.timing.state_at(t)))
-            .collect()
+            .collect::<Result<_, _>>()
+            .map_err(SampleError::Evaluation)
     }
+
+    fn require_motion(&self) -> Result<(), SampleError> {
+        if self.has_motion() && self.timing.duration().is_finite() {
+            Ok(())
+        } else {
+            Err(SampleError::NoMotion {
+                robot: self.name.clone(),
+                status: self.status,
+                message: self.message.clone(),
+            })
+        }
+    }
+
+    fn require_certified(&self) -> Result<(), SampleError> {
+        self.require_motion()?;
+        if self.is_certified() {
+            Ok(())
+        } else {
+            Err(SampleError::NotCertified {
+                robot: self.name.clone(),
+                status: self.status,
+                message: self.message.clone(),
+            })
+        }
+    }
+}
+
+/// Why [`RobotResult::sample`] or [`RobotResult::joint_state_at`] gave no joint states.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum SampleError {
+    /// The motion exists but is not certified: a limit or a clearance may be violated. The
+    /// `_uncertified` methods give it to a caller who asks for it explicitly.
+    #[error(
+        "robot `{robot}`: the motion is not certified ({status:?}: {message}); it is not handed \
+         out as a result (sample_uncertified / joint_state_at_uncertified give it for \
+         inspection)"
+    )]
+    NotCertified {
+        /// The robot.
+        robot: String,
+        /// Its status.
+        status: RobotStatus,
+        /// What is missing.
+        message: String,
+    },
+    /// There is no motion: the obstacle cannot be avoided, or the robot was skipped.
+    #[error("robot `{robot}` has no motion ({status:?}: {message})")]
+    NoMotion {
+        /// The robot.
+        robot: String,
+        /// Its status.
+        status: RobotStatus,
+        /// Why.
+        message: String,
+    },
+    /// The path could not be evaluated at a sample time.
+    #[error(transparent)]
+    Evaluation(ToppError),
 }
 
 /// The result of [`crate::scenario::Scenario::solve`]: one [`RobotResult`] per robot, in file

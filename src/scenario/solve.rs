@@ -9,8 +9,9 @@ use super::result::{RobotResult, RobotStatus, ScenarioResult};
 use super::{Scenario, ScenarioPath, ScenarioRobot};
 use crate::algorithm::RobotData;
 use crate::collision::{
-    collision_free_start, collision_ranges, energy_of, solve_collision_with, ClearanceEvaluator,
-    CollisionError, CollisionScene, CollisionStatus, PairSpec,
+    collision_free_start, collision_ranges, energy_of, solve_collision_with, split_at_rest,
+    ClearanceEvaluator, CollisionError, CollisionScene, CollisionSolution, CollisionStatus,
+    CriticalRanges, PairSpec, WorkEstimate,
 };
 use crate::geometry::{Motion, Obstacle};
 use crate::nlp::{Control, IterationRecord, SolveError};
@@ -87,12 +88,20 @@ pub struct PairIntervals {
     /// Its minimal distance `ε` (m).
     pub eps: f64,
     /// The smallest distance at the coarse points at the free-space timing (m; negative: the
-    /// motion without avoidance collides).
+    /// motion without avoidance collides); for a pair at rest, over the fine grid in `s`.
     pub min_distance: f64,
     /// The `s`-intervals where the pair is critical and the collision solve constrains it,
-    /// merged; empty when never critical: [`crate::collision::collision_ranges`] between the
-    /// free-space and the collision-free start timings, the same search the solve runs.
+    /// merged; empty when never critical and for a pair at rest:
+    /// [`crate::collision::collision_ranges`] between the free-space and the collision-free
+    /// start timings, the same search the solve runs.
     pub ranges: Vec<(f64, f64)>,
+    /// The pair's obstacle is at rest: its distance does not depend on the timing and is
+    /// decided before any NLP; `min_distance` is then its smallest distance over the path
+    /// ([`crate::collision::split_at_rest`]).
+    pub at_rest: bool,
+    /// A pair at rest that comes closer than `ε` minus the certification tolerance: the
+    /// obstacle cannot be avoided (the solve answers `CannotBeAvoided`).
+    pub unavoidable: bool,
 }
 
 /// What [`Scenario::check`] found for one robot.
@@ -218,12 +227,52 @@ impl Scenario {
         !self.robots[r].bodies.is_empty() && self.obstacles.iter().any(|o| o.applies_to[r])
     }
 
-    /// Gravity and boundary speeds against the limits at every grid point of every robot.
+    /// The estimated work of robot `r`'s collision problem (13), with every pair whose
+    /// obstacle moves (another robot's motion counts as moving), or `None` without obstacles.
+    fn work_estimate(&self, r: usize, intervals: usize) -> Option<WorkEstimate> {
+        if !self.has_obstacles(r) {
+            return None;
+        }
+        let robot = &self.robots[r];
+        let mut faces = Vec::new();
+        for o in self.obstacles.iter().filter(|o| o.applies_to[r]) {
+            let moving_parts: Vec<usize> = match &o.source {
+                ObstacleSource::Given(obstacle) if obstacle.motion().rest_pose().is_some() => {
+                    Vec::new()
+                }
+                ObstacleSource::Given(obstacle) => {
+                    obstacle.parts().iter().map(|p| p.num_faces()).collect()
+                }
+                ObstacleSource::Robot { robot: src, bodies } => bodies
+                    .iter()
+                    .flat_map(|&b| self.robots[*src].bodies[b].parts())
+                    .map(|p| p.num_faces())
+                    .collect(),
+            };
+            for part in robot.bodies.iter().flat_map(|b| b.parts()) {
+                faces.extend(moving_parts.iter().map(|&f| (part.num_faces(), f)));
+            }
+        }
+        Some(WorkEstimate::for_pairs(faces, intervals, robot.model.dof()))
+    }
+
+    /// Gravity and boundary speeds against the limits at every grid point of every robot, and
+    /// the estimated work of every collision problem against the limit.
     fn precheck(&self) -> R<()> {
         let n = match self.free_space.grid {
             GridSpec::Uniform(n) => n,
             GridSpec::Nodes(ref nodes) => nodes.len() - 1,
         };
+        for r in 0..self.robots.len() {
+            if let Some(estimate) = self.work_estimate(r, n) {
+                estimate.check(&self.collision.work_limit).map_err(|e| {
+                    self.source().invalid(
+                        "problem.intervals",
+                        format!("robot `{}`: {e} (solver.max_seconds)", self.robots[r].name),
+                    )
+                })?;
+            }
+        }
         let grid = Grid::uniform(n).map_err(|e| self.topp_error(0, e))?;
         for (r, robot) in self.robots.iter().enumerate() {
             let path: &ScenarioPath = &robot.path;
@@ -417,12 +466,27 @@ impl Scenario {
     ) -> Result<(Vec<PairIntervals>, f64), CollisionError> {
         let path: &ScenarioPath = &robot.path;
         let settings = &self.collision;
-        let (start, slowdown) =
-            match collision_free_start(&robot.model, path, scene, timing, &settings.check)? {
-                Some((start, factor)) => (start, factor),
-                None => (timing.clone(), f64::NAN),
-            };
-        let ranges = collision_ranges(&robot.model, path, scene, settings, timing, &start)?;
+        let grid = Grid::from_nodes(timing.s.clone())?;
+        let split = split_at_rest(
+            &robot.model,
+            path,
+            scene,
+            &grid,
+            &settings.check,
+            settings.clearance_tolerance,
+        )?;
+        let moving = &split.moving_scene;
+        let (ranges, slowdown) = if moving.pairs.is_empty() {
+            (split.full_ranges(Vec::new()), 1.0)
+        } else {
+            let (start, slowdown) =
+                match collision_free_start(&robot.model, path, moving, timing, &settings.check)? {
+                    Some((start, factor)) => (start, factor),
+                    None => (timing.clone(), f64::NAN),
+                };
+            let ranges = collision_ranges(&robot.model, path, moving, settings, timing, &start)?;
+            (split.full_ranges(ranges), slowdown)
+        };
         let c = settings.coarse_intervals;
         let mut evaluator = ClearanceEvaluator::new(&robot.model, path, scene);
         let mut min_distance = vec![f64::INFINITY; scene.pairs.len()];
@@ -442,8 +506,15 @@ impl Scenario {
             .map(|((p, r), min_distance)| PairIntervals {
                 pair: p.name.clone(),
                 eps: p.eps,
-                min_distance,
+                // A pair at rest: its smallest distance over the fine grid in s.
+                min_distance: if r.at_rest {
+                    r.min_distance
+                } else {
+                    min_distance
+                },
                 ranges: r.ranges,
+                at_rest: r.at_rest,
+                unavoidable: r.at_rest && r.min_distance < p.eps - settings.clearance_tolerance,
             })
             .collect();
         Ok((intervals, slowdown))
@@ -687,26 +758,7 @@ impl Scenario {
         progress(&ProgressEvent::Finished {
             robot: name.clone(),
             phase: Phase::CollisionSolve,
-            summary: format!(
-                "{:?}, {} iterations in {} round(s), {:.2} s in Ipopt; start {:.2}x slower than \
-                 free space; constrained {}",
-                solution.status,
-                solution.iterations,
-                solution.rounds.len(),
-                solution.solve_seconds,
-                solution.start_slowdown,
-                if self.collision.use_intervals {
-                    ranges_summary(
-                        scene
-                            .pairs
-                            .iter()
-                            .zip(&solution.intervals)
-                            .map(|(p, c)| (p.name.as_str(), c.ranges.as_slice())),
-                    )
-                } else {
-                    "every pair at every node".to_string()
-                }
-            ),
+            summary: collision_solve_summary(&solution, &scene),
         });
         progress(&ProgressEvent::Started {
             robot: name.clone(),
@@ -766,7 +818,10 @@ fn free_space_summary(free: &FreeSpaceSolution) -> String {
 }
 
 fn intervals_summary(intervals: &[PairIntervals], start_slowdown: f64) -> String {
-    let start = if start_slowdown.is_finite() {
+    let start = if intervals.iter().all(|p| p.at_rest) {
+        "every obstacle is at rest: no collision solve is needed unless one is too close"
+            .to_string()
+    } else if start_slowdown.is_finite() {
         format!("start {start_slowdown:.2}x slower than free space")
     } else {
         "no collision-free slowdown up to 8x".to_string()
@@ -776,33 +831,91 @@ fn intervals_summary(intervals: &[PairIntervals], start_slowdown: f64) -> String
         .map(|p| format!("{}: min {:+.4} m", p.pair, p.min_distance))
         .collect();
     format!(
-        "{start}; at the free-space timing {}; constrained {}",
+        "{start}; at the free-space timing {}; {}",
         parts.join(", "),
-        ranges_summary(
-            intervals
-                .iter()
-                .map(|p| (p.pair.as_str(), p.ranges.as_slice()))
-        )
+        ranges_summary(intervals.iter().map(|p| PairRanges {
+            name: &p.pair,
+            ranges: &p.ranges,
+            at_rest: p.at_rest,
+            min_distance: p.min_distance,
+        }))
     )
 }
 
-/// `pair: s in [a, b], …; pair: never critical` for the pairs' critical ranges.
-fn ranges_summary<'a>(pairs: impl Iterator<Item = (&'a str, &'a [(f64, f64)])>) -> String {
-    pairs
-        .map(|(name, ranges)| {
-            let ranges = if ranges.is_empty() {
+/// One line on the collision solve of `solution` for `scene`'s pairs.
+fn collision_solve_summary(solution: &CollisionSolution, scene: &CollisionScene) -> String {
+    if solution.rounds.is_empty() {
+        return match solution.status {
+            CollisionStatus::Certified => format!(
+                "no collision solve: every obstacle is at rest and clear of the path; {}",
+                ranges_summary(scene.pairs.iter().zip(&solution.intervals).map(pair_ranges))
+            ),
+            _ => format!("no collision solve: {:?}", solution.status),
+        };
+    }
+    let start = if solution.start_slowdown.is_finite() {
+        format!(
+            "start {:.2}x slower than free space",
+            solution.start_slowdown
+        )
+    } else {
+        "cold start at a constant path speed".to_string()
+    };
+    // Without intervals every moving pair has the range [0, 1]: every node.
+    let constrained = ranges_summary(scene.pairs.iter().zip(&solution.intervals).map(pair_ranges));
+    format!(
+        "{:?}, {} iterations in {} round(s), {:.2} s in Ipopt; {start}; {constrained}",
+        solution.status,
+        solution.iterations,
+        solution.rounds.len(),
+        solution.solve_seconds,
+    )
+}
+
+/// What [`ranges_summary`] says of one pair.
+struct PairRanges<'a> {
+    name: &'a str,
+    ranges: &'a [(f64, f64)],
+    at_rest: bool,
+    min_distance: f64,
+}
+
+fn pair_ranges<'a>((p, c): (&'a PairSpec, &'a CriticalRanges)) -> PairRanges<'a> {
+    PairRanges {
+        name: &p.name,
+        ranges: &c.ranges,
+        at_rest: c.at_rest,
+        min_distance: c.min_distance,
+    }
+}
+
+/// `constrained pair: s in [a, b], …; pair: never critical; pair: at rest, …` for the pairs'
+/// critical ranges.
+fn ranges_summary<'a>(pairs: impl Iterator<Item = PairRanges<'a>>) -> String {
+    let parts: Vec<String> = pairs
+        .map(|p| {
+            let ranges = if p.at_rest {
+                format!(
+                    "at rest, never constrained (min {:.5} m over the path)",
+                    p.min_distance
+                )
+            } else if p.ranges.is_empty() {
                 "never critical".to_string()
             } else {
-                ranges
+                p.ranges
                     .iter()
                     .map(|(a, b)| format!("s in [{a:.2}, {b:.2}]"))
                     .collect::<Vec<_>>()
                     .join(", ")
             };
-            format!("{name}: {ranges}")
+            format!("{}: {ranges}", p.name)
         })
-        .collect::<Vec<_>>()
-        .join("; ")
+        .collect();
+    if parts.is_empty() {
+        "no pair".to_string()
+    } else {
+        format!("constrained {}", parts.join("; "))
+    }
 }
 
 fn certification_summary(r: &RobotResult) -> String {

@@ -1,0 +1,221 @@
+//! An up-front estimate of the work of problem (13), so that a problem out of reach (a grid
+//! near the largest `N` with a moving obstacle, thousands of pairs) is refused with the estimate
+//! and what to change, instead of running for minutes and then failing.
+//!
+//! The model counts the NLP of [`super::transcription`] when every moving pair is constrained
+//! at every node (the most the rounds can reach; the intervals of Algorithm I usually constrain
+//! fewer):
+//! - per node, `b, e, t` and the limit rows, and per (pair, node) the duals `λ` (one per robot
+//!   face), `μ` (one per obstacle face) and `w` (3), with 8 constraint rows; the KKT system is
+//!   block-banded with one block of `k` rows per node;
+//! - memory: the factor of a block-banded LDLᵀ, `3 k²` numbers of 8 bytes per node (the block,
+//!   its coupling to the next node, and the solver's workspace);
+//! - time: Ipopt's iterations grow with the grid, `max(60, 1.2 N)` over all rounds, and an
+//!   iteration costs a fixed part plus a part per node that grows as `k³` (dense blocks) once
+//!   the blocks are larger than the box's.
+//!
+//! The constants were measured with Debian's Ipopt 3.11.9 + MUMPS on this project's 2-core
+//! machine (2026-12-17, `cargo run --release --example bench_collision -- --work`):
+//! box_conveyor (one pair, tube of 10 faces against a box of 6, `k = 37`) took 66 iterations
+//! and 0.21 s at N = 50, 1181 iterations and 42 s at N = 1000.
+
+use super::error::CollisionError;
+use super::scene::CollisionScene;
+
+/// `0.2 s`, `17 min`, `3.1 h`.
+fn duration_text(seconds: f64) -> String {
+    if seconds < 120.0 {
+        format!("{seconds:.1} s")
+    } else if seconds < 7200.0 {
+        format!("{:.0} min", seconds / 60.0)
+    } else {
+        format!("{:.1} h", seconds / 3600.0)
+    }
+}
+
+/// Iterations of all rounds per grid interval (box_conveyor: 1181 at N = 1000, 66 at N = 50).
+const ITERATIONS_PER_INTERVAL: f64 = 1.2;
+/// The fewest iterations a collision solve takes.
+const MIN_ITERATIONS: f64 = 60.0;
+/// Seconds of an iteration that do not grow with the grid (Ipopt, callbacks).
+const SECONDS_PER_ITERATION: f64 = 2.2e-3;
+/// Seconds per node and iteration at blocks of [`REFERENCE_BLOCK`] rows or fewer.
+const SECONDS_PER_NODE_ITERATION: f64 = 3.3e-5;
+/// The KKT block of box_conveyor per node (rows): 3 + 7 limit rows + 10 + 6 + 3 duals + 8.
+const REFERENCE_BLOCK: f64 = 37.0;
+
+/// The size and cost of problem (13) before it is built (see the module documentation).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct WorkEstimate {
+    /// Grid intervals `N`.
+    pub intervals: usize,
+    /// Pairs whose obstacle moves (pairs at rest never enter the NLP).
+    pub moving_pairs: usize,
+    /// Variables with every moving pair constrained at every node.
+    pub variables: usize,
+    /// Constraint rows, likewise.
+    pub constraints: usize,
+    /// Rows of the KKT block of one node.
+    pub block_rows: usize,
+    /// Memory of the factorised KKT system (bytes).
+    pub memory_bytes: f64,
+    /// Ipopt iterations over all rounds.
+    pub iterations: f64,
+    /// Solve time (s) on a machine like the one of the measurements.
+    pub seconds: f64,
+    #[serde(skip)]
+    counts: Counts,
+}
+
+/// The most work a collision solve may take: a problem whose [`WorkEstimate`] exceeds it is
+/// refused before it is built ([`CollisionError::TooMuchWork`]).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct WorkLimit {
+    /// Estimated solve time (s). Default 600 (box_conveyor: N = 50 takes 0.2 s, N = 1000 about
+    /// 40 s, N = 5000 an estimated 17 minutes).
+    pub max_seconds: f64,
+    /// Estimated memory (bytes). Default 4 GiB.
+    pub max_memory_bytes: f64,
+}
+
+impl Default for WorkLimit {
+    fn default() -> Self {
+        Self {
+            max_seconds: 600.0,
+            max_memory_bytes: 4.0 * GIB,
+        }
+    }
+}
+
+/// Bytes in a GiB.
+const GIB: f64 = 1024.0 * 1024.0 * 1024.0;
+
+impl WorkEstimate {
+    /// The estimate for the moving pairs of `scene` (its pairs whose obstacle is not at rest)
+    /// on `intervals` grid intervals, for a robot of `dof` joints.
+    pub fn of(scene: &CollisionScene, intervals: usize, dof: usize) -> WorkEstimate {
+        Self::for_pairs(
+            scene
+                .pairs
+                .iter()
+                .filter(|p| scene.obstacles[p.obstacle].motion().rest_pose().is_none())
+                .map(|p| {
+                    (
+                        scene.robot_part(p).num_faces(),
+                        scene.obstacle_part(p).num_faces(),
+                    )
+                }),
+            intervals,
+            dof,
+        )
+    }
+
+    /// The estimate for moving pairs given by their face counts `(robot part, obstacle part)`.
+    pub fn for_pairs(
+        face_counts: impl IntoIterator<Item = (usize, usize)>,
+        intervals: usize,
+        dof: usize,
+    ) -> WorkEstimate {
+        let (mut moving_pairs, mut dual_variables) = (0, 0);
+        for (robot_faces, obstacle_faces) in face_counts {
+            moving_pairs += 1;
+            dual_variables += robot_faces + obstacle_faces + 3;
+        }
+        Counts {
+            moving_pairs,
+            dual_variables,
+            dof,
+        }
+        .estimate(intervals)
+    }
+
+    /// `Err` with the estimate, the limit and the largest grid that fits when the estimate
+    /// exceeds `limit`.
+    ///
+    /// # Errors
+    /// [`CollisionError::TooMuchWork`].
+    pub fn check(&self, limit: &WorkLimit) -> Result<(), CollisionError> {
+        if self.seconds <= limit.max_seconds && self.memory_bytes <= limit.max_memory_bytes {
+            return Ok(());
+        }
+        Err(CollisionError::TooMuchWork {
+            estimate: *self,
+            limit: *limit,
+            largest_intervals: self.largest_intervals(limit.max_seconds, limit.max_memory_bytes),
+        })
+    }
+
+    /// One line: the grid, pairs, size, time and memory.
+    pub fn summary(&self) -> String {
+        format!(
+            "N = {} with {} moving pair(s): problem (13) has up to {} variables and {} \
+             constraints ({} KKT rows per node); estimated {} ({:.0} Ipopt iterations) and \
+             {:.2} GiB",
+            self.intervals,
+            self.moving_pairs,
+            self.variables,
+            self.constraints,
+            self.block_rows,
+            duration_text(self.seconds),
+            self.iterations,
+            self.memory_bytes / GIB
+        )
+    }
+
+    /// The largest grid (intervals, at least 2, at most this one's) whose estimate stays
+    /// within `max_seconds` and `max_memory_bytes` for the same pairs; 0 when even N = 2
+    /// does not.
+    pub fn largest_intervals(&self, max_seconds: f64, max_memory_bytes: f64) -> usize {
+        let counts = self.counts;
+        let fits = |n: usize| {
+            let e = counts.estimate(n);
+            e.seconds <= max_seconds && e.memory_bytes <= max_memory_bytes
+        };
+        let (mut lo, mut hi) = (2usize, self.intervals.max(2));
+        if !fits(lo) {
+            return 0;
+        }
+        if fits(hi) {
+            return hi;
+        }
+        while hi - lo > 1 {
+            let mid = lo + (hi - lo) / 2;
+            if fits(mid) {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        lo
+    }
+}
+
+/// What the estimate depends on besides the grid.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+struct Counts {
+    moving_pairs: usize,
+    /// `λ`, `μ` and `w` of all moving pairs at one node.
+    dual_variables: usize,
+    dof: usize,
+}
+
+impl Counts {
+    fn estimate(self, intervals: usize) -> WorkEstimate {
+        let nodes = intervals + 1;
+        let block_rows = 3 + self.dof + self.dual_variables + 8 * self.moving_pairs;
+        let k = block_rows as f64;
+        let iterations = (ITERATIONS_PER_INTERVAL * intervals as f64).max(MIN_ITERATIONS);
+        let per_node = SECONDS_PER_NODE_ITERATION * (k / REFERENCE_BLOCK).powi(3).max(1.0);
+        WorkEstimate {
+            intervals,
+            moving_pairs: self.moving_pairs,
+            variables: nodes * (3 + self.dual_variables),
+            constraints: nodes * (2 + self.dof + 8 * self.moving_pairs),
+            block_rows,
+            memory_bytes: 8.0 * nodes as f64 * 3.0 * k * k,
+            iterations,
+            seconds: iterations * (SECONDS_PER_ITERATION + nodes as f64 * per_node),
+            counts: self,
+        }
+    }
+}
