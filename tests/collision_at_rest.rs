@@ -2,6 +2,8 @@
 //! path position only, so no timing changes it. Clear by `ε − tolerance` everywhere: no
 //! constraint, no collision solve when nothing else moves, and the free-space motion is
 //! certified; closer somewhere: `CannotBeAvoided` naming the pair, `s`, the distance and `ε`.
+//! Likewise a moving obstacle that the free-space motion keeps clear of (with `γ_E = 0`, when
+//! that motion is optimal for (13) too) costs no collision solve.
 //! Before this was so, a post 6 cm from the path cost a collision solve, and one whose closest
 //! approach lay inside the tolerance band (`ε − 0.07 mm`) made the node constraints infeasible
 //! (Ipopt: "infeasible problem", `SolverFailed`).
@@ -182,4 +184,52 @@ fn only_the_moving_obstacle_enters_the_nlp() {
     assert_eq!(both.clearances.len(), 2);
     assert!(both.clearances[1].min_distance >= eps - 1e-4);
     assert!(both.clearances[0].min_distance >= eps - 1e-4);
+}
+
+#[test]
+fn a_moving_obstacle_that_stays_away_costs_no_collision_solve() {
+    // The conveyor box 1.5 m further along y: the free-space motion keeps every clearance, and
+    // with γ_E = 0 it is optimal for (13) too.
+    let model = box_conveyor::robot().unwrap();
+    let far_box = Obstacle::new(
+        "far box",
+        vec![ConvexPolyhedron::cuboid(Vector3::repeat(box_conveyor::BOX_HALF_SIZE)).unwrap()],
+        Motion::constant_velocity(
+            Pose::from_translation(Vector3::new(0.2, 1.65, 0.3)),
+            Vector3::from(box_conveyor::BOX_VELOCITY),
+            Vector3::zeros(),
+        )
+        .unwrap(),
+    )
+    .unwrap();
+    let solution = solve(&model, vec![far_box.clone()], box_conveyor::EPS);
+    assert_eq!(
+        solution.status,
+        CollisionStatus::Certified,
+        "{}",
+        solution.message
+    );
+    assert_eq!(solution.iterations, 0);
+    assert!(!solution.intervals[0].at_rest);
+    assert!((solution.duration - free_space_duration(&model)).abs() < 1e-12);
+    assert!(solution.min_clearance() > 1.0);
+    // With an energy term the free-space motion is not optimal: the collision solve runs.
+    let scene = CollisionScene::all_pairs(
+        vec![box_conveyor::end_effector(&model).unwrap()],
+        vec![far_box],
+        box_conveyor::EPS,
+    );
+    let with_energy = solve_collision(
+        &model,
+        &box_conveyor::path(),
+        &box_conveyor::limits(&model),
+        &scene,
+        &CollisionSettings {
+            gamma_e: 1e-4,
+            ..CollisionSettings::default()
+        },
+    )
+    .unwrap();
+    assert!(with_energy.iterations > 0);
+    assert!(with_energy.is_certified(), "{}", with_energy.message);
 }

@@ -326,8 +326,11 @@ pub fn solve_collision_with(
     }
     let full_scene = scene;
     let scene = &split.moving_scene;
-    if scene.pairs.is_empty() {
-        // Every obstacle is at rest and clear: the free-space motion is the answer.
+    // The free-space motion is the answer when it keeps every clearance: every obstacle is at
+    // rest (and clear), or the moving ones never come close. It is optimal for (13) when
+    // γ_E = 0: the time-optimal profile reaches every s as early as possible, so it minimises
+    // T and T_cum together; with an energy term the solve is still needed.
+    if scene.pairs.is_empty() || settings.gamma_e == 0.0 {
         let ending = Ending {
             model,
             path,
@@ -336,15 +339,29 @@ pub fn solve_collision_with(
             settings,
             free: &free,
             start_slowdown: 1.0,
-            intervals: split.full_ranges(Vec::new()),
+            intervals: split.full_ranges(vec![
+                CriticalRanges {
+                    ranges: Vec::new(),
+                    min_distance: f64::NAN,
+                    at_rest: false,
+                };
+                scene.pairs.len()
+            ]),
             started,
         };
-        return ending.finish(
+        let candidate = ending.finish(
             CollisionStatus::Certified,
             String::new(),
             free.timing.clone(),
             (0, 0.0, Vec::new()),
-        );
+        )?;
+        let clear = candidate
+            .clearances
+            .iter()
+            .all(|c| c.min_distance >= c.eps - settings.clearance_tolerance);
+        if scene.pairs.is_empty() || (clear && candidate.is_certified()) {
+            return Ok(candidate);
+        }
     }
     let disc = Discretisation::new(model, path, limits, scene, grid, settings)?;
     let mut data = RobotData::new(model);

@@ -847,7 +847,12 @@ fn collision_solve_summary(solution: &CollisionSolution, scene: &CollisionScene)
     if solution.rounds.is_empty() {
         return match solution.status {
             CollisionStatus::Certified => format!(
-                "no collision solve: every obstacle is at rest and clear of the path; {}",
+                "no collision solve: {}; {}",
+                if solution.intervals.iter().all(|c| c.at_rest) {
+                    "every obstacle is at rest and clear of the path"
+                } else {
+                    "the free-space motion keeps every clearance"
+                },
                 ranges_summary(scene.pairs.iter().zip(&solution.intervals).map(pair_ranges))
             ),
             _ => format!("no collision solve: {:?}", solution.status),

@@ -1,0 +1,125 @@
+//! Problems out of reach are refused up front, with the estimate and what to change, instead
+//! of running for minutes and then failing: box_conveyor at N = 5000 (measured: the iteration
+//! limit after minutes before the estimate existed), a tube with 1000 faces against the box
+//! (a KKT block of thousands of rows per node). Problems within the limit are untouched.
+
+mod common;
+
+use std::time::Instant;
+
+use toppath::collision::{
+    solve_collision, CollisionError, CollisionSettings, WorkEstimate, WorkLimit,
+};
+use toppath::scenario::{Scenario, ScenarioError};
+use toppath::scenarios::box_conveyor;
+use toppath::topp::GridSpec;
+
+fn box_conveyor_text() -> String {
+    std::fs::read_to_string(common::repo_path("scenarios/box_conveyor.toml")).unwrap()
+}
+
+#[test]
+fn box_conveyor_at_n_5000_is_refused_before_anything_is_solved() {
+    let text = box_conveyor_text().replace("intervals = 50", "intervals = 5000");
+    let s = Scenario::from_str(&text, &common::repo(), "big.toml").unwrap();
+    let started = Instant::now();
+    let e = s.solve(&mut |_| {}).unwrap_err();
+    assert!(started.elapsed().as_secs_f64() < 5.0, "refused up front");
+    assert!(matches!(e, ScenarioError::Invalid { .. }), "{e:?}");
+    let message = e.to_string();
+    for fragment in [
+        "big.toml:27:",
+        "problem.intervals",
+        "robot `panda`",
+        "N = 5000 with 1 moving pair(s)",
+        "estimated",
+        "use N <=",
+        "solver.max_seconds",
+    ] {
+        assert!(message.contains(fragment), "{fragment}: {message}");
+    }
+    // `toppath check` refuses it the same way.
+    assert_eq!(s.check(&mut |_| {}).unwrap_err(), e);
+    // The suggested grid fits; one interval more does not.
+    let model = box_conveyor::robot().unwrap();
+    let scene = box_conveyor::scene(&model).unwrap();
+    let limit = WorkLimit::default();
+    let estimate = WorkEstimate::of(&scene, 5000, model.dof());
+    let largest = estimate.largest_intervals(limit.max_seconds, limit.max_memory_bytes);
+    assert!((100..5000).contains(&largest), "{largest}");
+    assert!(
+        message.contains(&format!("use N <= {largest}")),
+        "{message}"
+    );
+    assert!(WorkEstimate::of(&scene, largest, model.dof())
+        .check(&limit)
+        .is_ok());
+    assert!(WorkEstimate::of(&scene, largest + 1, model.dof())
+        .check(&limit)
+        .is_err());
+    // A larger time limit lets it through the estimate.
+    let patient = text.replace("[output]", "[solver]\nmax_seconds = 1e5\n\n[output]");
+    let s = Scenario::from_str(&patient, &common::repo(), "big.toml").unwrap();
+    assert_eq!(s.collision_settings().work_limit.max_seconds, 1e5);
+    assert_eq!(s.collision_settings().ipopt.max_cpu_seconds, Some(1e5));
+}
+
+#[test]
+fn the_rust_api_refuses_too_much_work_with_the_estimate() {
+    let model = box_conveyor::robot().unwrap();
+    let settings = CollisionSettings {
+        grid: GridSpec::Uniform(20_000),
+        ..CollisionSettings::default()
+    };
+    let started = Instant::now();
+    let e = solve_collision(
+        &model,
+        &box_conveyor::path(),
+        &box_conveyor::limits(&model),
+        &box_conveyor::scene(&model).unwrap(),
+        &settings,
+    )
+    .unwrap_err();
+    assert!(started.elapsed().as_secs_f64() < 5.0);
+    let CollisionError::TooMuchWork {
+        estimate,
+        largest_intervals,
+        ..
+    } = &e
+    else {
+        panic!("{e:?}");
+    };
+    assert_eq!(estimate.intervals, 20_000);
+    assert_eq!(estimate.moving_pairs, 1);
+    assert!(*largest_intervals > 50 && *largest_intervals < 20_000);
+}
+
+#[test]
+fn a_thousand_face_tube_is_refused_for_its_memory_and_time() {
+    let text = box_conveyor_text()
+        .replace("faces = 8", "faces = 1000")
+        .replace("intervals = 50", "intervals = 2000");
+    let s = Scenario::from_str(&text, &common::repo(), "faces.toml").unwrap();
+    let message = s.solve(&mut |_| {}).unwrap_err().to_string();
+    assert!(
+        message.contains("problem.intervals") && message.contains("GiB"),
+        "{message}"
+    );
+}
+
+#[test]
+fn the_shipped_scenarios_are_within_the_limit() {
+    for name in ["box_conveyor.toml", "two_robots.toml"] {
+        let s = Scenario::from_path(&common::repo_path(&format!("scenarios/{name}"))).unwrap();
+        s.check(&mut |_| {})
+            .unwrap_or_else(|e| panic!("{name}: {e}"));
+    }
+    let model = box_conveyor::robot().unwrap();
+    let scene = box_conveyor::scene(&model).unwrap();
+    for n in [50, 1000] {
+        let estimate = WorkEstimate::of(&scene, n, model.dof());
+        estimate
+            .check(&WorkLimit::default())
+            .unwrap_or_else(|e| panic!("N = {n}: {e}"));
+    }
+}
