@@ -55,6 +55,15 @@ fn closest_approach(model: &RobotModel) -> f64 {
 }
 
 fn solve(model: &RobotModel, obstacles: Vec<Obstacle>, eps: f64) -> CollisionSolution {
+    solve_with(model, obstacles, eps, &CollisionSettings::default())
+}
+
+fn solve_with(
+    model: &RobotModel,
+    obstacles: Vec<Obstacle>,
+    eps: f64,
+    settings: &CollisionSettings,
+) -> CollisionSolution {
     let scene = CollisionScene::all_pairs(
         vec![box_conveyor::end_effector(model).unwrap()],
         obstacles,
@@ -65,7 +74,7 @@ fn solve(model: &RobotModel, obstacles: Vec<Obstacle>, eps: f64) -> CollisionSol
         &box_conveyor::path(),
         &box_conveyor::limits(model),
         &scene,
-        &CollisionSettings::default(),
+        settings,
     )
     .unwrap()
 }
@@ -214,22 +223,15 @@ fn a_moving_obstacle_that_stays_away_costs_no_collision_solve() {
     assert!((solution.duration - free_space_duration(&model)).abs() < 1e-12);
     assert!(solution.min_clearance() > 1.0);
     // With an energy term the free-space motion is not optimal: the collision solve runs.
-    let scene = CollisionScene::all_pairs(
-        vec![box_conveyor::end_effector(&model).unwrap()],
+    let with_energy = solve_with(
+        &model,
         vec![far_box],
         box_conveyor::EPS,
-    );
-    let with_energy = solve_collision(
-        &model,
-        &box_conveyor::path(),
-        &box_conveyor::limits(&model),
-        &scene,
         &CollisionSettings {
             gamma_e: 1e-4,
             ..CollisionSettings::default()
         },
-    )
-    .unwrap();
+    );
     assert!(with_energy.iterations > 0);
     assert!(with_energy.is_certified(), "{}", with_energy.message);
 }

@@ -255,40 +255,50 @@ fn the_c_api_refuses_to_sample_an_uncertified_motion_unless_asked() {
         assert_eq!(toppath_sample_count(p, 0, 1000.0, &mut n), ToppathCode::Ok);
         let mut t = vec![f64::NAN; n];
         let mut q = vec![f64::NAN; n * 7];
-        let code = toppath_sample(
-            p,
-            0,
-            1000.0,
-            n,
-            7,
-            t.as_mut_ptr(),
-            ptr::null_mut(),
-            ptr::null_mut(),
-            q.as_mut_ptr(),
-            ptr::null_mut(),
-            ptr::null_mut(),
-            ptr::null_mut(),
+        // `toppath_sample` and `toppath_sample_uncertified` take the same arguments.
+        type Sample = unsafe extern "C" fn(
+            *const ToppathProblem,
+            usize,
+            f64,
+            usize,
+            usize,
+            *mut f64,
+            *mut f64,
+            *mut f64,
+            *mut f64,
+            *mut f64,
+            *mut f64,
+            *mut f64,
+        ) -> ToppathCode;
+        let sample = |f: Sample, t: &mut [f64], q: &mut [f64]| {
+            let none = ptr::null_mut();
+            f(
+                p,
+                0,
+                1000.0,
+                n,
+                7,
+                t.as_mut_ptr(),
+                none,
+                none,
+                q.as_mut_ptr(),
+                none,
+                none,
+                none,
+            )
+        };
+        assert_eq!(
+            sample(toppath_sample, &mut t, &mut q),
+            ToppathCode::NotCertified
         );
-        assert_eq!(code, ToppathCode::NotCertified);
         assert_eq!(toppath_last_error_code(), ToppathCode::NotCertified);
-        assert!(t.iter().all(|x| x.is_nan()), "nothing written");
-        let code = toppath_sample_uncertified(
-            p,
-            0,
-            1000.0,
-            n,
-            7,
-            t.as_mut_ptr(),
-            ptr::null_mut(),
-            ptr::null_mut(),
-            q.as_mut_ptr(),
-            ptr::null_mut(),
-            ptr::null_mut(),
-            ptr::null_mut(),
+        assert!(t.iter().chain(&q).all(|x| x.is_nan()), "nothing written");
+        assert_eq!(
+            sample(toppath_sample_uncertified, &mut t, &mut q),
+            ToppathCode::Ok
         );
-        assert_eq!(code, ToppathCode::Ok);
         assert_eq!(t[0], 0.0);
-        assert!(q.iter().all(|x| x.is_finite()));
+        assert!(t.iter().chain(&q).all(|x| x.is_finite()));
         assert_eq!(
             std::ffi::CStr::from_ptr(toppath_code_name(ToppathCode::NotCertified as i32))
                 .to_str()

@@ -326,29 +326,28 @@ pub fn solve_collision_with(
     }
     let full_scene = scene;
     let scene = &split.moving_scene;
+    let ending_with = |start_slowdown: f64, intervals: Vec<CriticalRanges>| Ending {
+        model,
+        path,
+        limits,
+        scene: full_scene,
+        settings,
+        free: &free,
+        start_slowdown,
+        intervals: split.full_ranges(intervals),
+        started,
+    };
     // The free-space motion is the answer when it keeps every clearance: every obstacle is at
     // rest (and clear), or the moving ones never come close. It is optimal for (13) when
     // γ_E = 0: the time-optimal profile reaches every s as early as possible, so it minimises
     // T and T_cum together; with an energy term the solve is still needed.
     if scene.pairs.is_empty() || settings.gamma_e == 0.0 {
-        let ending = Ending {
-            model,
-            path,
-            limits,
-            scene: full_scene,
-            settings,
-            free: &free,
-            start_slowdown: 1.0,
-            intervals: split.full_ranges(vec![
-                CriticalRanges {
-                    ranges: Vec::new(),
-                    min_distance: f64::NAN,
-                    at_rest: false,
-                };
-                scene.pairs.len()
-            ]),
-            started,
+        let unconstrained = CriticalRanges {
+            ranges: Vec::new(),
+            min_distance: f64::NAN,
+            at_rest: false,
         };
+        let ending = ending_with(1.0, vec![unconstrained; scene.pairs.len()]);
         let candidate = ending.finish(
             CollisionStatus::Certified,
             String::new(),
@@ -418,17 +417,7 @@ pub fn solve_collision_with(
     let mut active = active;
     let mut extra_eps = vec![vec![0.0; n + 1]; scene.pairs.len()];
     let mut current = start;
-    let ending = Ending {
-        model,
-        path,
-        limits,
-        scene: full_scene,
-        settings,
-        free: &free,
-        start_slowdown,
-        intervals: split.full_ranges(intervals),
-        started,
-    };
+    let ending = ending_with(start_slowdown, intervals);
     let mut rounds = Vec::new();
     let mut iterations = 0;
     let mut solve_seconds = 0.0;
