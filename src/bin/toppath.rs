@@ -297,7 +297,9 @@ fn check(file: &Path, quiet: bool) -> i32 {
             }
         );
         if !r.intervals.is_empty() {
-            let window = if r.start_slowdown.is_finite() {
+            let window = if r.intervals.iter().all(|p| p.at_rest) {
+                "every obstacle is at rest: no collision solve unless one is too close".to_string()
+            } else if r.start_slowdown.is_finite() {
                 format!(
                     "times from the free-space timing to the collision-free start, {:.2}x slower",
                     r.start_slowdown

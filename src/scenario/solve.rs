@@ -855,7 +855,10 @@ fn collision_solve_summary(solution: &CollisionSolution, scene: &CollisionScene)
                 },
                 ranges_summary(scene.pairs.iter().zip(&solution.intervals).map(pair_ranges))
             ),
-            _ => format!("no collision solve: {:?}", solution.status),
+            _ => format!(
+                "no collision solve: {:?}: {}",
+                solution.status, solution.message
+            ),
         };
     }
     let start = if solution.start_slowdown.is_finite() {
@@ -894,8 +897,8 @@ fn pair_ranges<'a>((p, c): (&'a PairSpec, &'a CriticalRanges)) -> PairRanges<'a>
     }
 }
 
-/// `constrained pair: s in [a, b], …; pair: never critical; pair: at rest, …` for the pairs'
-/// critical ranges.
+/// `intervals pair: s in [a, b], …; pair: never critical; pair: at rest, …`: where the pairs
+/// are constrained.
 fn ranges_summary<'a>(pairs: impl Iterator<Item = PairRanges<'a>>) -> String {
     let parts: Vec<String> = pairs
         .map(|p| {
@@ -919,7 +922,7 @@ fn ranges_summary<'a>(pairs: impl Iterator<Item = PairRanges<'a>>) -> String {
     if parts.is_empty() {
         "no pair".to_string()
     } else {
-        format!("constrained {}", parts.join("; "))
+        format!("intervals {}", parts.join("; "))
     }
 }
 
