@@ -5,8 +5,8 @@
 //! beyond the limit (refused up front by `solve_collision`). This is the calibration behind the
 //! constants of `src/collision/work.rs`.
 //!
-//! `cargo run --release --example bench_work [-- --up-to N]` (default 1000; the work limit is
-//! lifted for the measured rows, so N = 5000 runs for many minutes)
+//! `cargo run --release --example bench_work [-- --from N] [-- --up-to N]` (measured rows from
+//! 50 to 1000 by default; the work limit is lifted for them, so N = 5000 runs for many minutes)
 
 use std::process::ExitCode;
 use std::time::Instant;
@@ -51,31 +51,39 @@ fn run() -> Result<ExitCode, String> {
             .join(" ")
     );
     println!(
-        "{:>6} {:>12} {:>12} {:>9} {:>9} {:>7} {:>12} {:>12} {:>14}",
+        "{:>6} {:>9} {:>12} {:>9} {:>6} {:>8} {:>6} {:>6} {:>10} {:>12} {:>14}",
         "N",
         "est. [s]",
         "measured [s]",
         "est. iter",
         "iter",
+        "est. r1",
+        "r1",
         "rounds",
         "est. [MiB]",
         "peak RSS MiB",
         "status"
     );
     let limit = WorkLimit::default();
-    for n in [50, 100, 200, 500, 1000, 2000, 5000, 10_000, 100_000] {
+    let from = support::count_arg(&args, "--from", 1);
+    for n in [50, 100, 200, 500, 1000, 1500, 2000, 5000, 10_000, 100_000] {
+        if n < from {
+            continue;
+        }
         let estimate = WorkEstimate::of(&scene, n, model.dof());
         if n > up_to {
             println!(
-                "{n:>6} {:>12.1} {:>12} {:>9.0} {:>9} {:>7} {:>12.1} {:>12} {:>14}",
+                "{n:>6} {:>9.1} {:>12} {:>9.0} {:>6} {:>8.0} {:>6} {:>6} {:>10.1} {:>12} {:>14}",
                 estimate.seconds,
                 "-",
                 estimate.iterations,
                 "-",
+                estimate.first_round_iterations,
+                "-",
                 "-",
                 estimate.memory_bytes / 1048576.0,
                 "-",
-                if estimate.check(&limit).is_ok() {
+                if estimate.check(&limit, 1000).is_ok() {
                     "within limit"
                 } else {
                     "refused"
@@ -97,11 +105,13 @@ fn run() -> Result<ExitCode, String> {
             .map_err(|e| format!("N = {n}: {e}"))?;
         let status = format!("{:?}", solution.status);
         println!(
-            "{n:>6} {:>12.1} {:>12.1} {:>9.0} {:>9} {:>7} {:>12.1} {:>12.1} {status:>14}",
+            "{n:>6} {:>9.1} {:>12.1} {:>9.0} {:>6} {:>8.0} {:>6} {:>6} {:>10.1} {:>12.1} {status:>14}",
             estimate.seconds,
             started.elapsed().as_secs_f64(),
             estimate.iterations,
             solution.iterations,
+            estimate.first_round_iterations,
+            solution.rounds.first().map_or(0, |r| r.iterations),
             solution.rounds.len(),
             estimate.memory_bytes / 1048576.0,
             peak_resident_mib(),

@@ -1,7 +1,7 @@
 //! Problems out of reach are refused up front, with the estimate and what to change, instead
 //! of running for minutes and then failing: box_conveyor at N = 5000 (measured: the iteration
-//! limit after minutes before the estimate existed), a tube with 1000 faces against the box
-//! (a KKT block of thousands of rows per node). Problems within the limit are untouched.
+//! limit after minutes before the estimate existed), a tube with 256 faces against the box at
+//! N = 2000 (KKT blocks of 285 rows per node). Problems within the limit are untouched.
 
 mod common;
 
@@ -34,7 +34,7 @@ fn box_conveyor_at_n_5000_is_refused_before_anything_is_solved() {
         "N = 5000 with 1 moving pair(s)",
         "estimated",
         "use N <=",
-        "solver.max_seconds",
+        "solver.max_seconds, solver.max_iterations",
     ] {
         assert!(message.contains(fragment), "{fragment}: {message}");
     }
@@ -45,17 +45,17 @@ fn box_conveyor_at_n_5000_is_refused_before_anything_is_solved() {
     let scene = box_conveyor::scene(&model).unwrap();
     let limit = WorkLimit::default();
     let estimate = WorkEstimate::of(&scene, 5000, model.dof());
-    let largest = estimate.largest_intervals(limit.max_seconds, limit.max_memory_bytes);
+    let largest = estimate.largest_intervals(&limit, 1000);
     assert!((100..5000).contains(&largest), "{largest}");
     assert!(
         message.contains(&format!("use N <= {largest}")),
         "{message}"
     );
     assert!(WorkEstimate::of(&scene, largest, model.dof())
-        .check(&limit)
+        .check(&limit, 1000)
         .is_ok());
     assert!(WorkEstimate::of(&scene, largest + 1, model.dof())
-        .check(&limit)
+        .check(&limit, 1000)
         .is_err());
     // A larger time limit lets it through the estimate.
     let patient = text.replace("[output]", "[solver]\nmax_seconds = 1e5\n\n[output]");
@@ -95,9 +95,9 @@ fn the_rust_api_refuses_too_much_work_with_the_estimate() {
 }
 
 #[test]
-fn a_thousand_face_tube_is_refused_for_its_memory_and_time() {
+fn a_256_face_tube_is_refused_for_its_memory_and_time() {
     let text = box_conveyor_text()
-        .replace("faces = 8", "faces = 1000")
+        .replace("faces = 8", "faces = 256")
         .replace("intervals = 50", "intervals = 2000");
     let s = Scenario::from_str(&text, &common::repo(), "faces.toml").unwrap();
     let message = s.solve(&mut |_| {}).unwrap_err().to_string();
@@ -119,7 +119,7 @@ fn the_shipped_scenarios_are_within_the_limit() {
     for n in [50, 1000] {
         let estimate = WorkEstimate::of(&scene, n, model.dof());
         estimate
-            .check(&WorkLimit::default())
+            .check(&WorkLimit::default(), 1000)
             .unwrap_or_else(|e| panic!("N = {n}: {e}"));
     }
 }

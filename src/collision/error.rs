@@ -34,17 +34,24 @@ pub enum CollisionError {
     /// The problem is estimated to need more time or memory than the limit allows; refused
     /// before it is built ([`crate::collision::WorkEstimate`]).
     #[error(
-        "{}; the limit is {:.0} s and {:.1} GiB: use N <= {largest_intervals}, fewer moving \
-         pairs or bodies with fewer faces, or raise the time limit",
+        "{}; the limits are {:.0} s, {:.1} GiB and {max_iterations} iterations per solve: {}, \
+         fewer moving pairs or bodies with fewer faces, or raise the limits",
         estimate.summary(),
         limit.max_seconds,
-        limit.max_memory_bytes / (1024.0 * 1024.0 * 1024.0)
+        limit.max_memory_bytes / (1024.0 * 1024.0 * 1024.0),
+        if *largest_intervals >= 2 {
+            format!("use N <= {largest_intervals}")
+        } else {
+            "no grid fits".to_string()
+        }
     )]
     TooMuchWork {
         /// The estimate.
         estimate: WorkEstimate,
         /// The limit it exceeds.
         limit: WorkLimit,
+        /// Ipopt's iteration limit per solve.
+        max_iterations: usize,
         /// The largest grid (intervals) within the limit for the same pairs (0: none).
         largest_intervals: usize,
     },

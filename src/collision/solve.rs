@@ -282,7 +282,8 @@ pub fn solve_collision_with(
     };
     let n = grid.intervals();
     // Up front: a problem (13) out of reach is refused before anything is solved.
-    WorkEstimate::of(scene, n, model.dof()).check(&settings.work_limit)?;
+    WorkEstimate::of(scene, n, model.dof())
+        .check(&settings.work_limit, settings.ipopt.max_iterations)?;
 
     // 1. Free-space solve on the same grid.
     let fs_settings = FreeSpaceSettings {

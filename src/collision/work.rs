@@ -37,6 +37,14 @@ fn duration_text(seconds: f64) -> String {
 const ITERATIONS_PER_INTERVAL: f64 = 1.2;
 /// The fewest iterations a collision solve takes.
 const MIN_ITERATIONS: f64 = 60.0;
+/// The share of all rounds' iterations that the first round takes (box_conveyor: N = 1000,
+/// FIRST_ROUND_MEASURED); a problem whose first round is estimated above Ipopt's iteration
+/// limit would run to that limit and fail (N = 2000: 1000 iterations, then `IterationLimit`).
+const FIRST_ROUND_SHARE: f64 = 0.6;
+/// A problem whose first round is estimated above the iteration limit is refused when reaching
+/// that limit takes longer than this (s): a deliberately small limit (a quick look at an
+/// unfinished solve) stays allowed, a solve that would run for minutes and then fail does not.
+const LONGEST_FAILING_SOLVE: f64 = 30.0;
 /// Seconds of an iteration that do not grow with the grid (Ipopt, callbacks).
 const SECONDS_PER_ITERATION: f64 = 2.2e-3;
 /// Seconds per node and iteration at blocks of [`REFERENCE_BLOCK`] rows or fewer.
@@ -61,6 +69,8 @@ pub struct WorkEstimate {
     pub memory_bytes: f64,
     /// Ipopt iterations over all rounds.
     pub iterations: f64,
+    /// Ipopt iterations of the first round (the largest one).
+    pub first_round_iterations: f64,
     /// Solve time (s) on a machine like the one of the measurements.
     pub seconds: f64,
     #[serde(skip)]
@@ -130,27 +140,39 @@ impl WorkEstimate {
     }
 
     /// `Err` with the estimate, the limit and the largest grid that fits when the estimate
-    /// exceeds `limit`.
+    /// exceeds `limit`: its time or memory, or a first round above `max_iterations` (Ipopt's
+    /// iteration limit, which would stop the solve without a solution) that takes more than
+    /// 30 s to reach.
     ///
     /// # Errors
     /// [`CollisionError::TooMuchWork`].
-    pub fn check(&self, limit: &WorkLimit) -> Result<(), CollisionError> {
-        if self.seconds <= limit.max_seconds && self.memory_bytes <= limit.max_memory_bytes {
+    pub fn check(&self, limit: &WorkLimit, max_iterations: usize) -> Result<(), CollisionError> {
+        if self.fits(limit, max_iterations) {
             return Ok(());
         }
         Err(CollisionError::TooMuchWork {
             estimate: *self,
             limit: *limit,
-            largest_intervals: self.largest_intervals(limit.max_seconds, limit.max_memory_bytes),
+            max_iterations,
+            largest_intervals: self.largest_intervals(limit, max_iterations),
         })
+    }
+
+    fn fits(&self, limit: &WorkLimit, max_iterations: usize) -> bool {
+        let seconds_per_iteration = self.seconds / self.iterations;
+        let fails_late = self.first_round_iterations > max_iterations as f64
+            && max_iterations as f64 * seconds_per_iteration > LONGEST_FAILING_SOLVE;
+        self.seconds <= limit.max_seconds
+            && self.memory_bytes <= limit.max_memory_bytes
+            && !fails_late
     }
 
     /// One line: the grid, pairs, size, time and memory.
     pub fn summary(&self) -> String {
         format!(
             "N = {} with {} moving pair(s): problem (13) has up to {} variables and {} \
-             constraints ({} KKT rows per node); estimated {} ({:.0} Ipopt iterations) and \
-             {:.2} GiB",
+             constraints ({} KKT rows per node); estimated {}, {:.0} Ipopt iterations ({:.0} in \
+             the first round) and {:.2} GiB",
             self.intervals,
             self.moving_pairs,
             self.variables,
@@ -158,19 +180,16 @@ impl WorkEstimate {
             self.block_rows,
             duration_text(self.seconds),
             self.iterations,
+            self.first_round_iterations,
             self.memory_bytes / GIB
         )
     }
 
-    /// The largest grid (intervals, at least 2, at most this one's) whose estimate stays
-    /// within `max_seconds` and `max_memory_bytes` for the same pairs; 0 when even N = 2
-    /// does not.
-    pub fn largest_intervals(&self, max_seconds: f64, max_memory_bytes: f64) -> usize {
+    /// The largest grid (intervals, at least 2, at most this one's) whose estimate fits
+    /// `limit` and `max_iterations` for the same pairs; 0 when even N = 2 does not.
+    pub fn largest_intervals(&self, limit: &WorkLimit, max_iterations: usize) -> usize {
         let counts = self.counts;
-        let fits = |n: usize| {
-            let e = counts.estimate(n);
-            e.seconds <= max_seconds && e.memory_bytes <= max_memory_bytes
-        };
+        let fits = |n: usize| counts.estimate(n).fits(limit, max_iterations);
         let (mut lo, mut hi) = (2usize, self.intervals.max(2));
         if !fits(lo) {
             return 0;
@@ -214,6 +233,7 @@ impl Counts {
             block_rows,
             memory_bytes: 8.0 * nodes as f64 * 3.0 * k * k,
             iterations,
+            first_round_iterations: FIRST_ROUND_SHARE * iterations,
             seconds: iterations * (SECONDS_PER_ITERATION + nodes as f64 * per_node),
             counts: self,
         }

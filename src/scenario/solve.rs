@@ -265,12 +265,18 @@ impl Scenario {
         };
         for r in 0..self.robots.len() {
             if let Some(estimate) = self.work_estimate(r, n) {
-                estimate.check(&self.collision.work_limit).map_err(|e| {
-                    self.source().invalid(
-                        "problem.intervals",
-                        format!("robot `{}`: {e} (solver.max_seconds)", self.robots[r].name),
-                    )
-                })?;
+                let collision = &self.collision;
+                estimate
+                    .check(&collision.work_limit, collision.ipopt.max_iterations)
+                    .map_err(|e| {
+                        self.source().invalid(
+                            "problem.intervals",
+                            format!(
+                                "robot `{}`: {e} (solver.max_seconds, solver.max_iterations)",
+                                self.robots[r].name
+                            ),
+                        )
+                    })?;
             }
         }
         let grid = Grid::uniform(n).map_err(|e| self.topp_error(0, e))?;
