@@ -5,7 +5,7 @@ SHELL := /bin/bash
 APT_PACKAGES := coinor-libipopt-dev libclang-dev pkg-config g++ valgrind
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
-.PHONY: deps demo test bench doc capi header
+.PHONY: deps demo test bench doc capi capi-threads capi-helgrind header
 
 # The C API (src/capi/, include/toppath.h) from C++: examples/cpp/main.cpp is compiled against
 # the committed header and linked with the libraries of cargo's test profile (the profile
@@ -68,6 +68,31 @@ capi: deps
 	$(CAPI_BUILD)/toppath_example_static scenarios/ur5_free_space.toml --intervals 20 --rows 2
 	TOPPATH_CPP_EXAMPLE=$(CURDIR)/$(CAPI_BUILD)/toppath_example cargo test --test capi_cpp -- --ignored
 	$(VALGRIND) $(CAPI_BUILD)/toppath_example scenarios/box_conveyor.toml --rows 2
+	$(MAKE) --no-print-directory capi-threads
+
+# The C API from 4 std::threads with their own handles (examples/cpp/threads.cpp, 2 solves each
+# of box_conveyor.toml, every result equal to the serial one byte for byte), the driver built
+# with ThreadSanitizer (gcc -fsanitize=thread, Debian's libtsan2): about 25 s, 60 s at load 7.
+# Only the driver is instrumented (toppath, Ipopt and MUMPS are not; Rust's ThreadSanitizer
+# needs a nightly toolchain), so this checks the driver's use of the API and the pthread calls
+# TSan intercepts; helgrind (below) sees every access. tests/capi_threads.rs is the Rust test of
+# the same property with both scenarios.
+capi-threads: deps
+	cargo build --profile test --lib --tests
+	@mkdir -p $(CAPI_BUILD)
+	$(CXX) $(CAPI_CXXFLAGS) -fsanitize=thread examples/cpp/threads.cpp -o $(CAPI_BUILD)/toppath_threads_tsan $(CAPI_SHARED_LINK) -pthread
+	TSAN_OPTIONS=halt_on_error=1 $(CAPI_BUILD)/toppath_threads_tsan scenarios/box_conveyor.toml --threads 4 --solves 2
+
+# The same driver under valgrind's helgrind, 4 threads x 1 solve; not part of `make test`: it
+# took 21 minutes on the project's 2-core machine at load 10 (0 errors). examples/cpp/threads.supp
+# explains its one entry (Rust's futex mutex around every Ipopt call is invisible to helgrind).
+capi-helgrind: deps
+	cargo build --profile test --lib --tests
+	@mkdir -p $(CAPI_BUILD)
+	$(CXX) $(CAPI_CXXFLAGS) examples/cpp/threads.cpp -o $(CAPI_BUILD)/toppath_threads $(CAPI_SHARED_LINK) -pthread
+	valgrind --tool=helgrind --fair-sched=yes --num-callers=50 --error-exitcode=1 \
+	  --suppressions=examples/cpp/threads.supp \
+	  $(CAPI_BUILD)/toppath_threads scenarios/box_conveyor.toml --threads 4 --solves 1
 
 # Regenerates include/toppath.h from src/capi/ (commit it with the change).
 header:
