@@ -104,6 +104,7 @@ bench: deps
 	cargo run --release --example bench_free_space
 	cargo run --release --example bench_collision
 	cargo run --release --example bench_solvers
+	cargo run --release --example bench_threads
 
 doc: deps
 	RUSTDOCFLAGS="-D warnings" cargo doc --no-deps
