@@ -23,7 +23,8 @@
 //! - `make capi-helgrind` (not in `make test`: 21 minutes at load 10): 4 threads x 1 solve,
 //!   `valgrind --tool=helgrind --fair-sched=yes --num-callers=50
 //!   --suppressions=examples/cpp/threads.supp target/capi/toppath_threads
-//!   scenarios/box_conveyor.toml --threads 4 --solves 1`; the same with `--tool=drd`. The
+//!   scenarios/box_conveyor.toml --threads 4 --solves 1` (0 errors). The same with `--tool=drd`
+//!   reported nothing in 41 minutes but was stopped before the end (not verified clean). The
 //!   suppression file explains its entries: helgrind and DRD do not see Rust's futex-based
 //!   `Mutex`, the lock around every Ipopt call.
 
