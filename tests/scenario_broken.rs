@@ -254,6 +254,14 @@ const CASES: &[Case] = &[
         "has length 0 m",
     ),
     case(
+        "tube_length_overflow",
+        INPUT,
+        14,
+        23,
+        "robots[0].bodies[0].shape.tube.from",
+        "tube length |p1 − p0| is inf, not a finite number",
+    ),
+    case(
         "negative_radius",
         INPUT,
         13,

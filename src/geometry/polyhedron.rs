@@ -193,6 +193,13 @@ impl ConvexPolyhedron {
         finite_vec("tube end p1", &p1)?;
         let axis = p1 - p0;
         let length = axis.norm();
+        // Finite ends can be too far apart for f64 (|p1 − p0| overflows): no unit axis.
+        if !length.is_finite() {
+            return Err(GeometryError::NonFinite {
+                what: "tube length |p1 − p0|".to_string(),
+                value: length,
+            });
+        }
         if length < 1e-9 {
             return Err(GeometryError::ZeroLength { length });
         }
