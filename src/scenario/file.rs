@@ -284,7 +284,7 @@ pub enum ShapeEntry {
         /// Radius (m): the cross-section's vertices lie on it (inscribed prism) unless
         /// `circumscribed`.
         radius: f64,
-        /// Lateral faces (>= 3). Default 8.
+        /// Lateral faces (3 to 256). Default 8.
         #[serde(default = "default_faces")]
         faces: usize,
         /// Faces at `radius` from the axis, so the prism contains the cylinder. Default false.
@@ -318,7 +318,7 @@ pub enum ShapeEntry {
     /// The `<collision>` elements of the body's link in the robot's URDF (robot bodies only):
     /// boxes exactly, cylinders, spheres and capsules circumscribed; meshes are refused.
     UrdfCollision {
-        /// Lateral faces of cylinders. Default 8.
+        /// Lateral faces of cylinders (3 to 256). Default 8.
         #[serde(default = "default_faces")]
         cylinder_faces: usize,
         /// Sphere subdivisions. Default 1.

@@ -54,8 +54,10 @@ pub(crate) struct PairOverride {
 
 type R<T> = Result<T, ScenarioError>;
 
-/// Largest number of lateral faces of a tube or cylinder.
-const MAX_FACES: usize = 1000;
+/// Largest number of lateral faces of a tube or cylinder. The hull of a k-face prism costs
+/// about k² (parry's convex hull of 2k cocircular points: 0.75 s at k = 1000, 45 ms at 256),
+/// and 256 faces already approximate the cylinder to 7.5e-5 of its radius.
+const MAX_FACES: usize = 256;
 
 pub(crate) fn resolve(text: &str, base_dir: &Path, file: &str, default_name: &str) -> R<Scenario> {
     let src = Source::new(text, file);
