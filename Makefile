@@ -5,7 +5,7 @@ SHELL := /bin/bash
 APT_PACKAGES := coinor-libipopt-dev libclang-dev pkg-config g++ valgrind
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
-.PHONY: deps demo test bench doc capi header
+.PHONY: deps demo test bench doc capi header fuzz
 
 # The C API (src/capi/, include/toppath.h) from C++: examples/cpp/main.cpp is compiled against
 # the committed header and linked with the libraries of cargo's test profile (the profile
@@ -79,6 +79,11 @@ bench: deps
 	cargo run --release --example bench_free_space
 	cargo run --release --example bench_collision
 	cargo run --release --example bench_solvers
+
+# The long run of the scenario fuzzer (tests/support/scenario_fuzz.rs; its 10 000-input quick run
+# is tests/scenario_fuzz.rs in `make test`). Failing inputs are written to target/scenario_fuzz/.
+fuzz: deps
+	cargo run --release --example bench_fuzz -- --inputs 1000000 --threads 2
 
 doc: deps
 	RUSTDOCFLAGS="-D warnings" cargo doc --no-deps
