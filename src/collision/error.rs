@@ -46,8 +46,8 @@ pub enum CollisionError {
         }
     )]
     TooMuchWork {
-        /// The estimate.
-        estimate: WorkEstimate,
+        /// The estimate (boxed: it is large next to the other variants).
+        estimate: Box<WorkEstimate>,
         /// The limit it exceeds.
         limit: WorkLimit,
         /// Ipopt's iteration limit per solve.

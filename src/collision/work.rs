@@ -151,7 +151,7 @@ impl WorkEstimate {
             return Ok(());
         }
         Err(CollisionError::TooMuchWork {
-            estimate: *self,
+            estimate: Box::new(*self),
             limit: *limit,
             max_iterations,
             largest_intervals: self.largest_intervals(limit, max_iterations),

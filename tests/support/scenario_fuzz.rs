@@ -373,7 +373,8 @@ const LONG_LENGTHS: &[usize] = &[4096, 65_536];
 /// The longest string a mutation writes (bytes): 1 MiB by default (the long run); the quick run
 /// of `make test` lowers it to keep within its time ([`set_longest_string`]): its inputs of a
 /// MiB took most of its time, and the long run covers them.
-static LONGEST_STRING: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(1 << 20);
+static LONGEST_STRING: std::sync::atomic::AtomicUsize =
+    std::sync::atomic::AtomicUsize::new(1 << 20);
 
 /// Sets [`LONGEST_STRING`] for the inputs generated from now on.
 pub fn set_longest_string(bytes: usize) {
@@ -839,7 +840,7 @@ fn c_api(bytes: &[u8], seed: &Seed) -> (Result<(ToppathCode, String), String>, D
     });
     let elapsed = start.elapsed();
     let result = code.and_then(|code| {
-        let handle_ok = (code == ToppathCode::Ok) == !handle.is_null();
+        let handle_ok = (code == ToppathCode::Ok) != handle.is_null();
         // SAFETY: NULL or the handle just created.
         unsafe { toppath_problem_destroy(handle) };
         if !handle_ok {
