@@ -6,7 +6,8 @@
 //! median time per input, the throughput and the machine's load; exit code 1 when an input
 //! fails a criterion. Failing inputs are written to target/scenario_fuzz/.
 //!
-//! `cargo run --release --example bench_fuzz -- [--inputs N] [--seed S] [--threads K] [--solves M]`
+//! `cargo run --release --example bench_fuzz -- [--inputs N] [--seed S] [--threads K] [--solves M]
+//! [--longest-string BYTES]`
 
 use std::process::ExitCode;
 use std::time::Instant;
@@ -19,8 +20,8 @@ use support::{median, parse_flags, parse_value};
 mod scenario_fuzz;
 use scenario_fuzz::Class;
 
-const USAGE: &str =
-    "bench_fuzz [--inputs N (1000000)] [--seed S (1)] [--threads K (2)] [--solves M (8)]";
+const USAGE: &str = "bench_fuzz [--inputs N (1000000)] [--seed S (1)] [--threads K (2)] \
+                     [--solves M (8)] [--longest-string BYTES (1048576)]";
 
 fn main() -> ExitCode {
     support::main_with(run)
@@ -34,7 +35,16 @@ fn load() -> String {
 }
 
 fn run() -> Result<ExitCode, String> {
-    let flags = parse_flags(USAGE, &["--inputs", "--seed", "--threads", "--solves"])?;
+    let flags = parse_flags(
+        USAGE,
+        &[
+            "--inputs",
+            "--seed",
+            "--threads",
+            "--solves",
+            "--longest-string",
+        ],
+    )?;
     let number = |i: usize, name: &str, default: u64| -> Result<u64, String> {
         flags[i].as_deref().map_or(Ok(default), |v| {
             parse_value(name, v, "a non-negative integer")
@@ -44,10 +54,13 @@ fn run() -> Result<ExitCode, String> {
     let run_seed = number(1, "--seed", 1)?;
     let threads = number(2, "--threads", 2)?.max(1) as usize;
     let max_solves = number(3, "--solves", 8)? as usize;
+    let longest_string = number(4, "--longest-string", 1 << 20)? as usize;
+    scenario_fuzz::set_longest_string(longest_string);
     let seeds = scenario_fuzz::seeds();
     let load_before = load();
     println!(
-        "scenario fuzz: {inputs} inputs from {} seeds, run seed {run_seed}, {threads} threads",
+        "scenario fuzz: {inputs} inputs from {} seeds, run seed {run_seed}, {threads} threads, \
+         strings up to {longest_string} bytes",
         seeds.len()
     );
     let start = Instant::now();
