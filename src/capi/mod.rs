@@ -50,6 +50,10 @@
 //! with a NUL; `*length` receives the string's length in bytes without the NUL. A call with
 //! `buffer = NULL` and `buffer_len = 0` only asks for the length. Trajectory arrays are
 //! row-major: sample `i`, joint `j` at `[i * joints + j]`.
+//!
+//! Size: over 800 lines because every exported function carries its C documentation (the
+//! header is generated from it); the bodies are thin wrappers over `problem.rs`. Splitting
+//! by group (create, options, results, errors) is a candidate issue.
 
 mod codes;
 mod last_error;

@@ -1,5 +1,10 @@
 //! Algorithm I: free-space solve, collision intervals, collision solve from a collision-free
 //! timing, and certification on a fine time grid with local tightening until certified.
+//!
+//! Size: over 600 lines because Algorithm I's steps (start search, interval search, rounds,
+//! tightening, ending) still live together here; issue 12 ("one forward pipeline") splits them
+//! into named step modules, and this file is left whole until then so that the split is one
+//! reviewed change rather than two.
 
 use std::collections::HashMap;
 

@@ -9,6 +9,9 @@
 //! Placing a polyhedron given in frame `{p}` at rotation `R` and translation `r` gives
 //! `A_w = A_p Rᵀ` and `b_w = b_p + A_w r` (paper eq. 8): row by row `n_w = R n`,
 //! `b_w = b + n_w·r` ([`ConvexPolyhedron::world_halfspaces`]).
+//!
+//! Size: over 600 lines; one type with its constructors (box, tube, hull, prism) and its
+//! H-form transforms. A split into `polyhedron/{shapes, transform}.rs` is a candidate issue.
 
 use super::error::GeometryError;
 use super::parry_bridge::{self, ParryHull};

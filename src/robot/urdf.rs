@@ -1,5 +1,8 @@
 //! The URDF loader: extracts the chain from a base link to a tip link, lumps fixed and locked
 //! subtrees into the moving bodies and validates everything the algorithms rely on.
+//!
+//! Size: slightly over 600 lines; one concept (URDF to an immutable model, with every check it
+//! needs), kept in one file so that each check sits next to the field it validates.
 
 use super::error::ModelError;
 use super::model::{Body, Frame, FrameId, FrameParent, Joint, JointKind, JointLimits, RobotModel};

@@ -1,5 +1,9 @@
 //! From the typed document to a validated [`Scenario`]: every check that can be made before
 //! solving, each error at its field.
+//!
+//! Size: over 1300 lines, one resolver method per table of the format. Splitting it by table
+//! (robots, bodies and shapes, obstacles, problem and solver) is part of issue 12's redesign
+//! (settings checked once, in one place) and is left for it.
 
 use std::collections::HashSet;
 use std::path::Path;

@@ -1,4 +1,7 @@
 //! Solving a scenario: robots in priority order, free space or Algorithm I, progress events.
+//!
+//! Size: over 900 lines (check, solve and the progress summaries); the summaries and the
+//! per-robot phases move apart in issue 12's pipeline redesign, left for it.
 
 use std::sync::Arc;
 use std::time::Instant;
