@@ -27,13 +27,6 @@ fn main() -> ExitCode {
     support::main_with(run)
 }
 
-/// The three load averages of /proc/loadavg ("unavailable" elsewhere).
-fn load() -> String {
-    std::fs::read_to_string("/proc/loadavg").map_or("unavailable".to_string(), |l| {
-        l.split_whitespace().take(3).collect::<Vec<_>>().join(" ")
-    })
-}
-
 fn run() -> Result<ExitCode, String> {
     let flags = parse_flags(
         USAGE,
@@ -57,7 +50,7 @@ fn run() -> Result<ExitCode, String> {
     let longest_string = number(4, "--longest-string", 1 << 20)? as usize;
     scenario_fuzz::set_longest_string(longest_string);
     let seeds = scenario_fuzz::seeds();
-    let load_before = load();
+    let load_before = support::loadavg();
     println!(
         "scenario fuzz: {inputs} inputs from {} seeds, run seed {run_seed}, {threads} threads, \
          strings up to {longest_string} bytes",
@@ -81,11 +74,11 @@ fn run() -> Result<ExitCode, String> {
             tally.failed,
             tally.slowest.0.as_secs_f64() * 1e3,
             start.elapsed().as_secs_f64(),
-            load()
+            support::loadavg()
         );
     }
     let seconds = start.elapsed().as_secs_f64();
-    let load_after = load();
+    let load_after = support::loadavg();
     let selection = scenario_fuzz::solve_selection(&tally, max_solves);
     let solves = scenario_fuzz::run_solves(&seeds, run_seed, &selection);
 

@@ -14,13 +14,13 @@
 
 use std::time::Instant;
 
-use toppath::collision::{solve_collision, CollisionSettings, CollisionSolution};
+use toppath::collision::{solve_collision, CollisionBackend, CollisionSettings, CollisionSolution};
 use toppath::scenarios::box_conveyor;
 use toppath::solvers::clarabel::ClarabelOptions;
 use toppath::solvers::ipopt::IpoptPreset;
 use toppath::topp::{
-    check_admissible, lower_limits, reachability_profile, sample_path, solve_free_space_by,
-    FreeSpaceBackend, FreeSpaceSettings, FreeSpaceSolution, Grid, GridSpec, Timing,
+    check_admissible, lower_limits, reachability_profile, sample_path, solve_free_space,
+    FreeSpaceBackend, FreeSpaceSettings, FreeSpaceSolution, Grid, Timing,
 };
 
 #[path = "support/mod.rs"]
@@ -63,7 +63,7 @@ fn main() {
         "N", "backend", "status", "iter", "solve[ms]", "ms/iter", "pipeline[ms]", "T [s]"
     );
     let backends = [
-        FreeSpaceBackend::Ipopt,
+        FreeSpaceBackend::ipopt(),
         FreeSpaceBackend::Clarabel(ClarabelOptions::default()),
         FreeSpaceBackend::Reachability,
     ];
@@ -72,8 +72,13 @@ fn main() {
         for backend in &backends {
             let runs: Vec<FreeSpaceSolution> = (0..repeats)
                 .map(|_| {
-                    solve_free_space_by(backend, &model, &path, &limits, &settings)
-                        .unwrap_or_else(|e| panic!("{} at N = {n}: {e}", backend.name()))
+                    solve_free_space(
+                        &model,
+                        &path,
+                        &limits,
+                        &settings.clone().with_backend(backend.clone()),
+                    )
+                    .unwrap_or_else(|e| panic!("{} at N = {n}: {e}", backend.name()))
                 })
                 .collect();
             let solve = median(runs.iter().map(|r| r.solve_timing.total_seconds).collect());
@@ -191,7 +196,7 @@ fn main() {
     );
     for preset in IpoptPreset::ALL.into_iter().filter(|p| !p.warm_start()) {
         let settings = CollisionSettings {
-            ipopt: preset.apply(CollisionSettings::default_ipopt()),
+            backend: CollisionBackend::Ipopt(preset.apply(CollisionBackend::default_ipopt())),
             ..CollisionSettings::default()
         };
         match collision(&settings) {
@@ -234,8 +239,7 @@ fn main() {
     );
     for n in [50, 100, 200, 400] {
         let settings = CollisionSettings {
-            grid: GridSpec::Uniform(n),
-            ..CollisionSettings::default()
+            ..CollisionSettings::with_intervals(n)
         };
         match collision(&settings) {
             Ok(runs) => {

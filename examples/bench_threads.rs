@@ -30,25 +30,6 @@ fn main() -> ExitCode {
     support::main_with(run)
 }
 
-/// The first line of `/proc/...` file `name` that starts with `key`, after the colon.
-fn proc_field(name: &str, key: &str) -> String {
-    std::fs::read_to_string(name)
-        .ok()
-        .and_then(|t| {
-            t.lines()
-                .find(|l| l.starts_with(key))
-                .and_then(|l| l.split(':').nth(1))
-                .map(|v| v.trim().to_string())
-        })
-        .unwrap_or_else(|| "?".to_string())
-}
-
-fn loadavg() -> String {
-    std::fs::read_to_string("/proc/loadavg")
-        .map(|t| t.split_whitespace().take(3).collect::<Vec<_>>().join(" "))
-        .unwrap_or_else(|_| "?".to_string())
-}
-
 fn run() -> Result<ExitCode, String> {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let threads = count_arg(&args, "--threads", 4);
@@ -57,8 +38,8 @@ fn run() -> Result<ExitCode, String> {
     let cores = std::thread::available_parallelism().map_or(0, |n| n.get());
     println!(
         "machine: {}, {cores} cores available; load average at start {}",
-        proc_field("/proc/cpuinfo", "model name"),
-        loadavg()
+        support::machine(),
+        support::loadavg()
     );
 
     // Serial: a fresh handle per run, the solve and the reads timed.
@@ -119,7 +100,7 @@ fn run() -> Result<ExitCode, String> {
             .map_err(|_| "a solving thread panicked".to_string())?;
     }
     let wall = start.elapsed().as_secs_f64();
-    let load_after = loadavg();
+    let load_after = support::loadavg();
 
     let total = threads * solves * SCENARIOS.len();
     let serial_equivalent: f64 = serial_medians

@@ -13,7 +13,6 @@ use std::time::Instant;
 
 use toppath::collision::{solve_collision, CollisionSettings, WorkEstimate, WorkLimit};
 use toppath::scenarios::box_conveyor;
-use toppath::topp::GridSpec;
 
 #[path = "support/mod.rs"]
 mod support;
@@ -92,13 +91,12 @@ fn run() -> Result<ExitCode, String> {
             continue;
         }
         let settings = CollisionSettings {
-            grid: GridSpec::Uniform(n),
             gamma_t: 1.0,
             work_limit: WorkLimit {
                 max_seconds: f64::INFINITY,
                 max_memory_bytes: f64::INFINITY,
             },
-            ..CollisionSettings::default()
+            ..CollisionSettings::with_intervals(n)
         };
         let started = Instant::now();
         let solution = solve_collision(&model, &path, &limits, &scene, &settings)

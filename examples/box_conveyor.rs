@@ -127,10 +127,9 @@ fn run() -> Result<ExitCode, String> {
     let mut solutions: Vec<CollisionSolution> = Vec::new();
     for (gamma_t, gamma_e) in CASES {
         let settings = CollisionSettings {
-            grid: toppath::topp::GridSpec::Uniform(box_conveyor::INTERVALS),
             gamma_t,
             gamma_e,
-            ..CollisionSettings::default()
+            ..CollisionSettings::with_intervals(box_conveyor::INTERVALS)
         };
         let solution = solve_collision(&model, &path, &limits, &scene, &settings)
             .map_err(|e| e.to_string())?;

@@ -15,13 +15,13 @@
 //! (same NLP structure), with its primal point and multipliers. `solve_collision` passes no
 //! multipliers to Ipopt, so the warm-start presets cannot run there; the table says so.
 
-use toppath::collision::{solve_collision, CollisionSettings, CollisionSolution};
+use toppath::collision::{solve_collision, CollisionBackend, CollisionSettings, CollisionSolution};
 use toppath::scenarios::box_conveyor;
 use toppath::solvers::clarabel::ClarabelOptions;
 use toppath::solvers::ipopt::IpoptPreset;
 use toppath::topp::{
-    solve_free_space, solve_free_space_by, solve_free_space_warm, FreeSpaceBackend,
-    FreeSpaceSettings, FreeSpaceSolution, ToppError,
+    solve_free_space, solve_free_space_warm, FreeSpaceBackend, FreeSpaceSettings,
+    FreeSpaceSolution, ToppError,
 };
 
 #[path = "support/mod.rs"]
@@ -81,13 +81,15 @@ fn main() {
                 match run {
                     Run::Preset(p) => {
                         let s = FreeSpaceSettings {
-                            ipopt: p.apply(FreeSpaceSettings::default_ipopt()),
+                            backend: FreeSpaceBackend::Ipopt(
+                                p.apply(FreeSpaceBackend::default_ipopt()),
+                            ),
                             ..settings.clone()
                         };
                         if p.warm_start() {
                             let other = FreeSpaceSettings {
                                 start_speed: 0.1,
-                                ipopt: FreeSpaceSettings::default_ipopt(),
+                                backend: FreeSpaceBackend::Ipopt(FreeSpaceBackend::default_ipopt()),
                                 ..settings.clone()
                             };
                             let previous = solve_free_space(&model, &path, &limits, &other)?;
@@ -96,7 +98,12 @@ fn main() {
                             solve_free_space(&model, &path, &limits, &s)
                         }
                     }
-                    Run::Backend(b) => solve_free_space_by(b, &model, &path, &limits, &settings),
+                    Run::Backend(b) => solve_free_space(
+                        &model,
+                        &path,
+                        &limits,
+                        &settings.clone().with_backend(b.clone()),
+                    ),
                 }
             };
             let preset = match run {
@@ -165,7 +172,7 @@ fn main() {
     );
     for preset in IpoptPreset::ALL {
         let settings = CollisionSettings {
-            ipopt: preset.apply(CollisionSettings::default_ipopt()),
+            backend: CollisionBackend::Ipopt(preset.apply(CollisionBackend::default_ipopt())),
             ..CollisionSettings::default()
         };
         let results: Result<Vec<CollisionSolution>, _> = (0..collision_repeats)

@@ -109,7 +109,7 @@ struct Curves {
 fn curves(outcome: &VariantOutcome) -> Result<Curves, String> {
     let follower = outcome.variant.follower();
     let path = two_robots::path(follower);
-    let check = collision_settings(&outcome.variant).check;
+    let check = collision_settings(&outcome.variant).free_space.check;
     let curve = |timing: &Timing| {
         clearance_curves(
             &outcome.follower_model,

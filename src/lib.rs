@@ -53,7 +53,7 @@
 //! let cube = ConvexPolyhedron::cuboid(Vector3::repeat(0.1)).unwrap();
 //! let obstacle = Obstacle::new("box", vec![cube], motion).unwrap();
 //! // Keep them 1 cm apart; Algorithm I with collision intervals, N = 50.
-//! let scene = CollisionScene::all_pairs(vec![body], vec![obstacle], 0.01);
+//! let scene = CollisionScene::all_pairs(vec![body], vec![obstacle], 0.01).unwrap();
 //! let limits = box_conveyor::limits(&model);
 //! let settings = CollisionSettings::default();
 //! let solution =
@@ -102,3 +102,4 @@ pub mod scenarios;
 pub mod solvers;
 pub mod spatial;
 pub mod topp;
+pub mod work_counts;

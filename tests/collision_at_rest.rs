@@ -18,7 +18,7 @@ use toppath::path::{GeometricPath, PathPoint};
 use toppath::robot::RobotModel;
 use toppath::scenarios::box_conveyor;
 use toppath::spatial::Pose;
-use toppath::topp::{solve_free_space_reachability, FreeSpaceSettings};
+use toppath::topp::{solve_free_space, FreeSpaceBackend, FreeSpaceSettings};
 
 /// A cube of half-size 5 cm above the box's start, which the tube passes on its way.
 const POST_CENTRE: [f64; 3] = [0.2, 0.15, 0.55];
@@ -68,7 +68,8 @@ fn solve_with(
         vec![box_conveyor::end_effector(model).unwrap()],
         obstacles,
         eps,
-    );
+    )
+    .unwrap();
     solve_collision(
         model,
         &box_conveyor::path(),
@@ -80,11 +81,12 @@ fn solve_with(
 }
 
 fn free_space_duration(model: &RobotModel) -> f64 {
-    solve_free_space_reachability(
+    solve_free_space(
         model,
         &box_conveyor::path(),
         &box_conveyor::limits(model),
-        &FreeSpaceSettings::with_intervals(box_conveyor::INTERVALS),
+        &FreeSpaceSettings::with_intervals(box_conveyor::INTERVALS)
+            .with_backend(FreeSpaceBackend::Reachability),
     )
     .unwrap()
     .duration

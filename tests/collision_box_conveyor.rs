@@ -65,7 +65,7 @@ fn independent_min_clearance(timing: &Timing) -> (f64, f64) {
     let model = model();
     let path = box_conveyor::path();
     let scene = box_conveyor::scene(model).unwrap();
-    let tube = &scene.bodies[0].parts()[0];
+    let tube = &scene.bodies()[0].parts()[0];
     let cube = ConvexPolyhedron::cuboid(Vector3::repeat(box_conveyor::BOX_HALF_SIZE)).unwrap();
     let mut data = toppath::algorithm::RobotData::new(model);
     let mut point = PathPoint::zeros(model.dof());
@@ -215,7 +215,8 @@ fn an_obstacle_sitting_on_the_path_cannot_be_avoided() {
         vec![box_conveyor::end_effector(model).unwrap()],
         vec![block],
         0.01,
-    );
+    )
+    .unwrap();
     let sol = solve(&scene, &settings(0.0, 0.0));
     assert_eq!(sol.status, CollisionStatus::CannotBeAvoided);
     assert!(!sol.is_certified());
@@ -243,16 +244,11 @@ fn invalid_settings_are_rejected_with_the_field_named() {
     )
     .unwrap_err();
     assert!(err.to_string().contains("gamma_e"), "{err}");
-    let mut negative_eps = scene.clone();
-    negative_eps.pairs[0].eps = -0.01;
-    let err = solve_collision(
-        model,
-        &box_conveyor::path(),
-        &box_conveyor::limits(model),
-        &negative_eps,
-        &CollisionSettings::default(),
-    )
-    .unwrap_err();
+    // A scene is built validated: a negative eps never reaches a solve.
+    let mut pairs = scene.pairs().to_vec();
+    pairs[0].eps = -0.01;
+    let err = CollisionScene::new(scene.bodies().to_vec(), scene.obstacles().to_vec(), pairs)
+        .unwrap_err();
     assert!(err.to_string().contains("scene.pairs[0].eps"), "{err}");
 }
 
@@ -327,19 +323,18 @@ fn repeated_collision_solves_are_bit_identical() {
 #[test]
 fn the_start_and_the_intervals_are_the_solves() {
     use toppath::collision::{collision_free_start, collision_ranges, scan_clearance};
-    use toppath::topp::{check_times, solve_free_space_by, CheckSettings, FreeSpaceBackend, Grid};
+    use toppath::topp::{check_times, solve_free_space, CheckSettings, FreeSpaceBackend, Grid};
 
     let model = model();
     let path = box_conveyor::path();
     let limits = box_conveyor::limits(model);
     let scene = box_conveyor::scene(model).unwrap();
     // The solve's free-space step: the native solver by default.
-    let free = solve_free_space_by(
-        &FreeSpaceBackend::Reachability,
+    let free = solve_free_space(
         model,
         &path,
         &limits,
-        &FreeSpaceSettings::with_intervals(50),
+        &FreeSpaceSettings::with_intervals(50).with_backend(FreeSpaceBackend::Reachability),
     )
     .unwrap()
     .timing;

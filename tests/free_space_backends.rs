@@ -10,9 +10,9 @@ use toppath::scenarios::box_conveyor;
 use toppath::solvers::clarabel::ClarabelOptions;
 use toppath::solvers::ipopt::IpoptPreset;
 use toppath::topp::{
-    lower_limits, reachability_profile, sample_path, solve_free_space, solve_free_space_by,
-    solve_free_space_warm, FreeSpaceBackend, FreeSpaceSettings, FreeSpaceSolution,
-    GreedyOptimality, Grid, Limits, ToppError,
+    lower_limits, reachability_profile, sample_path, solve_free_space, solve_free_space_warm,
+    FreeSpaceBackend, FreeSpaceSettings, FreeSpaceSolution, GreedyOptimality, Grid, Limits,
+    ToppError,
 };
 
 fn model() -> &'static RobotModel {
@@ -25,7 +25,8 @@ fn solve(
     limits: &Limits,
     settings: &FreeSpaceSettings,
 ) -> Result<FreeSpaceSolution, ToppError> {
-    solve_free_space_by(backend, model(), &box_conveyor::path(), limits, settings)
+    let settings = settings.clone().with_backend(backend.clone());
+    solve_free_space(model(), &box_conveyor::path(), limits, &settings)
 }
 
 /// Same `T` within the required tolerances, every motion certified by the checker, and the
@@ -33,7 +34,7 @@ fn solve(
 fn backends_agree(n: usize) {
     let limits = box_conveyor::limits(model());
     let settings = FreeSpaceSettings::with_intervals(n);
-    let ipopt = solve(&FreeSpaceBackend::Ipopt, &limits, &settings).unwrap();
+    let ipopt = solve(&FreeSpaceBackend::ipopt(), &limits, &settings).unwrap();
     let socp = solve(
         &FreeSpaceBackend::Clarabel(ClarabelOptions::default()),
         &limits,
@@ -160,7 +161,7 @@ fn infeasible_path_names_the_node_where_the_controllable_set_empties() {
     .unwrap_err();
     assert_eq!(socp, err);
     // Ipopt is not started on it (it would run to its iteration limit and end NotSolved).
-    let ipopt = solve(&FreeSpaceBackend::Ipopt, &infeasible_limits(), &settings).unwrap_err();
+    let ipopt = solve(&FreeSpaceBackend::ipopt(), &infeasible_limits(), &settings).unwrap_err();
     assert_eq!(ipopt, err);
 }
 
@@ -181,7 +182,7 @@ fn a_start_that_cannot_be_continued_gives_the_controllable_start_speeds() {
         other => panic!("{other}"),
     }
     assert_eq!(
-        solve(&FreeSpaceBackend::Ipopt, &limits, &settings).unwrap_err(),
+        solve(&FreeSpaceBackend::ipopt(), &limits, &settings).unwrap_err(),
         err
     );
     let ok = FreeSpaceSettings {
@@ -210,7 +211,9 @@ fn ipopt_warm_start_presets_reuse_a_previous_solution() {
     )
     .unwrap();
     let warm = FreeSpaceSettings {
-        ipopt: IpoptPreset::ExactAdaptiveWarm.apply(FreeSpaceSettings::default_ipopt()),
+        backend: FreeSpaceBackend::Ipopt(
+            IpoptPreset::ExactAdaptiveWarm.apply(FreeSpaceBackend::default_ipopt()),
+        ),
         ..cold.clone()
     };
     let sol = solve_free_space_warm(model(), &path, &limits, &warm, &previous).unwrap();

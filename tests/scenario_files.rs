@@ -50,10 +50,9 @@ fn rust_reference() -> &'static CollisionSolution {
     SOLUTION.get_or_init(|| {
         let model = box_conveyor::robot().unwrap();
         let settings = CollisionSettings {
-            grid: toppath::topp::GridSpec::Uniform(box_conveyor::INTERVALS),
             gamma_t: 1.0,
             gamma_e: 0.0,
-            ..CollisionSettings::default()
+            ..CollisionSettings::with_intervals(box_conveyor::INTERVALS)
         };
         solve_collision(
             &model,
@@ -121,10 +120,10 @@ fn box_conveyor_file_matches_the_rust_scenario() {
     assert_eq!(s.eps(), box_conveyor::EPS);
     let reference = box_conveyor::scene(&model).unwrap();
     let tube = &r.bodies()[0].parts()[0];
-    assert_eq!(tube.normals(), reference.bodies[0].parts()[0].normals());
-    assert_eq!(tube.offsets(), reference.bodies[0].parts()[0].offsets());
+    assert_eq!(tube.normals(), reference.bodies()[0].parts()[0].normals());
+    assert_eq!(tube.offsets(), reference.bodies()[0].parts()[0].offsets());
     assert_eq!(
-        s.collision_settings().grid,
+        s.collision_settings().free_space.grid,
         toppath::topp::GridSpec::Uniform(box_conveyor::INTERVALS)
     );
 }
@@ -458,7 +457,7 @@ fn the_readme_example_file_is_a_valid_scenario() {
         Scenario::from_str(block, &common::repo(), "README.md").unwrap_or_else(|e| panic!("{e}"));
     assert_eq!(s.robots()[0].bodies().len(), 1);
     assert_eq!(s.robots()[0].limits().velocity[0], 2.0);
-    assert_eq!(s.collision_settings().ipopt.max_iterations, 1000);
+    assert_eq!(s.collision_settings().backend.max_iterations(), 1000);
 }
 
 #[test]

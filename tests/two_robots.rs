@@ -26,8 +26,12 @@ fn follower_avoids_the_leader_with_intervals() {
     let settings = collision_settings(&outcome.variant);
 
     // The scene: 2 bodies of B against 2 moving bodies of A, at eps = 0.02 m.
-    assert_eq!(outcome.scene.pairs.len(), 4);
-    assert!(outcome.scene.pairs.iter().all(|p| p.eps == two_robots::EPS));
+    assert_eq!(outcome.scene.pairs().len(), 4);
+    assert!(outcome
+        .scene
+        .pairs()
+        .iter()
+        .all(|p| p.eps == two_robots::EPS));
 
     // Both free-space motions are solved and take the same time (same joint path, same
     // dynamics: B's base is only rotated about the gravity axis).
@@ -60,7 +64,7 @@ fn follower_avoids_the_leader_with_intervals() {
         &path,
         &outcome.scene,
         &sol.timing,
-        &settings.check,
+        &settings.free_space.check,
     )
     .unwrap();
     let min = curves

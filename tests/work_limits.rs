@@ -12,7 +12,6 @@ use toppath::collision::{
 };
 use toppath::scenario::{Scenario, ScenarioError};
 use toppath::scenarios::box_conveyor;
-use toppath::topp::GridSpec;
 
 fn box_conveyor_text() -> String {
     std::fs::read_to_string(common::repo_path("scenarios/box_conveyor.toml")).unwrap()
@@ -61,15 +60,21 @@ fn box_conveyor_at_n_5000_is_refused_before_anything_is_solved() {
     let patient = text.replace("[output]", "[solver]\nmax_seconds = 1e5\n\n[output]");
     let s = Scenario::from_str(&patient, &common::repo(), "big.toml").unwrap();
     assert_eq!(s.collision_settings().work_limit.max_seconds, 1e5);
-    assert_eq!(s.collision_settings().ipopt.max_cpu_seconds, Some(1e5));
+    assert_eq!(
+        s.collision_settings()
+            .backend
+            .ipopt_options()
+            .unwrap()
+            .max_cpu_seconds,
+        Some(1e5)
+    );
 }
 
 #[test]
 fn the_rust_api_refuses_too_much_work_with_the_estimate() {
     let model = box_conveyor::robot().unwrap();
     let settings = CollisionSettings {
-        grid: GridSpec::Uniform(20_000),
-        ..CollisionSettings::default()
+        ..CollisionSettings::with_intervals(20_000)
     };
     let started = Instant::now();
     let e = solve_collision(

@@ -4,15 +4,14 @@
 //! everywhere, and they never enter the NLP (a motion is certified with them); closer
 //! somewhere, and the obstacle cannot be avoided, whatever the timing.
 
-use crate::algorithm::RobotData;
-use crate::geometry::distance;
-use crate::path::{GeometricPath, PathPoint};
+use crate::path::GeometricPath;
 use crate::robot::RobotModel;
 use crate::topp::{CheckSettings, Grid};
 
+use super::clearance::ClearanceEvaluator;
 use super::error::CollisionError;
+use super::intervals::CriticalRanges;
 use super::scene::CollisionScene;
-use super::solve::CriticalRanges;
 
 /// The smallest distance of a pair whose obstacle is at rest, over the whole path.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
@@ -48,7 +47,8 @@ pub fn rest_check_points(grid: &Grid, check: &CheckSettings) -> Vec<f64> {
 /// [`rest_check_points`]); `None` for a pair whose distance depends on the timing.
 ///
 /// # Errors
-/// [`CollisionError::Evaluation`] when the path or a body pose cannot be evaluated.
+/// [`CollisionError::Path`] or [`CollisionError::Kinematics`] when the path or a body pose
+/// cannot be evaluated.
 pub fn rest_clearances(
     model: &RobotModel,
     path: &dyn GeometricPath,
@@ -56,9 +56,9 @@ pub fn rest_clearances(
     points: &[f64],
 ) -> Result<Vec<Option<RestClearance>>, CollisionError> {
     let rest: Vec<_> = scene
-        .pairs
+        .pairs()
         .iter()
-        .map(|p| scene.obstacles[p.obstacle].motion().rest_pose())
+        .map(|p| scene.obstacles()[p.obstacle].motion().rest_pose())
         .collect();
     let mut out: Vec<Option<RestClearance>> = rest
         .iter()
@@ -72,23 +72,14 @@ pub fn rest_clearances(
     if rest.iter().all(Option::is_none) {
         return Ok(out);
     }
-    let mut data = RobotData::new(model);
-    let mut point = PathPoint::zeros(model.dof());
+    let mut evaluator = ClearanceEvaluator::new(model, path, scene);
     for &s in points {
-        path.evaluate_into(s, &mut point)
-            .map_err(|e| CollisionError::Evaluation(format!("path at s = {s}: {e}")))?;
-        let poses = scene.body_poses(model, &mut data, point.q.as_slice())?;
-        for ((p, pose), clearance) in scene.pairs.iter().zip(&rest).zip(&mut out) {
+        evaluator.place_at(s)?;
+        for (i, (pose, clearance)) in rest.iter().zip(&mut out).enumerate() {
             let (Some(obstacle_pose), Some(c)) = (pose, clearance.as_mut()) else {
                 continue;
             };
-            let d = distance(
-                scene.robot_part(p),
-                &poses[p.body],
-                scene.obstacle_part(p),
-                obstacle_pose,
-            )
-            .distance;
+            let d = evaluator.pair_distance_to(i, obstacle_pose);
             if d < c.min_distance {
                 *c = RestClearance { min_distance: d, s };
             }
@@ -105,7 +96,7 @@ pub fn unavoidable_pair(
     tolerance: f64,
 ) -> Option<(usize, RestClearance)> {
     scene
-        .pairs
+        .pairs()
         .iter()
         .zip(rest)
         .enumerate()
@@ -132,6 +123,14 @@ pub struct AtRestSplit {
 }
 
 impl AtRestSplit {
+    /// The scene with the pairs at rest only (those not in [`AtRestSplit::moving`]).
+    pub fn rest_scene(&self, scene: &CollisionScene) -> CollisionScene {
+        let rest: Vec<usize> = (0..scene.pairs().len())
+            .filter(|i| self.moving.binary_search(i).is_err())
+            .collect();
+        scene.with_pairs(&rest)
+    }
+
     /// Per pair of the full scene, from `moving_ranges` (one per moving pair, in order): those
     /// ranges for moving pairs, none for pairs at rest (with their clearance over the path).
     pub fn full_ranges(&self, moving_ranges: Vec<CriticalRanges>) -> Vec<CriticalRanges> {
@@ -145,11 +144,9 @@ impl AtRestSplit {
                     min_distance: c.min_distance,
                     at_rest: true,
                 },
-                None => moving_ranges.next().unwrap_or(CriticalRanges {
-                    ranges: Vec::new(),
-                    min_distance: f64::NAN,
-                    at_rest: false,
-                }),
+                None => moving_ranges
+                    .next()
+                    .unwrap_or(CriticalRanges::unsearched(Vec::new())),
             })
             .collect()
     }
@@ -172,7 +169,7 @@ pub fn split_at_rest(
 ) -> Result<AtRestSplit, CollisionError> {
     let rest = rest_clearances(model, path, scene, &rest_check_points(grid, check))?;
     let unavoidable = unavoidable_pair(scene, &rest, tolerance);
-    let moving: Vec<usize> = (0..scene.pairs.len())
+    let moving: Vec<usize> = (0..scene.pairs().len())
         .filter(|&i| rest[i].is_none())
         .collect();
     Ok(AtRestSplit {

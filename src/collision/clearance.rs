@@ -5,6 +5,7 @@ use crate::algorithm::RobotData;
 use crate::geometry::distance;
 use crate::path::{GeometricPath, PathPoint};
 use crate::robot::RobotModel;
+use crate::spatial::Pose;
 use crate::topp::Timing;
 
 use super::error::CollisionError;
@@ -51,13 +52,18 @@ impl ClearanceScan {
     }
 }
 
-/// Evaluates the distances of every pair along a timed motion; owns its workspaces.
+/// The one place that measures clearance: evaluates the path at `s`, places the robot's bodies
+/// there, and measures each pair's distance (GJK/EPA, [`distance`]) to its obstacle at a time
+/// or a pose. Every step of Algorithm I that measures a distance goes through it (pairs at
+/// rest, the interval search, the collision-free start, the rounds' scans, certification).
+/// Owns its workspaces.
 pub struct ClearanceEvaluator<'a> {
     model: &'a RobotModel,
     path: &'a dyn GeometricPath,
     scene: &'a CollisionScene,
     data: RobotData<f64>,
     point: PathPoint<f64>,
+    poses: Vec<Pose<f64>>,
 }
 
 impl<'a> ClearanceEvaluator<'a> {
@@ -73,11 +79,51 @@ impl<'a> ClearanceEvaluator<'a> {
             scene,
             data: RobotData::new(model),
             point: PathPoint::zeros(model.dof()),
+            poses: Vec::with_capacity(scene.bodies().len()),
         }
+    }
+
+    /// Places the robot at path parameter `s`: the world pose of every body (one per body of
+    /// the scene), which the pair distances use until the next placement.
+    ///
+    /// # Errors
+    /// [`CollisionError::Path`] or [`CollisionError::Kinematics`].
+    pub fn place_at(&mut self, s: f64) -> Result<&[Pose<f64>], CollisionError> {
+        self.path
+            .evaluate_into(s, &mut self.point)
+            .map_err(|source| CollisionError::Path { s, source })?;
+        self.poses = self
+            .scene
+            .body_poses(self.model, &mut self.data, self.point.q.as_slice())?;
+        Ok(&self.poses)
+    }
+
+    /// Distance (m, negative: penetration depth) of pair `pair` with the robot as last placed
+    /// and its obstacle at `obstacle_pose`.
+    pub fn pair_distance_to(&self, pair: usize, obstacle_pose: &Pose<f64>) -> f64 {
+        let p = &self.scene.pairs()[pair];
+        distance(
+            self.scene.robot_part(p),
+            &self.poses[p.body],
+            self.scene.obstacle_part(p),
+            obstacle_pose,
+        )
+        .distance
+    }
+
+    /// Distance (m) of pair `pair` with the robot as last placed and its obstacle where it is at
+    /// time `t` (s).
+    pub fn pair_distance(&self, pair: usize, t: f64) -> f64 {
+        let p = &self.scene.pairs()[pair];
+        let obstacle_pose = self.scene.obstacles()[p.obstacle].motion().pose_at(t);
+        self.pair_distance_to(pair, &obstacle_pose)
     }
 
     /// Distances (m, negative: penetration depth) of every pair at time `t` along `timing`, into
     /// `out` (one per pair); returns the path state there.
+    ///
+    /// # Errors
+    /// As [`ClearanceEvaluator::place_at`].
     pub fn distances_at(
         &mut self,
         timing: &Timing,
@@ -85,23 +131,9 @@ impl<'a> ClearanceEvaluator<'a> {
         out: &mut Vec<f64>,
     ) -> Result<crate::topp::PathState, CollisionError> {
         let state = timing.state_at(t);
-        self.path
-            .evaluate_into(state.s, &mut self.point)
-            .map_err(|e| CollisionError::Evaluation(format!("path at s = {}: {e}", state.s)))?;
-        let body_poses =
-            self.scene
-                .body_poses(self.model, &mut self.data, self.point.q.as_slice())?;
+        self.place_at(state.s)?;
         out.clear();
-        for p in &self.scene.pairs {
-            let obstacle_pose = self.scene.obstacles[p.obstacle].motion().pose_at(state.t);
-            let d = distance(
-                self.scene.robot_part(p),
-                &body_poses[p.body],
-                self.scene.obstacle_part(p),
-                &obstacle_pose,
-            );
-            out.push(d.distance);
-        }
+        out.extend((0..self.scene.pairs().len()).map(|i| self.pair_distance(i, state.t)));
         Ok(state)
     }
 }
@@ -129,7 +161,7 @@ pub fn scan_clearance(
 ) -> Result<ClearanceScan, CollisionError> {
     let n = timing.intervals();
     let mut pairs: Vec<PairClearance> = scene
-        .pairs
+        .pairs()
         .iter()
         .enumerate()
         .map(|(i, p)| PairClearance {
@@ -141,10 +173,10 @@ pub fn scan_clearance(
             s: 0.0,
         })
         .collect();
-    let mut per_interval = vec![vec![f64::INFINITY; n]; scene.pairs.len()];
-    let mut per_interval_s = vec![vec![f64::NAN; n]; scene.pairs.len()];
+    let mut per_interval = vec![vec![f64::INFINITY; n]; scene.pairs().len()];
+    let mut per_interval_s = vec![vec![f64::NAN; n]; scene.pairs().len()];
     let mut evaluator = ClearanceEvaluator::new(model, path, scene);
-    let mut distances = Vec::with_capacity(scene.pairs.len());
+    let mut distances = Vec::with_capacity(scene.pairs().len());
     for &t in times {
         let state = evaluator.distances_at(timing, t, &mut distances)?;
         for (i, &d) in distances.iter().enumerate() {

@@ -3,7 +3,10 @@
 
 use thiserror::Error;
 
-use crate::nlp::{NlpBuildError, SolveError};
+use crate::algorithm::AlgorithmError;
+use crate::geometry::GeometryError;
+use crate::nlp::{NlpBuildError, SolveError, SolveStatus};
+use crate::path::PathError;
 use crate::topp::ToppError;
 
 use super::work::{WorkEstimate, WorkLimit};
@@ -22,9 +25,31 @@ pub enum CollisionError {
     /// The free-space part (sampling, limits, free-space solve) failed.
     #[error(transparent)]
     FreeSpace(#[from] ToppError),
-    /// Kinematics or geometry could not be evaluated.
-    #[error("evaluation failed: {0}")]
-    Evaluation(String),
+    /// The path could not be evaluated at `s`.
+    #[error("the path cannot be evaluated at s = {s}: {source}")]
+    Path {
+        /// The path parameter.
+        s: f64,
+        /// Why.
+        source: PathError,
+    },
+    /// A body or obstacle was rejected.
+    #[error(transparent)]
+    Geometry(#[from] GeometryError),
+    /// A body's pose could not be computed (forward kinematics).
+    #[error("a robot body cannot be placed: {0}")]
+    Kinematics(#[from] AlgorithmError),
+    /// Algorithm I's free-space step did not solve problem (5) on the collision grid.
+    #[error(
+        "the free-space problem (5) on the collision grid was not solved by {backend} (status \
+         {status:?}); check the limits and the grid"
+    )]
+    FreeSpaceNotSolved {
+        /// The free-space backend.
+        backend: &'static str,
+        /// Its status.
+        status: SolveStatus,
+    },
     /// The NLP could not be built (an internal inconsistency; please report it).
     #[error("internal: the NLP could not be built: {0}")]
     Nlp(#[from] NlpBuildError),

@@ -12,7 +12,9 @@
 //! where the robot side is known from the path and the obstacle side depends on the node time
 //! `t_k`, a variable of the problem: the NLP is nonconvex ([`transcription`]).
 //!
-//! [`solve_collision`] runs Algorithm I: the free-space problem (5); pairs whose obstacle is at
+//! [`solve_collision`] runs Algorithm I, one step per file (see [`solve_collision_prepared`]
+//! for the list): the free-space problem (5), prepared once ([`crate::topp::FreeSpaceProblem`])
+//! and solved by the native backend by default; pairs whose obstacle is at
 //! rest decided on a fine grid in `s` before any NLP (their distance does not depend on the
 //! timing: clear, or the obstacle cannot be avoided; [`rest_clearances`]), so that only pairs
 //! with a moving obstacle enter problem (13), and a scene without one is answered by the
@@ -29,10 +31,17 @@
 //! certified or a clear status says which pair, where and by how much.
 
 mod at_rest;
+mod certify;
 mod clearance;
 mod error;
+mod intervals;
+mod rounds;
 mod scene;
+mod settings;
+mod solution;
 mod solve;
+mod start;
+mod tightening;
 pub mod transcription;
 mod work;
 
@@ -43,10 +52,10 @@ pub use clearance::{
     pair_distances_at, scan_clearance, ClearanceEvaluator, ClearanceScan, PairClearance,
 };
 pub use error::CollisionError;
+pub use intervals::{collision_ranges, CriticalRanges};
 pub use scene::{CollisionScene, PairSpec};
-pub use solve::{
-    collision_free_start, collision_ranges, energy_of, solve_collision, solve_collision_with,
-    CollisionSettings, CollisionSolution, CollisionStart, CollisionStatus, CriticalRanges,
-    RoundReport,
-};
+pub use settings::{CollisionBackend, CollisionSettings, CollisionStart};
+pub use solution::{CollisionSolution, CollisionStatus, RoundReport};
+pub use solve::{solve_collision, solve_collision_prepared, solve_collision_with};
+pub use start::collision_free_start;
 pub use work::{WorkEstimate, WorkLimit};

@@ -26,20 +26,48 @@ pub struct PairSpec {
 }
 
 /// Robot bodies (attached to the robot's frames) and obstacles (moving in time), with the pairs
-/// the problem keeps apart.
+/// the problem keeps apart. Built validated ([`CollisionScene::new`],
+/// [`CollisionScene::all_pairs`]): every pair names an existing body, obstacle and parts and has
+/// a distance `ε ≥ 0`.
 #[derive(Debug, Clone)]
 pub struct CollisionScene {
-    /// The robot's collision bodies.
-    pub bodies: Vec<RobotBody>,
-    /// The obstacles.
-    pub obstacles: Vec<Obstacle>,
-    /// The pairs of convex parts (see [`CollisionScene::all_pairs`]).
-    pub pairs: Vec<PairSpec>,
+    bodies: Vec<RobotBody>,
+    obstacles: Vec<Obstacle>,
+    pairs: Vec<PairSpec>,
 }
 
 impl CollisionScene {
+    /// The scene of `bodies`, `obstacles` and `pairs` (which may be empty: a robot without
+    /// obstacles), checked.
+    ///
+    /// # Errors
+    /// [`CollisionError::InvalidSetting`] naming the pair and field: an index out of range or
+    /// an `ε` that is not a finite distance ≥ 0.
+    pub fn new(
+        bodies: Vec<RobotBody>,
+        obstacles: Vec<Obstacle>,
+        pairs: Vec<PairSpec>,
+    ) -> Result<Self, CollisionError> {
+        let scene = Self {
+            bodies,
+            obstacles,
+            pairs,
+        };
+        for (k, p) in scene.pairs.iter().enumerate() {
+            scene.check_pair(k, p)?;
+        }
+        Ok(scene)
+    }
+
     /// Every part of every body against every part of every obstacle, all at distance `eps`.
-    pub fn all_pairs(bodies: Vec<RobotBody>, obstacles: Vec<Obstacle>, eps: f64) -> Self {
+    ///
+    /// # Errors
+    /// As [`CollisionScene::new`] (an invalid `eps`).
+    pub fn all_pairs(
+        bodies: Vec<RobotBody>,
+        obstacles: Vec<Obstacle>,
+        eps: f64,
+    ) -> Result<Self, CollisionError> {
         let mut pairs = Vec::new();
         for (i, body) in bodies.iter().enumerate() {
             for (ip, _) in body.parts().iter().enumerate() {
@@ -57,75 +85,95 @@ impl CollisionScene {
                 }
             }
         }
-        Self {
-            bodies,
-            obstacles,
-            pairs,
-        }
+        Self::new(bodies, obstacles, pairs)
     }
 
-    /// Checks indices and distances; messages name the pair.
-    pub fn validate(&self, model: &RobotModel) -> Result<(), CollisionError> {
+    /// The robot's collision bodies.
+    pub fn bodies(&self) -> &[RobotBody] {
+        &self.bodies
+    }
+
+    /// The obstacles.
+    pub fn obstacles(&self) -> &[Obstacle] {
+        &self.obstacles
+    }
+
+    /// The pairs of convex parts.
+    pub fn pairs(&self) -> &[PairSpec] {
+        &self.pairs
+    }
+
+    fn check_pair(&self, k: usize, p: &PairSpec) -> Result<(), CollisionError> {
+        let invalid = |f: &str, reason: String| CollisionError::InvalidSetting {
+            field: format!("scene.pairs[{k}].{f}"),
+            reason,
+        };
+        let body = self.bodies.get(p.body).ok_or_else(|| {
+            invalid(
+                "body",
+                format!(
+                    "{} is not a body index ({} bodies)",
+                    p.body,
+                    self.bodies.len()
+                ),
+            )
+        })?;
+        if p.body_part >= body.parts().len() {
+            return Err(invalid(
+                "body_part",
+                format!("body '{}' has {} parts", body.name(), body.parts().len()),
+            ));
+        }
+        let obstacle = self.obstacles.get(p.obstacle).ok_or_else(|| {
+            invalid(
+                "obstacle",
+                format!(
+                    "{} is not an obstacle index ({} obstacles)",
+                    p.obstacle,
+                    self.obstacles.len()
+                ),
+            )
+        })?;
+        if p.obstacle_part >= obstacle.parts().len() {
+            return Err(invalid(
+                "obstacle_part",
+                format!(
+                    "obstacle '{}' has {} parts",
+                    obstacle.name(),
+                    obstacle.parts().len()
+                ),
+            ));
+        }
+        if !(p.eps.is_finite() && p.eps >= 0.0) {
+            return Err(invalid(
+                "eps",
+                format!("{} must be a distance >= 0 m", p.eps),
+            ));
+        }
+        Ok(())
+    }
+
+    /// Checks what the scene alone cannot: that it has a pair to keep apart and that every
+    /// body's frame exists in `model` (the robot it is solved for).
+    ///
+    /// # Errors
+    /// [`CollisionError::InvalidSetting`] naming the field.
+    pub fn check_for(&self, model: &RobotModel) -> Result<(), CollisionError> {
         if self.pairs.is_empty() {
             return Err(CollisionError::InvalidSetting {
                 field: "scene.pairs".to_string(),
                 reason: "no pair to keep apart; add bodies and obstacles".to_string(),
             });
         }
-        for (k, p) in self.pairs.iter().enumerate() {
-            let field = |f: &str| format!("scene.pairs[{k}].{f}");
-            let body = self
-                .bodies
-                .get(p.body)
-                .ok_or_else(|| CollisionError::InvalidSetting {
-                    field: field("body"),
-                    reason: format!(
-                        "{} is not a body index ({} bodies)",
-                        p.body,
-                        self.bodies.len()
-                    ),
-                })?;
-            if p.body_part >= body.parts().len() {
-                return Err(CollisionError::InvalidSetting {
-                    field: field("body_part"),
-                    reason: format!("body '{}' has {} parts", body.name(), body.parts().len()),
-                });
-            }
+        for (i, body) in self.bodies.iter().enumerate() {
             if body.frame().frame.0 >= model.frames().len() {
                 return Err(CollisionError::InvalidSetting {
-                    field: format!("bodies[{}].frame", p.body),
+                    field: format!("bodies[{i}].frame"),
                     reason: format!(
                         "frame {} does not exist in robot '{}'",
                         body.frame().frame.0,
                         model.name()
                     ),
-                });
-            }
-            let obstacle =
-                self.obstacles
-                    .get(p.obstacle)
-                    .ok_or_else(|| CollisionError::InvalidSetting {
-                        field: field("obstacle"),
-                        reason: format!(
-                            "{} is not an obstacle index ({} obstacles)",
-                            p.obstacle,
-                            self.obstacles.len()
-                        ),
-                    })?;
-            if p.obstacle_part >= obstacle.parts().len() {
-                return Err(CollisionError::InvalidSetting {
-                    field: field("obstacle_part"),
-                    reason: format!(
-                        "obstacle '{}' has {} parts",
-                        obstacle.name(),
-                        obstacle.parts().len()
-                    ),
-                });
-            }
-            if !(p.eps.is_finite() && p.eps >= 0.0) {
-                return Err(CollisionError::InvalidSetting {
-                    field: field("eps"),
-                    reason: format!("{} must be a distance >= 0 m", p.eps),
                 });
             }
         }
@@ -161,10 +209,7 @@ impl CollisionScene {
     ) -> Result<Vec<Pose<f64>>, CollisionError> {
         self.bodies
             .iter()
-            .map(|b| {
-                attached_frame_pose(model, data, q, b.frame())
-                    .map_err(|e| CollisionError::Evaluation(e.to_string()))
-            })
+            .map(|b| Ok(attached_frame_pose(model, data, q, b.frame())?))
             .collect()
     }
 }

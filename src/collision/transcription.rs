@@ -474,7 +474,7 @@ mod tests {
             gamma_t: 0.7,
             gamma_e: 0.3,
         };
-        let pair = &scene.pairs[0];
+        let pair = &scene.pairs()[0];
         let mut robot_data = RobotData::new(&model);
         let mut point = PathPoint::zeros(model.dof());
         let active: Vec<ActiveConstraint> = [3, 4, 6]
@@ -503,7 +503,7 @@ mod tests {
         let obstacle_of = |_: usize| {
             (
                 Arc::new(scene.obstacle_part(pair).clone()),
-                Arc::new(scene.obstacles[0].motion().clone()),
+                Arc::new(scene.obstacles()[0].motion().clone()),
             )
         };
         let b: Vec<f64> = (0..=8).map(|k| 0.5 + 0.1 * k as f64).collect();

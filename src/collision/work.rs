@@ -106,9 +106,9 @@ impl WorkEstimate {
     pub fn of(scene: &CollisionScene, intervals: usize, dof: usize) -> WorkEstimate {
         Self::for_pairs(
             scene
-                .pairs
+                .pairs()
                 .iter()
-                .filter(|p| scene.obstacles[p.obstacle].motion().rest_pose().is_none())
+                .filter(|p| scene.obstacles()[p.obstacle].motion().rest_pose().is_none())
                 .map(|p| {
                     (
                         scene.robot_part(p).num_faces(),

@@ -456,13 +456,13 @@ impl Default for ProblemEntry {
             eps: 0.01,
             gamma_t: c.gamma_t,
             gamma_e: c.gamma_e,
-            start_speed: c.start_speed,
-            end_speed: c.end_speed,
+            start_speed: c.free_space.start_speed,
+            end_speed: c.free_space.end_speed,
             use_intervals: c.use_intervals,
             coarse_intervals: c.coarse_intervals as i64,
             interval_margin: c.interval_margin,
             clearance_tolerance: c.clearance_tolerance,
-            limit_tolerance: c.limit_tolerance,
+            limit_tolerance: c.free_space.tolerance,
             max_rounds: c.max_rounds as i64,
             pairs: Vec::new(),
         }
@@ -470,7 +470,7 @@ impl Default for ProblemEntry {
 }
 
 /// Ipopt options; unset ones keep the problem's defaults
-/// ([`CollisionSettings::default_ipopt`], [`crate::topp::FreeSpaceSettings::default_ipopt`]).
+/// ([`crate::collision::CollisionBackend::default_ipopt`], [`crate::topp::FreeSpaceBackend::default_ipopt`]).
 #[derive(Debug, Clone, Default, Deserialize)]
 #[serde(deny_unknown_fields, expecting = "a table of solver options")]
 pub struct SolverEntry {

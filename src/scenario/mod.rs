@@ -40,22 +40,27 @@
 //! Infeasible limits (gravity above the torque limit on the path) are found by
 //! [`Scenario::solve`] and [`Scenario::check`] before any NLP is solved.
 
+mod check;
 mod error;
 pub mod file;
 mod output;
+mod progress;
 mod resolve;
 mod result;
+mod scene;
 mod solve;
+mod solve_error;
 
 use std::path::Path;
 use std::sync::Arc;
 
+pub use check::{PairIntervals, RobotCheck, ScenarioCheck};
 pub use error::{ErrorClass, Location, ScenarioError};
 pub use output::{
     motion_file_name, uncertified_motion_file_name, UncertifiedMotions, WrittenOutputs,
 };
+pub use progress::{Phase, ProgressEvent};
 pub use result::{RobotResult, RobotStatus, SampleError, ScenarioResult};
-pub use solve::{PairIntervals, Phase, ProgressEvent, RobotCheck, ScenarioCheck};
 
 use crate::collision::CollisionSettings;
 use crate::geometry::RobotBody;
@@ -267,7 +272,12 @@ impl Scenario {
     /// Sets Ipopt's `print_level` (0..=12) of every solve, e.g. 5 for `--verbose`.
     pub fn set_print_level(&mut self, level: u8) {
         let level = level.min(12);
-        self.collision.ipopt.print_level = level;
-        self.free_space.ipopt.print_level = level;
+        let backends = [
+            self.collision.backend.ipopt_options_mut(),
+            self.free_space.backend.ipopt_options_mut(),
+        ];
+        for options in backends.into_iter().flatten() {
+            options.print_level = level;
+        }
     }
 }

@@ -78,7 +78,7 @@ impl ScenarioResult {
                     format!("{}_torques.svg", r.name),
                     torque_plots(r, o.rate_hz).map_err(fail)?.into_bytes(),
                 ));
-                if !r.scene.pairs.is_empty() {
+                if !r.scene.pairs().is_empty() {
                     files.push((
                         format!("{}_clearance.svg", r.name),
                         clearance_plot(r, o.rate_hz).map_err(fail)?.into_bytes(),
@@ -315,7 +315,7 @@ fn torque_plots(r: &RobotResult, rate_hz: f64) -> Result<String, String> {
 fn clearance_plot(r: &RobotResult, rate_hz: f64) -> Result<String, String> {
     let path: &ScenarioPath = &r.path;
     let mut evaluator = ClearanceEvaluator::new(&r.model, path, &r.scene);
-    let mut curves = vec![Vec::new(); r.scene.pairs.len()];
+    let mut curves = vec![Vec::new(); r.scene.pairs().len()];
     let mut distances = Vec::new();
     for t in controller_times(r.timing.duration(), rate_hz) {
         let state = evaluator
@@ -325,17 +325,17 @@ fn clearance_plot(r: &RobotResult, rate_hz: f64) -> Result<String, String> {
             curves[k].push((state.s, *d));
         }
     }
-    let title = match r.scene.pairs.as_slice() {
+    let title = match r.scene.pairs() {
         [only] => format!("{}: clearance {}", r.name, only.name),
         _ => format!("{}: clearance per pair", r.name),
     };
     let mut plot = LinePlot::new(&title, "s [-]", "distance [m]");
-    let eps: BTreeSet<u64> = r.scene.pairs.iter().map(|p| p.eps.to_bits()).collect();
+    let eps: BTreeSet<u64> = r.scene.pairs().iter().map(|p| p.eps.to_bits()).collect();
     for e in eps {
         let e = f64::from_bits(e);
         plot = plot.with_reference(e, &format!("eps = {e} m"));
     }
-    for (p, curve) in r.scene.pairs.iter().zip(curves) {
+    for (p, curve) in r.scene.pairs().iter().zip(curves) {
         plot = plot.with(Series::line(&legend_text(&p.name), curve));
     }
     Ok(plot.to_svg())
@@ -383,7 +383,7 @@ fn scene_picture(result: &ScenarioResult) -> Result<String, String> {
     let mut obstacles = Vec::new();
     let mut names = BTreeSet::new();
     for r in &robots {
-        for o in &r.scene.obstacles {
+        for o in r.scene.obstacles() {
             if !o.name().contains('/') && names.insert(o.name().to_string()) {
                 obstacles.push(o.clone());
             }
@@ -440,7 +440,7 @@ fn scene_picture(result: &ScenarioResult) -> Result<String, String> {
                 &joints,
             ));
             let mut segments: Vec<[Vector3<f64>; 2]> = Vec::new();
-            for body in &r.scene.bodies {
+            for body in r.scene.bodies() {
                 let pose = body
                     .pose(&r.model, &mut data, q)
                     .map_err(|e| e.to_string())?;

@@ -18,7 +18,7 @@ use super::file::{
 };
 use super::{OutputSettings, Scenario, ScenarioPath, ScenarioRobot};
 use crate::algorithm::AttachedFrame;
-use crate::collision::CollisionSettings;
+use crate::collision::{CollisionBackend, CollisionSettings};
 use crate::geometry::{
     ConvexPolyhedron, GeometryError, Motion, Obstacle, PrimitiveResolution, RobotBody,
 };
@@ -28,7 +28,7 @@ use crate::path::{
 };
 use crate::robot::{builtin, LimitOverride, ModelError, RobotModel, UrdfOptions};
 use crate::spatial::Pose;
-use crate::topp::{FreeSpaceSettings, GridSpec, Limits};
+use crate::topp::{FreeSpaceBackend, FreeSpaceSettings, GridSpec, Limits};
 
 /// An obstacle entry after validation.
 #[derive(Debug, Clone)]
@@ -1172,20 +1172,6 @@ impl Resolver<'_> {
             ));
         }
         let grid = GridSpec::Uniform(p.intervals as usize);
-        let mut collision = CollisionSettings {
-            grid: grid.clone(),
-            gamma_t,
-            gamma_e,
-            start_speed,
-            end_speed,
-            use_intervals: p.use_intervals,
-            coarse_intervals: p.coarse_intervals as usize,
-            interval_margin: margin,
-            clearance_tolerance,
-            limit_tolerance,
-            max_rounds: p.max_rounds as usize,
-            ..CollisionSettings::default()
-        };
         let mut free_space = FreeSpaceSettings {
             grid,
             start_speed,
@@ -1193,6 +1179,23 @@ impl Resolver<'_> {
             tolerance: limit_tolerance,
             ..FreeSpaceSettings::default()
         };
+        // Algorithm I's free-space step: the same problem, solved natively.
+        let mut collision = CollisionSettings {
+            free_space: FreeSpaceSettings {
+                backend: FreeSpaceBackend::Reachability,
+                ..free_space.clone()
+            },
+            gamma_t,
+            gamma_e,
+            use_intervals: p.use_intervals,
+            coarse_intervals: p.coarse_intervals as usize,
+            interval_margin: margin,
+            clearance_tolerance,
+            max_rounds: p.max_rounds as usize,
+            ..CollisionSettings::default()
+        };
+        let mut collision_ipopt = CollisionBackend::default_ipopt();
+        let mut free_space_ipopt = FreeSpaceBackend::default_ipopt();
         if let Some(m) = s.max_iterations {
             if !(1..=1_000_000).contains(&m) {
                 return Err(self.invalid(
@@ -1200,19 +1203,19 @@ impl Resolver<'_> {
                     format!("{m} must be between 1 and 1000000"),
                 ));
             }
-            collision.ipopt.max_iterations = m as usize;
-            free_space.ipopt.max_iterations = m as usize;
+            collision_ipopt.max_iterations = m as usize;
+            free_space_ipopt.max_iterations = m as usize;
         }
         if let Some(t) = s.tolerance {
             let t = self.positive("solver.tolerance", t, "tolerance")?;
-            collision.ipopt.tolerance = t;
-            free_space.ipopt.tolerance = t;
+            collision_ipopt.tolerance = t;
+            free_space_ipopt.tolerance = t;
         }
         if let Some(seconds) = s.max_seconds {
             let seconds = self.positive("solver.max_seconds", seconds, "time limit")?;
             collision.work_limit.max_seconds = seconds;
         }
-        collision.ipopt.max_cpu_seconds = Some(collision.work_limit.max_seconds);
+        collision_ipopt.max_cpu_seconds = Some(collision.work_limit.max_seconds);
         if let Some(l) = s.print_level {
             if !(0..=12).contains(&l) {
                 return Err(self.invalid(
@@ -1220,9 +1223,11 @@ impl Resolver<'_> {
                     format!("{l} must be between 0 and 12"),
                 ));
             }
-            collision.ipopt.print_level = l as u8;
-            free_space.ipopt.print_level = l as u8;
+            collision_ipopt.print_level = l as u8;
+            free_space_ipopt.print_level = l as u8;
         }
+        collision.backend = CollisionBackend::Ipopt(collision_ipopt);
+        free_space.backend = FreeSpaceBackend::Ipopt(free_space_ipopt);
         let mut pairs = Vec::new();
         for (k, e) in p.pairs.iter().enumerate() {
             let at = |f: &str| format!("problem.pairs[{k}].{f}");

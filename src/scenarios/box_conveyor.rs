@@ -5,7 +5,7 @@
 
 use nalgebra::Vector3;
 
-use crate::collision::CollisionScene;
+use crate::collision::{CollisionError, CollisionScene};
 use crate::geometry::{ConvexPolyhedron, GeometryError, Motion, Obstacle, RobotBody};
 use crate::path::JointLine;
 use crate::robot::{builtin, ModelError, RobotModel};
@@ -78,10 +78,6 @@ pub fn conveyor_box() -> Result<Obstacle, GeometryError> {
 }
 
 /// The scene: the tube against the box at [`EPS`].
-pub fn scene(model: &RobotModel) -> Result<CollisionScene, GeometryError> {
-    Ok(CollisionScene::all_pairs(
-        vec![end_effector(model)?],
-        vec![conveyor_box()?],
-        EPS,
-    ))
+pub fn scene(model: &RobotModel) -> Result<CollisionScene, CollisionError> {
+    CollisionScene::all_pairs(vec![end_effector(model)?], vec![conveyor_box()?], EPS)
 }

@@ -71,7 +71,7 @@ use crate::robot::{builtin, ModelError, RobotModel, UrdfOptions};
 use crate::spatial::Pose;
 use crate::topp::{
     check_times, controller_times, solve_free_space, CheckSettings, FreeSpaceSettings,
-    FreeSpaceSolution, GridSpec, Limits, Timing, ToppError,
+    FreeSpaceSolution, Limits, Timing, ToppError,
 };
 
 /// Start configuration of both robots, in their own base frames (rad).
@@ -309,7 +309,7 @@ pub fn scene(
         bodies(follower, follower_model)?,
         obstacles,
         EPS,
-    ))
+    )?)
 }
 
 /// The distances of every pair at one time of a motion.
@@ -333,7 +333,7 @@ pub fn clearance_curves(
     check: &CheckSettings,
 ) -> Result<Vec<ClearanceSample>, ScenarioError> {
     let mut evaluator = ClearanceEvaluator::new(model, path, scene);
-    let mut distances = Vec::with_capacity(scene.pairs.len());
+    let mut distances = Vec::with_capacity(scene.pairs().len());
     let mut rows = Vec::new();
     for t in check_times(timing, check) {
         let state = evaluator.distances_at(timing, t, &mut distances)?;
@@ -420,10 +420,9 @@ impl VariantOutcome {
 /// variant's choice of intervals with [`INTERVAL_MARGIN`], every other field at its default.
 pub fn collision_settings(variant: &Variant) -> CollisionSettings {
     CollisionSettings {
-        grid: GridSpec::Uniform(INTERVALS),
         use_intervals: variant.use_intervals,
         interval_margin: INTERVAL_MARGIN,
-        ..CollisionSettings::default()
+        ..CollisionSettings::with_intervals(INTERVALS)
     }
 }
 
@@ -468,7 +467,7 @@ pub fn solve_variant(
         &follower_path,
         &scene,
         &follower_free.timing,
-        &settings.check,
+        &settings.free_space.check,
     )?
     .iter()
     .flat_map(|c| c.distances.iter().copied())

@@ -9,8 +9,8 @@
 
 use super::error::ToppError;
 use super::limits::Limits;
+use super::rows::LimitKind;
 use super::trajectory::{controller_times, MotionEvaluator, Timing};
-use super::transcription::LimitKind;
 use crate::algorithm::{frame_jacobian, AttachedFrame, RobotData};
 use crate::path::GeometricPath;
 use crate::robot::RobotModel;

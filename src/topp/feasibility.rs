@@ -8,7 +8,7 @@
 
 use super::error::ToppError;
 use super::grid::Grid;
-use super::transcription::{IntervalRow, LimitKind, LoweredLimits};
+use super::rows::{IntervalRow, LimitKind, LoweredLimits};
 
 /// A half-plane `lo ≤ α a + β b ≤ hi` at one point.
 #[derive(Debug, Clone, Copy)]

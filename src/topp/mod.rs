@@ -10,54 +10,55 @@
 //!             ‖J(q) q'‖² b ≤ v_max²                           (frame speeds, optional)
 //! ```
 //!
-//! Data flow: [`sample_path`] evaluates the path and its projected dynamics on a [`Grid`];
-//! [`lower_limits`] lowers every limit to the canonical rows of [`IntervalRow`];
-//! [`check_admissible`] rejects impossible points and boundary speeds before solving;
-//! [`build_free_space_nlp`] transcribes (see [`transcription`] for the discretisation and why
-//! limits are enforced at three points per interval); [`solve_free_space`] runs it all and the
-//! independent [`check_trajectory`] measures the motion at 1 kHz; [`Timing`] and
-//! [`MotionEvaluator`] evaluate the motion at any time and export it ([`write_csv`]).
+//! Data flow, one way: [`FreeSpaceSettings`] (typed settings, the backend with its options) →
+//! [`FreeSpaceProblem::new`], built once per robot: [`sample_path`] evaluates the path and its
+//! projected dynamics on a [`Grid`], [`lower_limits`] lowers every limit to the canonical rows of
+//! [`rows`] ([`IntervalRow`], [`LoweredLimits`]), and the admissibility checks reject impossible
+//! points and boundary speeds ([`check_admissible`]) → [`FreeSpaceProblem::solve`] with the
+//! backend → [`FreeSpaceSolution`]: the [`Timing`], the midpoint torques and the independent
+//! [`check_trajectory`] at 1 kHz. [`Timing`] and [`MotionEvaluator`] evaluate the motion at any
+//! time and export it ([`write_csv`]). [`solve_free_space`] runs it all.
 //!
-//! Backends of the same discretised problem (same grid, rows, bounds and checker):
-//! [`solve_free_space`] (Ipopt, the NLP above), [`solve_free_space_reachability`] (native
-//! reachability analysis, no external solver, [`reachability`]), [`solve_free_space_socp`]
-//! (the SOCP of Verscheure et al. with Clarabel, [`socp`]); [`solve_free_space_by`] picks one by
-//! [`FreeSpaceBackend`].
+//! Backends of the same discretised problem (same grid, rows, bounds and checker), chosen by
+//! [`FreeSpaceBackend`]: Ipopt on the NLP of [`build_free_space_nlp`] (see [`transcription`] for
+//! the discretisation and why limits are enforced at three points per interval; any other
+//! [`crate::nlp::NlpSolver`] through [`FreeSpaceProblem::solve_with`]), the native reachability
+//! analysis ([`reachability`], no external solver), and the SOCP of Verscheure et al. with
+//! Clarabel ([`socp`]).
 
-mod backends;
 mod check;
 mod error;
 mod feasibility;
 mod free_space;
 mod grid;
 mod limits;
-mod pipeline;
+mod lowering;
 pub mod presolve;
+mod problem;
 pub mod reachability;
+pub mod rows;
 mod samples;
 mod sampling;
+mod settings;
 pub mod socp;
+mod solution;
 mod trajectory;
 pub mod transcription;
 
-pub use backends::{solve_free_space_by, solve_free_space_warm, FreeSpaceBackend};
 pub use check::{check_times, check_trajectory, CheckReport, CheckSettings, WorstSample};
 pub use error::ToppError;
-pub(crate) use feasibility::check_admissible_named;
 pub use feasibility::{check_admissible, start_profile};
-pub use free_space::{
-    solve_free_space, solve_free_space_with, FreeSpaceSettings, FreeSpaceSolution, GridSpec,
-};
+pub use free_space::{solve_free_space, solve_free_space_warm, solve_free_space_with};
 pub use grid::Grid;
 pub use limits::{CartesianSpeedLimit, Limits};
-pub use reachability::{
-    reachability_profile, solve_free_space_reachability, GreedyOptimality, ReachabilityProfile,
-};
+pub use lowering::lower_limits;
+pub use problem::FreeSpaceProblem;
+pub use reachability::{reachability_profile, GreedyOptimality, ReachabilityProfile};
+pub use rows::{IntervalRow, LimitKind, LoweredLimits};
 pub use samples::{PathSamples, PointSample};
 pub use sampling::sample_path;
-pub use socp::{build_free_space_socp, solve_free_space_socp};
+pub use settings::{FreeSpaceBackend, FreeSpaceSettings, GridSpec};
+pub use socp::build_free_space_socp;
+pub use solution::FreeSpaceSolution;
 pub use trajectory::{controller_times, write_csv, JointState, MotionEvaluator, PathState, Timing};
-pub use transcription::{
-    add_limit_rows, build_free_space_nlp, lower_limits, FreeSpaceNlp, IntervalRow, LimitKind,
-    LoweredLimits,
-};
+pub use transcription::{add_limit_rows, build_free_space_nlp, FreeSpaceNlp};

@@ -12,7 +12,7 @@
 //! or when any polygon vertex lies within a relative tolerance of its boundary (kept rather than
 //! risk dropping an active row).
 
-use super::transcription::IntervalRow;
+use super::rows::IntervalRow;
 
 /// Half-plane `n_a a + n_b b ≤ rhs`, owned by row `owner`.
 #[derive(Clone, Copy)]
@@ -125,7 +125,7 @@ pub(crate) fn essential_rows(rows: &[&IntervalRow], b_lo: f64, b_hi: f64) -> Vec
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::topp::transcription::{IntervalRow, LimitKind};
+    use crate::topp::rows::{IntervalRow, LimitKind};
 
     /// A small deterministic generator (no test dependency on a crate).
     struct Lcg(u64);

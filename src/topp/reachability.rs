@@ -70,14 +70,11 @@
 use std::time::Instant;
 
 use super::error::ToppError;
-use super::free_space::{FreeSpaceSettings, FreeSpaceSolution};
 use super::grid::Grid;
-use super::limits::Limits;
-use super::pipeline::{finish, prepare, BackendOutcome};
-use super::transcription::LoweredLimits;
+use super::problem::FreeSpaceProblem;
+use super::rows::LoweredLimits;
+use super::solution::{BackendOutcome, FreeSpaceSolution};
 use crate::nlp::{Multipliers, SolveStatus, SolveTiming};
-use crate::path::GeometricPath;
-use crate::robot::RobotModel;
 
 /// Relative tolerance of the geometric tests (a vertex within it of a half-plane is inside).
 const TOL: f64 = 1e-12;
@@ -382,45 +379,25 @@ pub fn reachability_profile(
     })
 }
 
-/// Solves problem (5) by reachability analysis: the same sampling, lowering and admissibility
-/// checks as [`super::solve_free_space`], then [`reachability_profile`], then the same timing and
-/// independent check.
+/// Solves `problem` by reachability analysis ([`reachability_profile`]), for
+/// [`super::FreeSpaceBackend::Reachability`].
 ///
 /// The result has `status` [`SolveStatus::Optimal`] when the greedy profile is certified
 /// optimal for the discretised problem, [`SolveStatus::Acceptable`] when it is feasible but not
 /// certified (see the module documentation), `iterations = 0` (two passes, not an iterative
 /// method), `solve_timing` holding the time of the two passes (as `backend_seconds`; there are no
-/// callbacks) and empty `multipliers`. `settings.ipopt` is not used.
-///
-/// # Example
-/// ```
-/// use toppath::scenarios::box_conveyor;
-/// use toppath::topp::{solve_free_space_reachability, FreeSpaceSettings};
-///
-/// let model = box_conveyor::robot().unwrap();
-/// let limits = box_conveyor::limits(&model);
-/// let settings = FreeSpaceSettings::with_intervals(200);
-/// let sol = solve_free_space_reachability(&model, &box_conveyor::path(), &limits, &settings)
-///     .unwrap();
-/// assert!(sol.is_certified());
-/// assert!((sol.duration - 0.8736).abs() < 2e-3);
-/// ```
-pub fn solve_free_space_reachability(
-    model: &RobotModel,
-    path: &dyn GeometricPath,
-    limits: &Limits,
-    settings: &FreeSpaceSettings,
+/// callbacks) and empty `multipliers`.
+pub(crate) fn solve_by_reachability(
+    problem: &FreeSpaceProblem,
 ) -> Result<FreeSpaceSolution, ToppError> {
     let started = Instant::now();
-    let prepared = prepare(model, path, limits, settings, started)?;
-    let solve_started = Instant::now();
     let profile = reachability_profile(
-        &prepared.grid,
-        &prepared.lowered,
-        settings.start_speed,
-        settings.end_speed,
+        problem.grid(),
+        problem.lowered(),
+        problem.start_speed(),
+        problem.end_speed(),
     )?;
-    let seconds = solve_started.elapsed().as_secs_f64();
+    let seconds = started.elapsed().as_secs_f64();
     let status = match profile.optimality {
         GreedyOptimality::Certified => SolveStatus::Optimal,
         GreedyOptimality::NotCertified { .. } => SolveStatus::Acceptable,
@@ -436,15 +413,13 @@ pub fn solve_free_space_reachability(
         },
         multipliers: Multipliers::default(),
     };
-    finish(
-        model, path, limits, settings, &prepared, &profile.b, outcome,
-    )
+    FreeSpaceSolution::from_node_values(problem, &profile.b, outcome, started)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::topp::transcription::{IntervalRow, LimitKind};
+    use crate::topp::rows::{IntervalRow, LimitKind};
 
     /// |a| ≤ a_max on every interval (at the midpoint), b ≤ b_max at the nodes.
     fn double_integrator(n: usize, a_max: f64, b_max: f64) -> (Grid, LoweredLimits) {

@@ -17,6 +17,7 @@ pub fn sample_path(
     grid: &Grid,
     limits: &Limits,
 ) -> Result<PathSamples, ToppError> {
+    crate::work_counts::count_path_sampling();
     let n = model.dof();
     if path.dof() != n {
         return Err(ToppError::InvalidSetting {

@@ -22,15 +22,12 @@
 use std::time::Instant;
 
 use super::error::ToppError;
-use super::free_space::{FreeSpaceSettings, FreeSpaceSolution};
 use super::grid::Grid;
-use super::limits::Limits;
-use super::pipeline::{finish, prepare, BackendOutcome};
+use super::problem::FreeSpaceProblem;
 use super::reachability::reachability_profile;
-use super::transcription::LoweredLimits;
+use super::rows::LoweredLimits;
+use super::solution::{BackendOutcome, FreeSpaceSolution};
 use crate::nlp::{Multipliers, SolveStatus, SolveTiming};
-use crate::path::GeometricPath;
-use crate::robot::RobotModel;
 use crate::solvers::clarabel::{solve_conic, ClarabelOptions, Cone, ConicProblem, ConicSolution};
 
 /// Where the variables of the SOCP are.
@@ -223,9 +220,8 @@ pub fn build_free_space_socp(
     })
 }
 
-/// Solves problem (5) as an SOCP with Clarabel: the same sampling, lowering and admissibility
-/// checks as [`super::solve_free_space`], then [`build_free_space_socp`] and
-/// [`solve_conic`], then the same timing and independent check.
+/// Solves `problem` as an SOCP with Clarabel ([`build_free_space_socp`], [`solve_conic`]), for
+/// [`super::FreeSpaceBackend::Clarabel`].
 ///
 /// When Clarabel certifies infeasibility, the error is the reachability analysis's
 /// ([`ToppError::NotControllable`] naming the node, or [`ToppError::BoundarySpeed`]); a failed
@@ -234,49 +230,20 @@ pub fn build_free_space_socp(
 /// The result's `status` is Clarabel's, mapped ([`crate::nlp::SolveStatus`]); `iterations` are
 /// Clarabel's interior-point iterations, `solve_timing` holds the wall time of Clarabel's setup
 /// and solve (as `backend_seconds`), `multipliers` are empty (the conic duals belong to other
-/// rows than the NLP's). `settings.ipopt` is not used.
-///
-/// # Example
-/// ```
-/// use toppath::scenarios::box_conveyor;
-/// use toppath::solvers::clarabel::ClarabelOptions;
-/// use toppath::topp::{solve_free_space_socp, FreeSpaceSettings};
-///
-/// let model = box_conveyor::robot().unwrap();
-/// let limits = box_conveyor::limits(&model);
-/// let settings = FreeSpaceSettings::with_intervals(100);
-/// let sol = solve_free_space_socp(
-///     &model, &box_conveyor::path(), &limits, &settings, &ClarabelOptions::default(),
-/// )
-/// .unwrap();
-/// assert!(sol.is_certified());
-/// assert!((sol.duration - 0.8736).abs() < 3e-3);
-/// ```
-pub fn solve_free_space_socp(
-    model: &RobotModel,
-    path: &dyn GeometricPath,
-    limits: &Limits,
-    settings: &FreeSpaceSettings,
+/// rows than the NLP's).
+pub(crate) fn solve_by_socp(
+    problem: &FreeSpaceProblem,
     options: &ClarabelOptions,
 ) -> Result<FreeSpaceSolution, ToppError> {
     let started = Instant::now();
-    let prepared = prepare(model, path, limits, settings, started)?;
-    let socp = build_free_space_socp(
-        &prepared.grid,
-        &prepared.lowered,
-        settings.start_speed,
-        settings.end_speed,
-    )?;
+    let (grid, lowered) = (problem.grid(), problem.lowered());
+    let (start_speed, end_speed) = (problem.start_speed(), problem.end_speed());
+    let socp = build_free_space_socp(grid, lowered, start_speed, end_speed)?;
     let solution: ConicSolution = solve_conic(&socp.problem, options)?;
     if solution.status == SolveStatus::Infeasible {
         // Clarabel's certificate says that, not where: the reachability analysis of the same
         // rows names the first node from which the end cannot be reached.
-        reachability_profile(
-            &prepared.grid,
-            &prepared.lowered,
-            settings.start_speed,
-            settings.end_speed,
-        )?;
+        reachability_profile(grid, lowered, start_speed, end_speed)?;
         return Err(ToppError::NotSolved {
             backend: "clarabel",
             status: solution.status,
@@ -299,5 +266,5 @@ pub fn solve_free_space_socp(
         },
         multipliers: Multipliers::default(),
     };
-    finish(model, path, limits, settings, &prepared, &b, outcome)
+    FreeSpaceSolution::from_node_values(problem, &b, outcome, started)
 }

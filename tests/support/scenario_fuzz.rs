@@ -1015,10 +1015,13 @@ pub fn cheap_to_solve(s: &Scenario) -> bool {
     let collision = s.collision_settings();
     let free_space = s.free_space_settings();
     s.robots().len() <= 2
-        && intervals(&collision.grid) <= 100
+        && intervals(&collision.free_space.grid) <= 100
         && intervals(&free_space.grid) <= 100
-        && collision.ipopt.max_iterations <= 3000
-        && free_space.ipopt.max_iterations <= 3000
+        && collision.backend.max_iterations() <= 3000
+        && free_space
+            .backend
+            .ipopt_options()
+            .is_none_or(|o| o.max_iterations <= 3000)
 }
 
 /// What a solve gave.
@@ -1122,7 +1125,7 @@ pub fn recheck(r: &RobotResult) -> Result<(), String> {
         }
     }
     let scene = r.scene();
-    if !scene.pairs.is_empty() {
+    if !scene.pairs().is_empty() {
         let path: &toppath::scenario::ScenarioPath = r.path();
         let mut evaluator = ClearanceEvaluator::new(r.model(), path, scene);
         let mut distances = Vec::new();
@@ -1130,7 +1133,7 @@ pub fn recheck(r: &RobotResult) -> Result<(), String> {
             evaluator
                 .distances_at(&r.timing, t, &mut distances)
                 .map_err(|e| format!("distances at t = {t}: {e}"))?;
-            for (p, d) in scene.pairs.iter().zip(&distances) {
+            for (p, d) in scene.pairs().iter().zip(&distances) {
                 if !at_least(*d, p.eps - CLEARANCE_TOLERANCE) {
                     return Err(format!(
                         "pair {} is {d} m apart at t = {t} < eps {}",

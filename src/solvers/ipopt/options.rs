@@ -307,8 +307,8 @@ fn invalid(name: &str, value: impl std::fmt::Display, reason: &str) -> SolveErro
 /// Hessian or limited-memory quasi-Newton, adaptive or monotone barrier update, warm start on or
 /// off. [`IpoptPreset::options`] gives Ipopt's defaults with the preset's choices;
 /// [`IpoptPreset::apply`] puts them onto a problem's tuned options (e.g.
-/// [`crate::topp::FreeSpaceSettings::default_ipopt`] or
-/// [`crate::collision::CollisionSettings::default_ipopt`]) and keeps everything else.
+/// [`crate::topp::FreeSpaceBackend::default_ipopt`] or
+/// [`crate::collision::CollisionBackend::default_ipopt`]) and keeps everything else.
 ///
 /// A warm-start preset needs the multipliers of a previous solution in the
 /// [`crate::nlp::StartPoint`] (e.g. [`crate::topp::solve_free_space_warm`]); a solve without

@@ -1,0 +1,297 @@
+//! Algorithm I's solve–certify rounds: build problem (13) with the active constraints, solve it
+//! from the current timing and the last duals, scan the motion on the fine time grid, tighten
+//! where it falls short, until nothing falls short or the rounds run out.
+
+use std::collections::HashMap;
+use std::sync::Arc;
+
+use crate::geometry::separating_duals_placed;
+use crate::nlp::{NlpSolver, SolveMonitor, StartPoint};
+use crate::spatial::Pose;
+use crate::topp::{check_times, FreeSpaceProblem, Timing};
+
+use super::clearance::{scan_clearance, ClearanceEvaluator, ClearanceScan};
+use super::error::CollisionError;
+use super::intervals::{nodes_in_ranges, CriticalRanges};
+use super::scene::CollisionScene;
+use super::settings::CollisionSettings;
+use super::solution::{CollisionStatus, RoundReport};
+use super::tightening::{constraint_key, tighten, ConstraintKey, InteriorConstraint};
+use super::transcription::{
+    build_collision_nlp, ActiveConstraint, CollisionNlp, CollisionProblemData,
+};
+
+/// How the rounds ended: the status, the final timing and, when the last round scanned it, its
+/// fine scan (of the scene the rounds constrain).
+pub(crate) struct RoundsOutcome {
+    pub status: CollisionStatus,
+    pub message: String,
+    pub timing: Timing,
+    pub scan: Option<ClearanceScan>,
+    pub iterations: usize,
+    pub solve_seconds: f64,
+    pub rounds: Vec<RoundReport>,
+}
+
+/// The last `(λ, μ)` of each constraint.
+type NodeDuals = HashMap<ConstraintKey, (Vec<f64>, Vec<f64>)>;
+
+/// What the rounds carry from one to the next.
+struct RoundState<'a> {
+    problem: &'a FreeSpaceProblem<'a>,
+    scene: &'a CollisionScene,
+    settings: &'a CollisionSettings,
+    /// Per pair, per node: constrained.
+    active: Vec<Vec<bool>>,
+    /// Per pair, per node: distance asked for beyond `ε` (m).
+    extra_eps: Vec<Vec<f64>>,
+    interior: Vec<InteriorConstraint>,
+    last_duals: NodeDuals,
+    /// Per node, per robot body: its world pose.
+    node_poses: Vec<Vec<Pose<f64>>>,
+    torque_scale: Vec<f64>,
+}
+
+/// Runs the rounds on the moving pairs of `scene` from `start`, constraining each pair at the
+/// nodes inside its `intervals` first.
+///
+/// # Errors
+/// [`CollisionError::Solver`] when the solver cannot run, evaluation and NLP build errors.
+pub(crate) fn solve_rounds(
+    solver: &dyn NlpSolver,
+    problem: &FreeSpaceProblem,
+    scene: &CollisionScene,
+    settings: &CollisionSettings,
+    start: Timing,
+    intervals: &[CriticalRanges],
+    monitor: &mut dyn SolveMonitor,
+) -> Result<RoundsOutcome, CollisionError> {
+    let mut state = RoundState::new(problem, scene, settings, intervals)?;
+    let mut outcome = RoundsOutcome {
+        status: CollisionStatus::NotCertified,
+        message: format!("not certified after {} rounds", settings.max_rounds),
+        timing: start,
+        scan: None,
+        iterations: 0,
+        solve_seconds: 0.0,
+        rounds: Vec::new(),
+    };
+    for _round in 0..settings.max_rounds {
+        let constraints = state.constraints(&outcome.timing);
+        let nlp = state.build(&outcome.timing, &constraints)?;
+        let solution = solver.solve_monitored(&nlp.nlp, &StartPoint::default(), monitor)?;
+        outcome.iterations += solution.iterations;
+        outcome.solve_seconds += solution.timing.total_seconds;
+        let mut report = RoundReport {
+            status: solution.status,
+            iterations: solution.iterations,
+            solve_seconds: solution.timing.total_seconds,
+            active_constraints: constraints.len(),
+            worst_margin: f64::NEG_INFINITY,
+        };
+        // The timing from e = ṡ (b = e²), the variables the node times t_k are tied to: where
+        // the robot nearly stops, t is very sensitive to b, and times recomputed from b alone
+        // would place the obstacles elsewhere than the NLP did.
+        let b: Vec<f64> = nlp
+            .e
+            .indices()
+            .map(|i| solution.x[i] * solution.x[i])
+            .collect();
+        let Ok(timing) = Timing::new(problem.grid(), &b) else {
+            outcome.rounds.push(report);
+            outcome.status = CollisionStatus::SolverFailed(solution.status);
+            outcome.message =
+                "the solver returned a timing with zero speed over an interval".to_string();
+            outcome.scan = None;
+            return Ok(outcome);
+        };
+        state.record_duals(&constraints, &nlp, &solution.x);
+        let times = check_times(&timing, &settings.free_space.check);
+        let scan = scan_clearance(problem.model(), problem.path(), &timing, scene, &times)?;
+        report.worst_margin = scan.worst_margin();
+        outcome.rounds.push(report);
+        outcome.timing = timing;
+        if !solution.status.is_success() {
+            outcome.status = CollisionStatus::SolverFailed(solution.status);
+            outcome.message = format!(
+                "{} ended with {:?} ({:?})",
+                settings.backend.name(),
+                solution.status,
+                solution.backend_status
+            );
+            outcome.scan = Some(scan);
+            return Ok(outcome);
+        }
+        let changed = state.tighten(&scan)?;
+        outcome.scan = Some(scan);
+        if !changed {
+            outcome.status = CollisionStatus::Certified;
+            outcome.message = String::new();
+            return Ok(outcome);
+        }
+    }
+    Ok(outcome)
+}
+
+impl<'a> RoundState<'a> {
+    fn new(
+        problem: &'a FreeSpaceProblem<'a>,
+        scene: &'a CollisionScene,
+        settings: &'a CollisionSettings,
+        intervals: &[CriticalRanges],
+    ) -> Result<Self, CollisionError> {
+        let grid = problem.grid();
+        let n = grid.intervals();
+        let mut evaluator = ClearanceEvaluator::new(problem.model(), problem.path(), scene);
+        let node_poses = grid
+            .nodes()
+            .iter()
+            .map(|&s| Ok(evaluator.place_at(s)?.to_vec()))
+            .collect::<Result<Vec<_>, CollisionError>>()?;
+        let limits = problem.limits();
+        let torque_scale = (0..problem.model().dof())
+            .map(|i| {
+                limits.torque_lower[i]
+                    .abs()
+                    .max(limits.torque_upper[i].abs())
+            })
+            .collect();
+        Ok(Self {
+            problem,
+            scene,
+            settings,
+            active: nodes_in_ranges(grid, intervals),
+            extra_eps: vec![vec![0.0; n + 1]; scene.pairs().len()],
+            interior: Vec::new(),
+            last_duals: NodeDuals::new(),
+            node_poses,
+            torque_scale,
+        })
+    }
+
+    /// The active constraints with initial duals at `current`: at nodes, and at the interior
+    /// points added by earlier rounds. Duals start from the last round's, or from a separating
+    /// plane where the pair is apart, or at zero.
+    fn constraints(&self, current: &Timing) -> Vec<ActiveConstraint> {
+        let scene = self.scene;
+        let n = self.problem.grid().intervals();
+        let node_points = (0..scene.pairs().len()).flat_map(|i| {
+            (0..=n)
+                .filter(move |&k| self.active[i][k])
+                .map(move |k| (i, k, None, &self.node_poses[k], self.extra_eps[i][k]))
+        });
+        let interior_points = self
+            .interior
+            .iter()
+            .map(|p| (p.pair, p.interval, Some(p.point), &p.poses, p.extra_eps));
+        let mut constraints = Vec::new();
+        for (i, k, point, poses, extra) in node_points.chain(interior_points) {
+            let p = &scene.pairs()[i];
+            let time = match point {
+                None => current.t[k],
+                Some(point) => {
+                    point.time(current.t[k], current.b[k].sqrt(), current.b[k + 1].sqrt())
+                }
+            };
+            let robot_part = scene.robot_part(p);
+            let robot_pose = &poses[p.body];
+            let robot = robot_part.transformed(robot_pose);
+            let obstacle_pose = scene.obstacles()[p.obstacle].motion().pose_at(time);
+            let obstacle_part = scene.obstacle_part(p);
+            let (lambda0, mu0) = match self.last_duals.get(&constraint_key(i, k, point)) {
+                Some(d) => d.clone(),
+                None => {
+                    match separating_duals_placed(
+                        robot_part,
+                        robot_pose,
+                        obstacle_part,
+                        &obstacle_pose,
+                    ) {
+                        Some(c) => (c.lambda, c.mu),
+                        None => (
+                            vec![0.0; robot.num_faces()],
+                            vec![0.0; obstacle_part.num_faces()],
+                        ),
+                    }
+                }
+            };
+            constraints.push(ActiveConstraint {
+                pair: i,
+                node: k,
+                interior: point,
+                eps: p.eps + extra,
+                robot_normals: robot.normals().to_vec(),
+                robot_offsets: robot.offsets().to_vec(),
+                lambda0,
+                mu0,
+            });
+        }
+        constraints
+    }
+
+    /// Problem (13) with `constraints`, started at `current`.
+    fn build(
+        &self,
+        current: &Timing,
+        constraints: &[ActiveConstraint],
+    ) -> Result<CollisionNlp, CollisionError> {
+        let (problem, settings, scene) = (self.problem, self.settings, self.scene);
+        let data = CollisionProblemData {
+            grid: problem.grid(),
+            samples: problem.samples(),
+            lowered: problem.lowered(),
+            torque_scale: &self.torque_scale,
+            sdot_start: problem.start_speed(),
+            sdot_end: problem.end_speed(),
+            gamma_t: settings.gamma_t,
+            gamma_e: settings.gamma_e,
+        };
+        let obstacle_of = |pair: usize| {
+            let p = &scene.pairs()[pair];
+            (
+                Arc::new(scene.obstacle_part(p).clone()),
+                Arc::new(scene.obstacles()[p.obstacle].motion().clone()),
+            )
+        };
+        build_collision_nlp(&data, &current.b, &current.t, constraints, &obstacle_of)
+    }
+
+    /// Keeps the duals of the solution `x` for the next round's start.
+    fn record_duals(&mut self, constraints: &[ActiveConstraint], nlp: &CollisionNlp, x: &[f64]) {
+        for (c, (lambda, mu)) in constraints.iter().zip(&nlp.duals) {
+            let l: Vec<f64> = lambda.indices().map(|i| x[i]).collect();
+            let m: Vec<f64> = mu.indices().map(|i| x[i]).collect();
+            self.last_duals
+                .insert(constraint_key(c.pair, c.node, c.interior), (l, m));
+        }
+    }
+
+    /// Tightens where `scan` falls short ([`tighten`]) and places the new interior points;
+    /// `false` when nothing falls short.
+    fn tighten(&mut self, scan: &ClearanceScan) -> Result<bool, CollisionError> {
+        let grid = self.problem.grid();
+        let tightening = tighten(
+            scan,
+            self.scene,
+            self.settings,
+            grid,
+            &mut self.active,
+            &mut self.extra_eps,
+            &mut self.interior,
+        );
+        let mut evaluator =
+            ClearanceEvaluator::new(self.problem.model(), self.problem.path(), self.scene);
+        for (pair, interval, point) in tightening.new_interior {
+            let s = grid.nodes()[interval] + point.theta * point.ds;
+            let poses = evaluator.place_at(s)?.to_vec();
+            self.interior.push(InteriorConstraint {
+                pair,
+                interval,
+                point,
+                poses,
+                extra_eps: 0.0,
+            });
+        }
+        Ok(tightening.changed)
+    }
+}

@@ -1,0 +1,106 @@
+//! The result of a collision solve: status, timing, per-round reports and the certification.
+
+use crate::nlp::SolveStatus;
+use crate::topp::{CheckReport, Timing};
+
+use super::clearance::PairClearance;
+use super::intervals::CriticalRanges;
+
+/// How a collision solve ended.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub enum CollisionStatus {
+    /// The solver converged and the fine check certifies every clearance and limit.
+    Certified,
+    /// The solver failed in a round (its status is attached).
+    SolverFailed(SolveStatus),
+    /// The rounds ran out before the fine check certified the motion.
+    NotCertified,
+    /// No timing keeps a pair apart: an obstacle at rest comes closer than `ε` to the path.
+    CannotBeAvoided,
+}
+
+/// One solve–certify round.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct RoundReport {
+    /// Ipopt status.
+    pub status: SolveStatus,
+    /// Iterations.
+    pub iterations: usize,
+    /// Solve wall time (s).
+    pub solve_seconds: f64,
+    /// Number of constrained (pair, node) and (pair, interior point) combinations.
+    pub active_constraints: usize,
+    /// Smallest margin `distance − ε` on the fine grid after the round (m).
+    pub worst_margin: f64,
+}
+
+impl std::fmt::Display for RoundReport {
+    /// One line: status, iterations, solve time, constraints and the worst margin.
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "{:?}, {} iterations, {:.1} ms, {} constrained (pair, point)s, worst margin {:+.2e} m",
+            self.status,
+            self.iterations,
+            1e3 * self.solve_seconds,
+            self.active_constraints,
+            self.worst_margin
+        )
+    }
+}
+
+/// The result of [`super::solve_collision`].
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct CollisionSolution {
+    /// How it ended.
+    pub status: CollisionStatus,
+    /// What is missing when not certified (pair, where, by how much), empty otherwise.
+    pub message: String,
+    /// Motion time `T` (s).
+    pub duration: f64,
+    /// Energy `Σ_k Σ_i (τ_ik / τ_max,i)² Δt_k` at the interval midpoints (s).
+    pub energy: f64,
+    /// The timing (grid values).
+    pub timing: Timing,
+    /// Free-space time `T` of the same grid and limits (s).
+    pub free_space_duration: f64,
+    /// Iterations over all rounds (collision solves only).
+    pub iterations: usize,
+    /// Iterations of the free-space solve (0 with the native default, which does not iterate).
+    pub free_space_iterations: usize,
+    /// Wall time of the collision solves (s).
+    pub solve_seconds: f64,
+    /// Wall time of everything (s).
+    pub total_seconds: f64,
+    /// Per round.
+    pub rounds: Vec<RoundReport>,
+    /// Smallest clearance of each pair on the fine grid, and where.
+    pub clearances: Vec<PairClearance>,
+    /// The limit check of the final motion.
+    pub check: CheckReport,
+    /// Slowdown factor of the collision-free start timing (1 = the free-space timing, also
+    /// when every obstacle is at rest and no collision solve ran; NaN when no solve ran for
+    /// another reason, or for a cold start).
+    pub start_slowdown: f64,
+    /// Per pair: where the interval search found it critical, i.e. where the first round
+    /// constrained it ([`super::collision_ranges`]; `[(0, 1)]` for every moving pair without
+    /// intervals; no range for a pair at rest, [`CriticalRanges::at_rest`]; empty when the
+    /// search did not run).
+    pub intervals: Vec<CriticalRanges>,
+}
+
+impl CollisionSolution {
+    /// `true` only when certified: the solver succeeded and every clearance and limit holds on
+    /// the fine grid.
+    pub fn is_certified(&self) -> bool {
+        self.status == CollisionStatus::Certified
+    }
+
+    /// The smallest clearance over all pairs (m).
+    pub fn min_clearance(&self) -> f64 {
+        self.clearances
+            .iter()
+            .map(|c| c.min_distance)
+            .fold(f64::INFINITY, f64::min)
+    }
+}

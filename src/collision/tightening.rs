@@ -1,0 +1,109 @@
+//! Algorithm I's tightening between rounds: where the fine check of a round's motion falls
+//! short, constraints are added (nodes, interior points) or asked for more distance.
+
+use crate::spatial::Pose;
+use crate::topp::Grid;
+
+use super::clearance::ClearanceScan;
+use super::scene::CollisionScene;
+use super::settings::CollisionSettings;
+use super::transcription::InteriorPoint;
+
+/// What [`tighten`] asks for.
+pub(crate) struct Tightening {
+    /// Something changed (constraints added or tightened); `false` means nothing falls short:
+    /// certified clearances.
+    pub changed: bool,
+    /// New interior constraints `(pair, interval, point)`.
+    pub new_interior: Vec<(usize, usize, InteriorPoint)>,
+}
+
+/// A constraint at a point inside an interval (see [`InteriorPoint`]).
+pub(crate) struct InteriorConstraint {
+    pub pair: usize,
+    pub interval: usize,
+    pub point: InteriorPoint,
+    /// World pose of every robot body at the point.
+    pub poses: Vec<Pose<f64>>,
+    /// Distance asked for beyond the pair's `ε` (m).
+    pub extra_eps: f64,
+}
+
+/// Key of a constraint's last duals: pair, node, and `θ` in millionths (0 at the node).
+pub(crate) type ConstraintKey = (usize, usize, u32);
+
+pub(crate) fn constraint_key(
+    pair: usize,
+    node: usize,
+    point: Option<InteriorPoint>,
+) -> ConstraintKey {
+    let theta = point.map_or(0, |p| (p.theta * 1e6).round() as u32);
+    (pair, node, theta)
+}
+
+/// Interior points closer than this (as a fraction of the interval) are the same point.
+const SAME_POINT: f64 = 0.05;
+
+/// Adds or tightens constraints where the fine scan falls short: an interval whose nodes are
+/// not both constrained gets them (and their neighbours); an interval constrained at both nodes
+/// but short between them gets a constraint at the closest approach (an interior point, whose
+/// time is tied to the interval's speeds), or, where it already has one, asks for the
+/// shortfall more there.
+pub(crate) fn tighten(
+    scan: &ClearanceScan,
+    scene: &CollisionScene,
+    settings: &CollisionSettings,
+    grid: &Grid,
+    active: &mut [Vec<bool>],
+    extra_eps: &mut [Vec<f64>],
+    interior: &mut [InteriorConstraint],
+) -> Tightening {
+    let nodes = grid.nodes();
+    let mut changed = false;
+    let mut new_interior: Vec<(usize, usize, InteriorPoint)> = Vec::new();
+    for (i, p) in scene.pairs().iter().enumerate() {
+        for (k, &d) in scan.per_interval[i].iter().enumerate() {
+            let shortfall = p.eps - settings.clearance_tolerance - d;
+            if shortfall <= 0.0 {
+                continue;
+            }
+            changed = true;
+            let last = active[i].len() - 1;
+            if !(active[i][k] && active[i][k + 1]) {
+                // Neighbours too, so that the motion cannot slip through next to the interval.
+                for node in [k.saturating_sub(1), k, k + 1, (k + 2).min(last)] {
+                    active[i][node] = true;
+                }
+                continue;
+            }
+            let more = shortfall + 2.0 * settings.clearance_tolerance;
+            let ds = nodes[k + 1] - nodes[k];
+            let s = scan.per_interval_s[i][k];
+            let theta = if s.is_finite() {
+                (s - nodes[k]) / ds
+            } else {
+                0.5
+            };
+            if !(SAME_POINT..=1.0 - SAME_POINT).contains(&theta) {
+                // Short at the node itself (to the solver's tolerance): ask for more there.
+                let node = if theta < 0.5 { k } else { k + 1 };
+                extra_eps[i][node] += more;
+                continue;
+            }
+            if let Some(existing) = interior.iter_mut().find(|c| {
+                c.pair == i && c.interval == k && (c.point.theta - theta).abs() < SAME_POINT
+            }) {
+                existing.extra_eps += more;
+            } else if !new_interior
+                .iter()
+                .any(|&(pair, interval, _)| pair == i && interval == k)
+            {
+                new_interior.push((i, k, InteriorPoint { theta, ds }));
+            }
+        }
+    }
+    Tightening {
+        changed,
+        new_interior,
+    }
+}

@@ -1,0 +1,132 @@
+//! The solution of problem (5), assembled the same way for every backend: the timing of the
+//! node values, the midpoint torques and the independent check.
+
+use std::time::Instant;
+
+use super::check::{check_trajectory, CheckReport};
+use super::error::ToppError;
+use super::problem::FreeSpaceProblem;
+use super::trajectory::Timing;
+use crate::nlp::{Multipliers, SolveStatus, SolveTiming};
+
+/// The solution of problem (5): the timing on the grid, the solver's outcome and the checker's
+/// report.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct FreeSpaceSolution {
+    /// Solver status.
+    pub status: SolveStatus,
+    /// The backend that solved it (`ipopt`, `clarabel`, `reachability`, or another NLP
+    /// solver's name).
+    pub backend: &'static str,
+    /// Motion time `T` (s), from the timing.
+    pub duration: f64,
+    /// Grid values `s_k`, `b_k`, `a_k`, `t_k`.
+    pub timing: Timing,
+    /// Torques `m a_k + c b_mid + g` at the interval midpoints (`N` rows of `n`), N m.
+    pub midpoint_torques: Vec<Vec<f64>>,
+    /// Solver iterations.
+    pub iterations: usize,
+    /// Time of the solver call and of our callbacks (s).
+    pub solve_timing: SolveTiming,
+    /// Wall time of the whole pipeline (preparing the problem, solve, check) in seconds.
+    pub total_seconds: f64,
+    /// NLP multipliers (in the order of the NLP's variables and rows).
+    pub multipliers: Multipliers,
+    /// The independent check of the motion.
+    pub check: CheckReport,
+    /// The tolerance the check was judged with.
+    pub tolerance: f64,
+}
+
+impl FreeSpaceSolution {
+    /// `true` when the solver succeeded and the checker found no violation above the tolerance:
+    /// only then is the motion safe to use.
+    pub fn is_certified(&self) -> bool {
+        self.status.is_success() && self.check.holds(self.tolerance)
+    }
+}
+
+/// What a backend reports besides the node values `b`.
+pub(crate) struct BackendOutcome {
+    pub backend: &'static str,
+    pub status: SolveStatus,
+    pub iterations: usize,
+    pub timing: SolveTiming,
+    pub multipliers: Multipliers,
+}
+
+/// Most checker samples spent on the iterate of a backend that did not succeed: beyond it the
+/// "motion" (hours long, from an infeasibility certificate or an iteration limit) is refused with
+/// [`ToppError::NotSolved`] instead of being sampled at the controller rate.
+const FAILED_SAMPLE_BUDGET: f64 = 1e6;
+
+impl FreeSpaceSolution {
+    /// The timing of the node values `b` of `problem`'s grid, the midpoint torques and the
+    /// independent check, as a solution; `started` is when the backend started.
+    pub(crate) fn from_node_values(
+        problem: &FreeSpaceProblem,
+        b: &[f64],
+        outcome: BackendOutcome,
+        started: Instant,
+    ) -> Result<FreeSpaceSolution, ToppError> {
+        crate::work_counts::count_free_space_solve();
+        let settings = problem.settings();
+        let timing = match Timing::new(problem.grid(), b) {
+            Ok(t) => t,
+            Err(e) if !outcome.status.is_success() => {
+                return Err(ToppError::NotSolved {
+                    backend: outcome.backend,
+                    status: outcome.status,
+                    reason: format!("its node values are not a timing ({e})"),
+                })
+            }
+            Err(e) => return Err(e),
+        };
+        // NaN-safe: a NaN duration is not checkable either.
+        let checkable = timing.duration() * settings.check.rate_hz <= FAILED_SAMPLE_BUDGET;
+        if !outcome.status.is_success() && !checkable {
+            return Err(ToppError::NotSolved {
+                backend: outcome.backend,
+                status: outcome.status,
+                reason: format!(
+                    "its iterate lasts T = {:.4e} s, not checked at {} Hz",
+                    timing.duration(),
+                    settings.check.rate_hz
+                ),
+            });
+        }
+        let dof = problem.model().dof();
+        let midpoint_torques = problem
+            .samples()
+            .midpoints
+            .iter()
+            .enumerate()
+            .map(|(k, p)| {
+                let b_mid = 0.5 * (timing.b[k] + timing.b[k + 1]);
+                (0..dof)
+                    .map(|i| p.m[i] * timing.a[k] + p.c[i] * b_mid + p.g[i])
+                    .collect()
+            })
+            .collect();
+        let check = check_trajectory(
+            problem.model(),
+            problem.path(),
+            &timing,
+            problem.limits(),
+            &settings.check,
+        )?;
+        Ok(FreeSpaceSolution {
+            status: outcome.status,
+            backend: outcome.backend,
+            duration: timing.duration(),
+            timing,
+            midpoint_torques,
+            iterations: outcome.iterations,
+            solve_timing: outcome.timing,
+            total_seconds: problem.prepare_seconds() + started.elapsed().as_secs_f64(),
+            multipliers: outcome.multipliers,
+            check,
+            tolerance: settings.tolerance,
+        })
+    }
+}
