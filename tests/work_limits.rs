@@ -86,17 +86,12 @@ fn the_rust_api_refuses_too_much_work_with_the_estimate() {
     )
     .unwrap_err();
     assert!(started.elapsed().as_secs_f64() < 5.0);
-    let CollisionError::TooMuchWork {
-        estimate,
-        largest_intervals,
-        ..
-    } = &e
-    else {
+    let CollisionError::TooMuchWork(refused) = &e else {
         panic!("{e:?}");
     };
-    assert_eq!(estimate.intervals, 20_000);
-    assert_eq!(estimate.moving_pairs, 1);
-    assert!(*largest_intervals > 50 && *largest_intervals < 20_000);
+    assert_eq!(refused.estimate.intervals, 20_000);
+    assert_eq!(refused.estimate.moving_pairs, 1);
+    assert!(refused.largest_intervals > 50 && refused.largest_intervals < 20_000);
 }
 
 #[test]

@@ -9,7 +9,7 @@ use crate::nlp::{NlpBuildError, SolveError, SolveStatus};
 use crate::path::PathError;
 use crate::topp::ToppError;
 
-use super::work::{WorkEstimate, WorkLimit};
+use super::work::TooMuchWork;
 
 /// Why a collision-avoidance problem could not be set up or solved.
 #[derive(Debug, Clone, PartialEq, Error)]
@@ -58,26 +58,6 @@ pub enum CollisionError {
     Solver(#[from] SolveError),
     /// The problem is estimated to need more time or memory than the limit allows; refused
     /// before it is built ([`crate::collision::WorkEstimate`]).
-    #[error(
-        "{}; the limits are {:.0} s, {:.1} GiB and {max_iterations} iterations per solve: {}, \
-         fewer moving pairs or bodies with fewer faces, or raise the limits",
-        estimate.summary(),
-        limit.max_seconds,
-        limit.max_memory_bytes / (1024.0 * 1024.0 * 1024.0),
-        if *largest_intervals >= 2 {
-            format!("use N <= {largest_intervals}")
-        } else {
-            "no grid fits".to_string()
-        }
-    )]
-    TooMuchWork {
-        /// The estimate (boxed: it is large next to the other variants).
-        estimate: Box<WorkEstimate>,
-        /// The limit it exceeds.
-        limit: WorkLimit,
-        /// Ipopt's iteration limit per solve.
-        max_iterations: usize,
-        /// The largest grid (intervals) within the limit for the same pairs (0: none).
-        largest_intervals: usize,
-    },
+    #[error(transparent)]
+    TooMuchWork(#[from] Box<TooMuchWork>),
 }

@@ -58,4 +58,4 @@ pub use settings::{CollisionBackend, CollisionSettings, CollisionStart};
 pub use solution::{CollisionSolution, CollisionStatus, RoundReport};
 pub use solve::{solve_collision, solve_collision_prepared, solve_collision_with};
 pub use start::collision_free_start;
-pub use work::{WorkEstimate, WorkLimit};
+pub use work::{TooMuchWork, WorkEstimate, WorkLimit};

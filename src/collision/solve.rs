@@ -216,8 +216,10 @@ fn check_work(
     model: &RobotModel,
     settings: &CollisionSettings,
 ) -> Result<(), CollisionError> {
-    WorkEstimate::of(scene, settings.free_space.grid.intervals(), model.dof())
-        .check(&settings.work_limit, settings.backend.max_iterations())
+    Ok(
+        WorkEstimate::of(scene, settings.free_space.grid.intervals(), model.dof())
+            .check(&settings.work_limit, settings.backend.max_iterations())?,
+    )
 }
 
 /// Every moving pair of `scene`, not searched (no range).

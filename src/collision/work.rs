@@ -19,7 +19,6 @@
 //! box_conveyor (one pair, tube of 10 faces against a box of 6, `k = 37`) took 66 iterations
 //! and 0.21 s at N = 50, 1181 iterations and 42 s at N = 1000.
 
-use super::error::CollisionError;
 use super::scene::CollisionScene;
 
 /// `0.2 s`, `17 min`, `3.1 h`.
@@ -78,7 +77,7 @@ pub struct WorkEstimate {
 }
 
 /// The most work a collision solve may take: a problem whose [`WorkEstimate`] exceeds it is
-/// refused before it is built ([`CollisionError::TooMuchWork`]).
+/// refused before it is built ([`TooMuchWork`]).
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct WorkLimit {
     /// Estimated solve time (s). Default 600 (box_conveyor: N = 50 takes 0.2 s, N = 1000 about
@@ -145,17 +144,17 @@ impl WorkEstimate {
     /// 30 s to reach.
     ///
     /// # Errors
-    /// [`CollisionError::TooMuchWork`].
-    pub fn check(&self, limit: &WorkLimit, max_iterations: usize) -> Result<(), CollisionError> {
+    /// [`TooMuchWork`].
+    pub fn check(&self, limit: &WorkLimit, max_iterations: usize) -> Result<(), Box<TooMuchWork>> {
         if self.fits(limit, max_iterations) {
             return Ok(());
         }
-        Err(CollisionError::TooMuchWork {
-            estimate: Box::new(*self),
+        Err(Box::new(TooMuchWork {
+            estimate: *self,
             limit: *limit,
             max_iterations,
             largest_intervals: self.largest_intervals(limit, max_iterations),
-        })
+        }))
     }
 
     fn fits(&self, limit: &WorkLimit, max_iterations: usize) -> bool {
@@ -238,4 +237,29 @@ impl Counts {
             counts: self,
         }
     }
+}
+
+/// A problem (13) estimated above the work limit: refused before it is built.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error(
+    "{}; the limits are {:.0} s, {:.1} GiB and {max_iterations} iterations per solve: {}, \
+     fewer moving pairs or bodies with fewer faces, or raise the limits",
+    estimate.summary(),
+    limit.max_seconds,
+    limit.max_memory_bytes / (1024.0 * 1024.0 * 1024.0),
+    if *largest_intervals >= 2 {
+        format!("use N <= {largest_intervals}")
+    } else {
+        "no grid fits".to_string()
+    }
+)]
+pub struct TooMuchWork {
+    /// The estimate.
+    pub estimate: WorkEstimate,
+    /// The limit it exceeds.
+    pub limit: WorkLimit,
+    /// The solver's iteration limit per solve.
+    pub max_iterations: usize,
+    /// The largest grid (intervals) within the limit for the same pairs (0: none).
+    pub largest_intervals: usize,
 }

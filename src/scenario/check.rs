@@ -2,7 +2,7 @@
 //! collision-free start, intervals) run without the collision solve.
 
 use super::error::ScenarioError;
-use super::progress::{intervals_summary, Phase, ProgressEvent};
+use super::progress::{ranges_summary, PairRanges, Phase, ProgressEvent};
 use super::resolve::ObstacleSource;
 use super::{Scenario, ScenarioRobot};
 use crate::collision::{
@@ -240,4 +240,29 @@ impl Scenario {
         }
         Ok(ScenarioCheck { robots })
     }
+}
+
+fn intervals_summary(intervals: &[PairIntervals], start_slowdown: f64) -> String {
+    let start = if intervals.iter().all(|p| p.at_rest) {
+        "every obstacle is at rest: no collision solve is needed unless one is too close"
+            .to_string()
+    } else if start_slowdown.is_finite() {
+        format!("start {start_slowdown:.2}x slower than free space")
+    } else {
+        "no collision-free slowdown up to 8x".to_string()
+    };
+    let parts: Vec<String> = intervals
+        .iter()
+        .map(|p| format!("{}: min {:+.4} m", p.pair, p.min_distance))
+        .collect();
+    format!(
+        "{start}; at the free-space timing {}; {}",
+        parts.join(", "),
+        ranges_summary(intervals.iter().map(|p| PairRanges {
+            name: &p.pair,
+            ranges: &p.ranges,
+            at_rest: p.at_rest,
+            min_distance: p.min_distance,
+        }))
+    )
 }

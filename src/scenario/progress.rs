@@ -7,7 +7,6 @@ use crate::collision::{
 use crate::nlp::IterationRecord;
 use crate::topp::FreeSpaceSolution;
 
-use super::check::PairIntervals;
 use super::result::RobotResult;
 
 /// A phase of the solve of one robot.
@@ -81,31 +80,6 @@ pub(super) fn free_space_summary(free: &FreeSpaceSolution) -> String {
     )
 }
 
-pub(super) fn intervals_summary(intervals: &[PairIntervals], start_slowdown: f64) -> String {
-    let start = if intervals.iter().all(|p| p.at_rest) {
-        "every obstacle is at rest: no collision solve is needed unless one is too close"
-            .to_string()
-    } else if start_slowdown.is_finite() {
-        format!("start {start_slowdown:.2}x slower than free space")
-    } else {
-        "no collision-free slowdown up to 8x".to_string()
-    };
-    let parts: Vec<String> = intervals
-        .iter()
-        .map(|p| format!("{}: min {:+.4} m", p.pair, p.min_distance))
-        .collect();
-    format!(
-        "{start}; at the free-space timing {}; {}",
-        parts.join(", "),
-        ranges_summary(intervals.iter().map(|p| PairRanges {
-            name: &p.pair,
-            ranges: &p.ranges,
-            at_rest: p.at_rest,
-            min_distance: p.min_distance,
-        }))
-    )
-}
-
 /// One line on the collision solve of `solution` for `scene`'s pairs.
 pub(super) fn collision_solve_summary(
     solution: &CollisionSolution,
@@ -160,11 +134,11 @@ pub(super) fn collision_solve_summary(
 }
 
 /// What [`ranges_summary`] says of one pair.
-struct PairRanges<'a> {
-    name: &'a str,
-    ranges: &'a [(f64, f64)],
-    at_rest: bool,
-    min_distance: f64,
+pub(super) struct PairRanges<'a> {
+    pub name: &'a str,
+    pub ranges: &'a [(f64, f64)],
+    pub at_rest: bool,
+    pub min_distance: f64,
 }
 
 fn pair_ranges<'a>((p, c): (&'a PairSpec, &'a CriticalRanges)) -> PairRanges<'a> {
@@ -178,7 +152,7 @@ fn pair_ranges<'a>((p, c): (&'a PairSpec, &'a CriticalRanges)) -> PairRanges<'a>
 
 /// `intervals pair: s in [a, b], …; pair: never critical; pair: at rest, …`: where the pairs
 /// are constrained.
-fn ranges_summary<'a>(pairs: impl Iterator<Item = PairRanges<'a>>) -> String {
+pub(super) fn ranges_summary<'a>(pairs: impl Iterator<Item = PairRanges<'a>>) -> String {
     let parts: Vec<String> = pairs
         .map(|p| {
             let ranges = if p.at_rest {
