@@ -21,7 +21,7 @@ use std::sync::Arc;
 use nalgebra::Vector3;
 
 use crate::geometry::{ConvexPolyhedron, Motion};
-use crate::nlp::{Block, Group, Nlp, NlpBuilder};
+use crate::nlp::{Block, Group, Nlp, NlpBuildError, NlpBuilder};
 use crate::scalar::Scalar;
 use crate::spatial::Pose;
 use crate::topp::{add_limit_rows, Grid, LoweredLimits, PathSamples};
@@ -272,6 +272,13 @@ pub struct CollisionNlp {
     pub duals: Vec<(Group, Group)>,
 }
 
+/// The timing variables of problem (13): `b`, `e = √b` and `t` at the `N + 1` nodes.
+struct TimingVariables {
+    b: Group,
+    e: Group,
+    t: Group,
+}
+
 /// Builds problem (13) from a start `(b, t)` (length `N + 1` each) and the active collision
 /// constraints with their obstacle parts and motions.
 pub fn build_collision_nlp(
@@ -281,9 +288,36 @@ pub fn build_collision_nlp(
     active: &[ActiveConstraint],
     obstacle_of: &dyn Fn(usize) -> (Arc<ConvexPolyhedron>, Arc<Motion>),
 ) -> Result<CollisionNlp, CollisionError> {
+    let mut builder = NlpBuilder::new();
+    let timing = add_timing(&mut builder, data, b_start, t_start)?;
+    add_limit_rows(&mut builder, data.grid, data.lowered, &timing.b)?;
+    add_objective(&mut builder, data, &timing)?;
+    let duals = active
+        .iter()
+        .map(|c| {
+            let (part, motion) = obstacle_of(c.pair);
+            add_separation(&mut builder, c, part, motion, &timing)
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    let TimingVariables { b, e, t } = timing;
+    Ok(CollisionNlp {
+        nlp: builder.build()?,
+        b,
+        e,
+        t,
+        duals,
+    })
+}
+
+/// The timing variables with their bounds and start, the interval-time rows and `e² = b`.
+fn add_timing(
+    builder: &mut NlpBuilder,
+    data: &CollisionProblemData<'_>,
+    b_start: &[f64],
+    t_start: &[f64],
+) -> Result<TimingVariables, NlpBuildError> {
     let grid = data.grid;
     let n = grid.intervals();
-    let mut builder = NlpBuilder::new();
     let inf = f64::INFINITY;
     let b = builder.add_variables("b", n + 1, 0.0, inf, 0.0)?;
     let e = builder.add_variables("e", n + 1, 0.0, inf, 0.0)?;
@@ -305,29 +339,26 @@ pub fn build_collision_nlp(
     }
     builder.set_variable_bounds(t.at(0), 0.0, 0.0)?;
     builder.set_initial_value(t.at(0), 0.0)?;
-
     for k in 0..n {
         let vars = [t.at(k), t.at(k + 1), e.at(k), e.at(k + 1)];
-        builder.add_constraint_block(
-            "interval_time",
-            IntervalTime { ds: grid.step(k) },
-            &vars,
-            &[0.0],
-            &[0.0],
-        )?;
+        let block = IntervalTime { ds: grid.step(k) };
+        builder.add_constraint_block("interval_time", block, &vars, &[0.0], &[0.0])?;
     }
     for k in 1..n {
-        builder.add_constraint_block(
-            "speed_root",
-            SpeedRoot,
-            &[e.at(k), b.at(k)],
-            &[0.0],
-            &[0.0],
-        )?;
+        let vars = [e.at(k), b.at(k)];
+        builder.add_constraint_block("speed_root", SpeedRoot, &vars, &[0.0], &[0.0])?;
     }
-    add_limit_rows(&mut builder, grid, data.lowered, &b)?;
+    Ok(TimingVariables { b, e, t })
+}
 
-    // Objective.
+/// `T + γ_t T_cum + γ_E E`.
+fn add_objective(
+    builder: &mut NlpBuilder,
+    data: &CollisionProblemData<'_>,
+    timing: &TimingVariables,
+) -> Result<(), NlpBuildError> {
+    let (grid, b, t) = (data.grid, &timing.b, &timing.t);
+    let n = grid.intervals();
     let mut linear = vec![(t.at(n), 1.0)];
     if data.gamma_t != 0.0 {
         // T_cum = Δs Σ_k t_k (the scenario's definition; Δs of the node's interval).
@@ -355,91 +386,76 @@ pub fn build_collision_nlp(
                 ds: grid.step(k),
                 coefficients,
             };
-            builder.add_objective_block(
-                "energy",
-                block,
-                &[b.at(k), b.at(k + 1), t.at(k), t.at(k + 1)],
-            )?;
+            let vars = [b.at(k), b.at(k + 1), t.at(k), t.at(k + 1)];
+            builder.add_objective_block("energy", block, &vars)?;
         }
     }
+    Ok(())
+}
 
-    // Collision constraints.
-    let mut duals = Vec::with_capacity(active.len());
-    for c in active {
-        let (part, motion) = obstacle_of(c.pair);
-        let label = match c.interior {
-            None => format!("pair{}_node{}", c.pair, c.node),
-            Some(p) => format!("pair{}_interval{}_theta{:.3}", c.pair, c.node, p.theta),
-        };
-        let lambda = builder.add_variables(
-            &format!("lambda[{label}]"),
-            c.robot_normals.len(),
-            0.0,
-            inf,
-            0.0,
-        )?;
-        let mu = builder.add_variables(&format!("mu[{label}]"), part.num_faces(), 0.0, inf, 0.0)?;
-        for (i, &v) in c.lambda0.iter().enumerate() {
-            builder.set_initial_value(lambda.at(i), v.max(0.0))?;
-        }
-        for (j, &v) in c.mu0.iter().enumerate() {
-            builder.set_initial_value(mu.at(j), v.max(0.0))?;
-        }
-        let mut vars: Vec<usize> = lambda.indices().chain(mu.indices()).collect();
-        match c.interior {
-            None => vars.push(t.at(c.node)),
-            Some(_) => vars.extend([t.at(c.node), e.at(c.node), e.at(c.node + 1)]),
-        }
-        let block = DualSeparation {
-            robot_normals: c.robot_normals.clone(),
-            robot_offsets: c.robot_offsets.clone(),
-            obstacle: part,
-            motion,
-            interior: c.interior,
-        };
-        builder.add_constraint_block(
-            &format!("separation[{label}]"),
-            block,
-            &vars,
-            &[c.eps, 0.0, 0.0, 0.0],
-            &[inf, 0.0, 0.0, 0.0],
-        )?;
-        // ‖A_rᵀλ‖² ≤ 1 through w = A_rᵀλ (3 linear rows) and ‖w‖² ≤ 1: a diagonal 3×3
-        // Hessian instead of a dense one over every robot face.
-        let w = builder.add_variables(&format!("w[{label}]"), 3, -1.0, 1.0, 0.0)?;
-        for axis in 0..3 {
-            let mut terms = vec![(w.at(axis), 1.0)];
-            let mut w0 = 0.0;
-            for (i, n) in c.robot_normals.iter().enumerate() {
-                if n[axis] != 0.0 {
-                    terms.push((lambda.at(i), -n[axis]));
-                }
-                w0 += n[axis] * c.lambda0.get(i).copied().unwrap_or(0.0).max(0.0);
-            }
-            builder.set_initial_value(w.at(axis), w0.clamp(-1.0, 1.0))?;
-            builder.add_linear_constraint(
-                &format!("dual_normal[{label}][{axis}]"),
-                &terms,
-                0.0,
-                0.0,
-            )?;
-        }
-        builder.add_constraint_block(
-            &format!("dual_norm[{label}]"),
-            DualNorm,
-            &w.indices().collect::<Vec<_>>(),
-            &[f64::NEG_INFINITY],
-            &[1.0],
-        )?;
-        duals.push((lambda, mu));
+/// The dual separation constraint `c` (eq. 12) against obstacle `part` moving by `motion`:
+/// its `λ`, `μ` with their start, the separation rows and `‖A_rᵀλ‖² ≤ 1`. Returns `(λ, μ)`.
+fn add_separation(
+    builder: &mut NlpBuilder,
+    c: &ActiveConstraint,
+    part: Arc<ConvexPolyhedron>,
+    motion: Arc<Motion>,
+    timing: &TimingVariables,
+) -> Result<(Group, Group), NlpBuildError> {
+    let (e, t) = (&timing.e, &timing.t);
+    let inf = f64::INFINITY;
+    let label = match c.interior {
+        None => format!("pair{}_node{}", c.pair, c.node),
+        Some(p) => format!("pair{}_interval{}_theta{:.3}", c.pair, c.node, p.theta),
+    };
+    let faces = c.robot_normals.len();
+    let lambda = builder.add_variables(&format!("lambda[{label}]"), faces, 0.0, inf, 0.0)?;
+    let mu = builder.add_variables(&format!("mu[{label}]"), part.num_faces(), 0.0, inf, 0.0)?;
+    for (i, &v) in c.lambda0.iter().enumerate() {
+        builder.set_initial_value(lambda.at(i), v.max(0.0))?;
     }
-    Ok(CollisionNlp {
-        nlp: builder.build()?,
-        b,
-        e,
-        t,
-        duals,
-    })
+    for (j, &v) in c.mu0.iter().enumerate() {
+        builder.set_initial_value(mu.at(j), v.max(0.0))?;
+    }
+    let mut vars: Vec<usize> = lambda.indices().chain(mu.indices()).collect();
+    match c.interior {
+        None => vars.push(t.at(c.node)),
+        Some(_) => vars.extend([t.at(c.node), e.at(c.node), e.at(c.node + 1)]),
+    }
+    let block = DualSeparation {
+        robot_normals: c.robot_normals.clone(),
+        robot_offsets: c.robot_offsets.clone(),
+        obstacle: part,
+        motion,
+        interior: c.interior,
+    };
+    builder.add_constraint_block(
+        &format!("separation[{label}]"),
+        block,
+        &vars,
+        &[c.eps, 0.0, 0.0, 0.0],
+        &[inf, 0.0, 0.0, 0.0],
+    )?;
+    // ‖A_rᵀλ‖² ≤ 1 through w = A_rᵀλ (3 linear rows) and ‖w‖² ≤ 1: a diagonal 3×3
+    // Hessian instead of a dense one over every robot face.
+    let w = builder.add_variables(&format!("w[{label}]"), 3, -1.0, 1.0, 0.0)?;
+    for axis in 0..3 {
+        let mut terms = vec![(w.at(axis), 1.0)];
+        let mut w0 = 0.0;
+        for (i, n) in c.robot_normals.iter().enumerate() {
+            if n[axis] != 0.0 {
+                terms.push((lambda.at(i), -n[axis]));
+            }
+            w0 += n[axis] * c.lambda0.get(i).copied().unwrap_or(0.0).max(0.0);
+        }
+        builder.set_initial_value(w.at(axis), w0.clamp(-1.0, 1.0))?;
+        let name = format!("dual_normal[{label}][{axis}]");
+        builder.add_linear_constraint(&name, &terms, 0.0, 0.0)?;
+    }
+    let norm_vars: Vec<usize> = w.indices().collect();
+    let name = format!("dual_norm[{label}]");
+    builder.add_constraint_block(&name, DualNorm, &norm_vars, &[f64::NEG_INFINITY], &[1.0])?;
+    Ok((lambda, mu))
 }
 
 #[cfg(test)]
