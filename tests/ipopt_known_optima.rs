@@ -21,7 +21,19 @@ fn hs071_exact_hessian_reaches_literature_optimum() {
     assert_eq!(sol.status, SolveStatus::Optimal);
     assert_eq!(
         sol.backend_status,
-        BackendStatus::Ipopt(IpoptStatus::SolveSucceeded)
+        BackendStatus {
+            backend: "Ipopt",
+            code: 0,
+            name: "Solve_Succeeded"
+        }
+    );
+    assert_eq!(
+        IpoptStatus::from_backend_status(&sol.backend_status),
+        Some(IpoptStatus::SolveSucceeded)
+    );
+    assert_eq!(
+        solver(HessianMode::Exact).name(),
+        sol.backend_status.backend
     );
     // Literature value has 9 significant digits.
     assert!(

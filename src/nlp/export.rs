@@ -1,4 +1,4 @@
-//! Export of an [`Nlp`] at a point, for experiments with other solvers and tools: the
+//! Export of an [`Nlp`] at a point, for experiments with other optimisation tools: the
 //! constraint Jacobian and the Hessian of the Lagrangian as Matrix Market files (values and
 //! sparsity patterns), bounds, initial point and the evaluated point as JSON.
 //!

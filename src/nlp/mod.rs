@@ -12,9 +12,11 @@
 //!   function; [`Nlp`] evaluates it in `f64`, [`num_dual::Dual64`] and
 //!   [`num_dual::HyperDual64`] and scatters the dense block derivatives into triplets.
 //! - [`check_derivatives`] compares the AD derivatives with central finite differences.
-//! - [`NlpSolver`] is the backend interface; [`crate::solvers::ipopt::IpoptSolver`] implements it.
+//! - [`NlpSolver`] is the backend interface that every NLP backend implements; results carry a
+//!   backend-neutral [`SolveStatus`] and the backend's own [`BackendStatus`] (name, code), so
+//!   this layer names no backend.
 //! - [`export`] writes the Jacobian and Hessian at a point as Matrix Market files and the
-//!   bounds and point as JSON, for experiments with other solvers.
+//!   bounds and point as JSON, for experiments with other optimisation tools.
 
 mod ad;
 mod block;

@@ -199,7 +199,7 @@ impl SolveTiming {
 pub struct NlpSolution {
     /// Backend-neutral status.
     pub status: SolveStatus,
-    /// The backend's own status code, e.g. Ipopt's `ApplicationReturnStatus`.
+    /// The backend's own status: its name, code and the code's name.
     pub backend_status: BackendStatus,
     /// Final primal point, length `n`.
     pub x: Vec<f64>,
@@ -217,12 +217,26 @@ pub struct NlpSolution {
     pub timing: SolveTiming,
 }
 
-/// A backend's own status code.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
-#[non_exhaustive]
-pub enum BackendStatus {
-    /// Ipopt's return status.
-    Ipopt(crate::solvers::ipopt::IpoptStatus),
+/// A backend's own status, as the backend reports it: which backend, its numeric code and its
+/// name for the code. The neutral layer names no backend; each backend fills this from its own
+/// status type (e.g. Ipopt's `ApplicationReturnStatus`), and converts it back if it wants its
+/// typed status again.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize)]
+pub struct BackendStatus {
+    /// The backend, as its [`NlpSolver::name`] returns it (e.g. `Ipopt`).
+    pub backend: &'static str,
+    /// The backend's numeric status code (e.g. `-1`).
+    pub code: i32,
+    /// The backend's name for the code, as spelled in its documentation
+    /// (e.g. `Maximum_Iterations_Exceeded`).
+    pub name: &'static str,
+}
+
+impl std::fmt::Display for BackendStatus {
+    /// `Ipopt status Maximum_Iterations_Exceeded (-1)`.
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{} status {} ({})", self.backend, self.name, self.code)
+    }
 }
 
 /// A solve that could not run or whose result cannot be trusted.
@@ -258,6 +272,11 @@ pub enum SolveError {
 
 /// A solver backend. Backends take any [`Nlp`] and return a solution with a status.
 pub trait NlpSolver {
+    /// The backend's name for messages (e.g. `Ipopt`): solver-agnostic code writes
+    /// "{name} ended with ..." with it instead of naming a backend. The same text is
+    /// [`BackendStatus::backend`] of the backend's solutions.
+    fn name(&self) -> &'static str;
+
     /// Solves `nlp` from `start`, calling `monitor` once per iteration.
     fn solve_monitored(
         &self,

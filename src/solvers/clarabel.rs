@@ -34,6 +34,9 @@ use clarabel::solver::{DefaultSettings, DefaultSolver, IPSolver, SolverStatus, S
 
 use crate::nlp::{SolveError, SolveStatus};
 
+/// The backend's name in messages (as [`crate::nlp::NlpSolver::name`] is for NLP backends).
+pub const NAME: &str = "Clarabel";
+
 /// Clarabel settings that toppath exposes; every other setting keeps Clarabel's default.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct ClarabelOptions {

@@ -46,10 +46,14 @@ pub use options::{HessianMode, IpoptOptions, IpoptPreset, LinearSolver, MuStrate
 pub use status::IpoptStatus;
 
 use crate::nlp::{
-    BackendStatus, Multipliers, Nlp, NlpSolution, NlpSolver, SolveError, SolveMonitor, SolveStatus,
-    SolveTiming, StartPoint,
+    Multipliers, Nlp, NlpSolution, NlpSolver, SolveError, SolveMonitor, SolveStatus, SolveTiming,
+    StartPoint,
 };
 use callbacks::CallbackContext;
+
+/// The backend's name in messages and in [`crate::nlp::BackendStatus::backend`]
+/// ([`NlpSolver::name`] of [`IpoptSolver`]).
+pub const NAME: &str = "Ipopt";
 
 /// Serialises every Ipopt call of the process (MUMPS keeps global state).
 static IPOPT_LOCK: Mutex<()> = Mutex::new(());
@@ -122,6 +126,10 @@ fn index(what: &str, value: usize) -> Result<ffi::Index, SolveError> {
 }
 
 impl NlpSolver for IpoptSolver {
+    fn name(&self) -> &'static str {
+        NAME
+    }
+
     fn solve_monitored(
         &self,
         nlp: &Nlp,
@@ -292,7 +300,7 @@ impl NlpSolver for IpoptSolver {
         timing.backend_seconds = (total - timing.callback_seconds).max(0.0);
         Ok(NlpSolution {
             status,
-            backend_status: BackendStatus::Ipopt(ipopt_status),
+            backend_status: ipopt_status.to_backend_status(),
             x,
             objective,
             constraints: g,

@@ -1,7 +1,7 @@
 //! Ipopt's return codes as a Rust enum.
 
 use super::ffi;
-use crate::nlp::SolveStatus;
+use crate::nlp::{BackendStatus, SolveStatus};
 
 /// Every `ApplicationReturnStatus` of Ipopt, plus [`IpoptStatus::Unknown`] for a value this
 /// crate does not know (a newer Ipopt), so that no value from C is undefined behaviour.
@@ -50,6 +50,12 @@ pub enum IpoptStatus {
 }
 
 impl IpoptStatus {
+    /// The status of Ipopt's numeric code (`ApplicationReturnStatus`);
+    /// [`IpoptStatus::Unknown`] for a code Ipopt does not define.
+    pub fn from_code(code: i32) -> Self {
+        Self::from_raw(ffi::ApplicationReturnStatus(code))
+    }
+
     pub(crate) fn from_raw(raw: ffi::ApplicationReturnStatus) -> Self {
         use ffi::ApplicationReturnStatus as R;
         match raw {
@@ -74,6 +80,83 @@ impl IpoptStatus {
             R::Internal_Error => Self::InternalError,
             other => Self::Unknown(other.0),
         }
+    }
+
+    /// Ipopt's constant and its name in `IpStdCInterface.h`; the bare code for
+    /// [`IpoptStatus::Unknown`].
+    fn constant(self) -> Result<(ffi::ApplicationReturnStatus, &'static str), i32> {
+        use ffi::ApplicationReturnStatus as R;
+        Ok(match self {
+            Self::SolveSucceeded => (R::Solve_Succeeded, "Solve_Succeeded"),
+            Self::SolvedToAcceptableLevel => {
+                (R::Solved_To_Acceptable_Level, "Solved_To_Acceptable_Level")
+            }
+            Self::InfeasibleProblemDetected => (
+                R::Infeasible_Problem_Detected,
+                "Infeasible_Problem_Detected",
+            ),
+            Self::SearchDirectionBecomesTooSmall => (
+                R::Search_Direction_Becomes_Too_Small,
+                "Search_Direction_Becomes_Too_Small",
+            ),
+            Self::DivergingIterates => (R::Diverging_Iterates, "Diverging_Iterates"),
+            Self::UserRequestedStop => (R::User_Requested_Stop, "User_Requested_Stop"),
+            Self::FeasiblePointFound => (R::Feasible_Point_Found, "Feasible_Point_Found"),
+            Self::MaximumIterationsExceeded => (
+                R::Maximum_Iterations_Exceeded,
+                "Maximum_Iterations_Exceeded",
+            ),
+            Self::RestorationFailed => (R::Restoration_Failed, "Restoration_Failed"),
+            Self::ErrorInStepComputation => {
+                (R::Error_In_Step_Computation, "Error_In_Step_Computation")
+            }
+            Self::MaximumCpuTimeExceeded => {
+                (R::Maximum_CpuTime_Exceeded, "Maximum_CpuTime_Exceeded")
+            }
+            Self::NotEnoughDegreesOfFreedom => (
+                R::Not_Enough_Degrees_Of_Freedom,
+                "Not_Enough_Degrees_Of_Freedom",
+            ),
+            Self::InvalidProblemDefinition => {
+                (R::Invalid_Problem_Definition, "Invalid_Problem_Definition")
+            }
+            Self::InvalidOption => (R::Invalid_Option, "Invalid_Option"),
+            Self::InvalidNumberDetected => (R::Invalid_Number_Detected, "Invalid_Number_Detected"),
+            Self::UnrecoverableException => (R::Unrecoverable_Exception, "Unrecoverable_Exception"),
+            Self::NonIpoptExceptionThrown => {
+                (R::NonIpopt_Exception_Thrown, "NonIpopt_Exception_Thrown")
+            }
+            Self::InsufficientMemory => (R::Insufficient_Memory, "Insufficient_Memory"),
+            Self::InternalError => (R::Internal_Error, "Internal_Error"),
+            Self::Unknown(code) => return Err(code),
+        })
+    }
+
+    /// Ipopt's numeric code of this status (e.g. `-1` for
+    /// [`IpoptStatus::MaximumIterationsExceeded`]).
+    pub fn code(self) -> i32 {
+        self.constant().map_or_else(|code| code, |(raw, _)| raw.0)
+    }
+
+    /// Ipopt's name of this status as in `IpStdCInterface.h` (e.g.
+    /// `Maximum_Iterations_Exceeded`); `unknown status code` for [`IpoptStatus::Unknown`].
+    pub fn name(self) -> &'static str {
+        self.constant()
+            .map_or("unknown status code", |(_, name)| name)
+    }
+
+    /// This status in the backend-neutral form of [`crate::nlp::NlpSolution::backend_status`].
+    pub fn to_backend_status(self) -> BackendStatus {
+        BackendStatus {
+            backend: super::NAME,
+            code: self.code(),
+            name: self.name(),
+        }
+    }
+
+    /// The Ipopt status a [`BackendStatus`] stands for; `None` when another backend wrote it.
+    pub fn from_backend_status(status: &BackendStatus) -> Option<Self> {
+        (status.backend == super::NAME).then(|| Self::from_code(status.code))
     }
 
     /// The backend-neutral status this code stands for.
@@ -101,5 +184,46 @@ impl IpoptStatus {
             | Self::InternalError
             | Self::Unknown(_) => SolveStatus::BackendError,
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn codes_names_and_backend_statuses_round_trip() {
+        let mut known = 0;
+        for code in -300..=300 {
+            let status = IpoptStatus::from_code(code);
+            assert_eq!(status.code(), code);
+            let neutral = status.to_backend_status();
+            assert_eq!((neutral.backend, neutral.code), ("Ipopt", code));
+            assert_eq!(IpoptStatus::from_backend_status(&neutral), Some(status));
+            if let IpoptStatus::Unknown(_) = status {
+                assert_eq!(neutral.name, "unknown status code");
+            } else {
+                known += 1;
+                // The name is the C constant's (CamelCase of the Rust variant with underscores).
+                let squashed: String = status.name().chars().filter(|c| *c != '_').collect();
+                assert!(
+                    format!("{status:?}").eq_ignore_ascii_case(&squashed),
+                    "{status:?}"
+                );
+            }
+        }
+        assert_eq!(known, 19);
+        let other = BackendStatus {
+            backend: "Other",
+            code: 0,
+            name: "Solve_Succeeded",
+        };
+        assert_eq!(IpoptStatus::from_backend_status(&other), None);
+        assert_eq!(
+            IpoptStatus::MaximumIterationsExceeded
+                .to_backend_status()
+                .to_string(),
+            "Ipopt status Maximum_Iterations_Exceeded (-1)"
+        );
     }
 }
