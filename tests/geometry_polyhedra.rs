@@ -17,6 +17,7 @@ use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 use num_dual::Dual64;
 use std::f64::consts::PI;
 use toppath::geometry::{distance, ConvexPolyhedron, GeometryError, PrimitiveResolution};
+use toppath::robot::{collision_polyhedron, CollisionGeometryError};
 use toppath::spatial::Pose;
 
 /// Tolerance of the face tests (m): vertices on faces, vertices inside.
@@ -204,7 +205,7 @@ fn urdf_box_takes_full_edge_lengths() {
     let g = urdf_rs::Geometry::Box {
         size: urdf_rs::Vec3([0.4, 0.6, 0.2]),
     };
-    let from = ConvexPolyhedron::from_urdf_geometry(&g, &PrimitiveResolution::default()).unwrap();
+    let from = collision_polyhedron(&g, &PrimitiveResolution::default()).unwrap();
     assert_eq!(from.offsets(), b.offsets());
     assert_eq!(from.normals(), b.normals());
 }
@@ -393,10 +394,10 @@ fn urdf_cylinder_is_a_centred_circumscribed_prism_along_z() {
         cylinder_faces: k,
         sphere_subdivisions: 0,
     };
-    let from = ConvexPolyhedron::from_urdf_geometry(&g, &res).unwrap();
+    let from = collision_polyhedron(&g, &res).unwrap();
     assert_eq!(from.offsets(), c.offsets());
     // The default resolution: 8 lateral faces.
-    let default = ConvexPolyhedron::from_urdf_geometry(&g, &PrimitiveResolution::default());
+    let default = collision_polyhedron(&g, &PrimitiveResolution::default());
     assert_eq!(default.unwrap().num_faces(), 10);
 }
 
@@ -442,7 +443,7 @@ fn sphere_circumscribed_contains_the_ball_with_the_documented_face_counts() {
         assert_eq!(via_urdf.offsets(), s.offsets());
     }
     let g = urdf_rs::Geometry::Sphere { radius: r };
-    let s = ConvexPolyhedron::from_urdf_geometry(&g, &PrimitiveResolution::default()).unwrap();
+    let s = collision_polyhedron(&g, &PrimitiveResolution::default()).unwrap();
     assert_eq!(s.num_faces(), 42);
 }
 
@@ -473,7 +474,7 @@ fn urdf_capsule_contains_the_capsule() {
         radius: r,
         length: l,
     };
-    let from = ConvexPolyhedron::from_urdf_geometry(&g, &PrimitiveResolution::default()).unwrap();
+    let from = collision_polyhedron(&g, &PrimitiveResolution::default()).unwrap();
     let direct = ConvexPolyhedron::urdf_capsule(r, l, 1).unwrap();
     assert_eq!(from.num_faces(), direct.num_faces());
 }
@@ -484,9 +485,8 @@ fn urdf_mesh_is_unsupported_with_a_hint() {
         filename: "package://arm/link1.stl".into(),
         scale: None,
     };
-    let err =
-        ConvexPolyhedron::from_urdf_geometry(&g, &PrimitiveResolution::default()).unwrap_err();
-    assert!(matches!(err, GeometryError::UnsupportedGeometry { .. }));
+    let err = collision_polyhedron(&g, &PrimitiveResolution::default()).unwrap_err();
+    assert!(matches!(err, CollisionGeometryError::Mesh { .. }));
     let msg = err.to_string();
     assert!(msg.contains("link1.stl"), "{msg}");
     assert!(msg.contains("convex_hull"), "{msg}");

@@ -98,14 +98,6 @@ pub enum GeometryError {
         /// parry's reason.
         reason: String,
     },
-    /// A URDF geometry that has no polyhedral model here.
-    #[error("URDF geometry `{kind}` is not supported: {hint}")]
-    UnsupportedGeometry {
-        /// The URDF element (e.g. `mesh`).
-        kind: String,
-        /// What to do instead.
-        hint: String,
-    },
     /// A subdivision level above the supported maximum.
     #[error("sphere subdivision level {got} is above the maximum {max}: use 0 (12 faces), 1 (42) or 2 (162)")]
     TooManySubdivisions {

@@ -3,7 +3,9 @@
 //!
 //! | item | file | what |
 //! |---|---|---|
-//! | [`ConvexPolyhedron`], [`HalfSpaces`], [`PrimitiveResolution`] | `polyhedron.rs` | `{x : A x ≤ b}` with unit outward normals and vertices: box, tubes, hulls, half-spaces, URDF primitives; world H-form `A_w = A Rᵀ`, `b_w = b + A_w r` generic over the scalar |
+//! | [`ConvexPolyhedron`], [`HalfSpaces`] | `polyhedron/mod.rs` | `{x : A x ≤ b}` with unit outward normals and vertices; world H-form `A_w = A Rᵀ`, `b_w = b + A_w r` generic over the scalar |
+//! | [`PrimitiveResolution`] | `polyhedron/primitives.rs` | box, tubes, circumscribed spheres, cylinders and capsules from plain sizes |
+//! | | `polyhedron/convex_hull.rs`, `polyhedron/halfspace_intersection.rs` | hulls of points, intersections of half-spaces |
 //! | [`RobotBody`], [`Obstacle`] | `body.rs` | unions of polyhedra on a robot frame, or with a motion |
 //! | [`Motion`], [`Waypoints`] | `motion.rs` | obstacle placement in time, generic over the scalar (AD in `t`) |
 //! | [`distance`], [`Separation`], [`union_distance`] | `distance.rs` | signed distance by GJK/EPA |
@@ -11,7 +13,8 @@
 //! | [`GeometryError`] | `error.rs` | why an input was rejected |
 //!
 //! Units: metres for lengths, radians for angles, seconds for times. parry (and its glam math
-//! types) is only seen in `parry_bridge.rs`.
+//! types) is only seen in `parry_bridge.rs`. No URDF type is seen here: a URDF `<collision>`
+//! element becomes a polyhedron in [`crate::robot::collision_polyhedron`].
 
 mod body;
 mod distance;

@@ -4,16 +4,20 @@
 //! - [`RobotModel`]: joints (placements, axes, limits), bodies (lumped inertias), named frames
 //!   (every URDF link below the base), the base placement in the world and gravity;
 //! - [`UrdfOptions`]: which chain to extract, locked joints, limit overrides, base pose, gravity;
-//! - [`ModelError`]: why a description was rejected (file, link, joint, value and what to do).
+//! - [`ModelError`]: why a description was rejected (file, link, joint, value and what to do);
+//! - [`collision_polyhedron`]: a URDF `<collision>` geometry as a convex polyhedron (the
+//!   geometry module never sees URDF).
 //!
 //! The algorithms that evaluate the model live in [`crate::algorithm`]; they never see URDF.
 
 pub mod builtin;
+mod collision_geometry;
 mod error;
 mod model;
 mod raw_xml;
 mod urdf;
 
+pub use collision_geometry::{collision_polyhedron, CollisionGeometryError};
 pub use error::ModelError;
 pub use model::{Body, Frame, FrameId, FrameParent, Joint, JointKind, JointLimits, RobotModel};
 pub use urdf::{LimitOverride, UrdfOptions};

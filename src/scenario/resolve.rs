@@ -835,7 +835,7 @@ impl Resolver<'_> {
         l.collision
             .iter()
             .map(|c| {
-                let poly = ConvexPolyhedron::from_urdf_geometry(&c.geometry, resolution)
+                let poly = crate::robot::collision_polyhedron(&c.geometry, resolution)
                     .map_err(|e| self.invalid(field, format!("link `{link}`: {e}")))?;
                 let origin = Pose::from_xyz_rpy(*c.origin.xyz, *c.origin.rpy);
                 Ok(if origin == Pose::identity() {

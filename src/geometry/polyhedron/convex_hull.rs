@@ -1,0 +1,89 @@
+//! The convex hull of a point cloud as a [`ConvexPolyhedron`]: parry builds the hull
+//! triangles, coplanar triangles are merged into one face, and the faces go through the
+//! half-space intersection for the vertices.
+
+use nalgebra::{Matrix3, Vector3};
+
+use super::checks::{finite_vec, size_scale};
+use super::{ConvexPolyhedron, REL_TOL};
+use crate::geometry::parry_bridge;
+use crate::geometry::GeometryError;
+
+impl ConvexPolyhedron {
+    /// The convex hull of `points` (m), computed by parry; coplanar hull triangles are merged
+    /// into one face, points inside faces or edges are dropped from the vertices.
+    ///
+    /// # Errors
+    /// Fewer than 4 points ([`GeometryError::TooFewPoints`]), non-finite coordinates, points in
+    /// one plane or on one line ([`GeometryError::Flat`]: smallest singular value of the centred
+    /// points below `1e-9` times the largest), or a parry failure.
+    pub fn convex_hull(points: &[Vector3<f64>]) -> Result<Self, GeometryError> {
+        if points.len() < 4 {
+            return Err(GeometryError::TooFewPoints { got: points.len() });
+        }
+        for (i, p) in points.iter().enumerate() {
+            finite_vec(&format!("point {i}"), p)?;
+        }
+        let thickness = point_thickness(points);
+        let spread = points
+            .iter()
+            .map(|p| (p - points[0]).norm())
+            .fold(0.0, f64::max);
+        if thickness.is_nan() || thickness <= 1e-9 * spread {
+            return Err(GeometryError::Flat {
+                what: "convex hull".into(),
+                thickness,
+            });
+        }
+        let (hull_points, triangles) = parry_bridge::convex_hull(points)?;
+        let centroid = hull_points.iter().sum::<Vector3<f64>>() / hull_points.len() as f64;
+        let scale = size_scale(hull_points.iter().map(|p| p.norm()));
+        let tol = REL_TOL * scale;
+        // Planes of the hull triangles, merged when coplanar.
+        let mut normals: Vec<Vector3<f64>> = Vec::new();
+        let mut offsets: Vec<f64> = Vec::new();
+        for tri in &triangles {
+            let [a, b, c] = tri.map(|i| hull_points[i as usize]);
+            let cross = (b - a).cross(&(c - a));
+            let area2 = cross.norm();
+            if area2 <= 1e-14 * scale * scale {
+                continue; // a sliver triangle: its plane is ill-defined and covered by others
+            }
+            let mut n = cross / area2;
+            if n.dot(&(a - centroid)) < 0.0 {
+                n = -n;
+            }
+            let off = n.dot(&a);
+            let known = normals
+                .iter()
+                .zip(&offsets)
+                .any(|(m, o)| (m - n).norm() < 1e-7 && (o - off).abs() < 1e2 * tol);
+            if !known {
+                normals.push(n);
+                offsets.push(off);
+            }
+        }
+        // Make every hull point satisfy every plane exactly (merging may move a plane by ~tol).
+        for (n, b) in normals.iter().zip(offsets.iter_mut()) {
+            *b = hull_points
+                .iter()
+                .map(|p| n.dot(p))
+                .fold(f64::NEG_INFINITY, f64::max);
+        }
+        Self::from_unit_halfspaces(normals, offsets, "convex hull")
+    }
+}
+
+/// Smallest singular value of the centred point cloud divided by `sqrt(n)` (m): the RMS
+/// thickness in the thinnest direction.
+fn point_thickness(points: &[Vector3<f64>]) -> f64 {
+    let n = points.len() as f64;
+    let c = points.iter().sum::<Vector3<f64>>() / n;
+    let mut cov = Matrix3::zeros();
+    for p in points {
+        let d = p - c;
+        cov += d * d.transpose();
+    }
+    let eig = (cov / n).symmetric_eigenvalues();
+    eig.min().max(0.0).sqrt()
+}
