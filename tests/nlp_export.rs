@@ -102,6 +102,15 @@ fn hs071_round_trips_with_the_hand_derived_values() {
         assert!(v[0] >= v[1], "upper-triangle entry {line}");
     }
 
+    // Bit for bit: the files hold exactly the matrices the NLP gives at the point.
+    let mut ws = nlp.workspace();
+    let jac_at = nlp.jacobian_at(&x, &mut ws).unwrap();
+    assert_eq!(jac.to_csc::<usize>(), jac_at);
+    let hess_at = nlp.hessian_at(&x, sigma, &point.lambda, &mut ws).unwrap();
+    for (&v, (r, c)) in hess_at.iter() {
+        assert_eq!(got[&(r, c)].to_bits(), v.to_bits(), "H[{r}][{c}]");
+    }
+
     // Patterns: the same positions as the value files.
     let jp: sprs::TriMat<sprs::num_kinds::Pattern> =
         sprs::io::read_matrix_market(&files.jacobian_pattern).unwrap();

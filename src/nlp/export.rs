@@ -14,12 +14,15 @@
 //!
 //! Matrix Market indices are 1-based; every structural non-zero is written, also when its
 //! value is 0 at this point, so that the value files carry the full pattern too. Values are
-//! written with Rust's shortest round-trip formatting, so they read back bit for bit. In JSON,
-//! a missing bound (±∞) is `null`.
+//! written with Rust's shortest round-trip formatting (`Display` by sprs in the general files:
+//! `25`, `0.0000001`; `Debug` in the symmetric ones: `25.0`, `1e-7`), so they read back bit for
+//! bit. In JSON, a missing bound (±∞) is `null`.
 //!
-//! The coordinate format is written here rather than with sprs: sprs 0.11 writes the upper
-//! triangle of symmetric matrices (Matrix Market stores the lower one) and needs a path, not a
-//! writer. sprs's reader is used in the tests as an independent check of the files.
+//! The matrices are [`sprs`] matrices ([`Nlp::jacobian_at`], [`Nlp::hessian_at`]); the general
+//! files are written by [`sprs::io`]. The symmetric files are written by
+//! [`write_symmetric_lower`] here: sprs 0.11's symmetric writer keeps the upper triangle, while
+//! Matrix Market's symmetric format stores the lower one (what Ipopt and this NLP hold). The
+//! tests read every file back with sprs's reader.
 //!
 //! # Example
 //! ```
@@ -36,6 +39,9 @@
 
 use std::io::Write;
 use std::path::{Path, PathBuf};
+
+use sprs::num_kinds::Pattern;
+use sprs::CsMat;
 
 use super::error::EvalError;
 use super::problem::Nlp;
@@ -111,53 +117,98 @@ pub struct ExportedFiles {
     pub problem: PathBuf,
 }
 
-/// Matrix Market symmetry of a written matrix.
+/// What a Matrix Market file holds at each entry.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Symmetry {
-    /// Every entry is written.
-    General,
-    /// Only the lower triangle (`row ≥ column`) is written; the reader mirrors it.
-    Symmetric,
+pub enum MatrixField {
+    /// The value (`real`).
+    Real,
+    /// Only the position (`pattern`).
+    Pattern,
 }
 
-/// Writes a sparse matrix in Matrix Market coordinate format: `shape = (rows, columns)`,
-/// 0-based `rows`/`cols` of the entries, `values` (`None` writes a `pattern` file). For
-/// [`Symmetry::Symmetric`] every entry must be in the lower triangle.
-pub fn write_matrix_market(
+/// Writes the lower triangle `lower` of a symmetric matrix in Matrix Market coordinate format
+/// (`coordinate real symmetric` or `coordinate pattern symmetric`, 1-based indices, every
+/// stored entry in column order, values in Rust's shortest round-trip `Debug` formatting, e.g.
+/// `-2.0`, `0.1`, `1e-7`).
+///
+/// # Errors
+/// An entry above the diagonal ([`std::io::ErrorKind::InvalidInput`], naming it), or the
+/// writer's error.
+pub fn write_symmetric_lower(
     out: &mut dyn Write,
-    shape: (usize, usize),
-    rows: &[usize],
-    cols: &[usize],
-    values: Option<&[f64]>,
-    symmetry: Symmetry,
+    lower: &CsMat<f64>,
+    field: MatrixField,
 ) -> std::io::Result<()> {
-    debug_assert_eq!(rows.len(), cols.len());
-    debug_assert!(values.is_none_or(|v| v.len() == rows.len()));
-    debug_assert!(symmetry == Symmetry::General || rows.iter().zip(cols).all(|(r, c)| r >= c));
-    let field = if values.is_some() { "real" } else { "pattern" };
-    let sym = match symmetry {
-        Symmetry::General => "general",
-        Symmetry::Symmetric => "symmetric",
+    if let Some((_, (r, c))) = lower.iter().find(|&(_, (r, c))| r < c) {
+        return Err(std::io::Error::new(
+            std::io::ErrorKind::InvalidInput,
+            format!("entry ({r}, {c}) is above the diagonal; pass the lower triangle only"),
+        ));
+    }
+    let kind = match field {
+        MatrixField::Real => "real",
+        MatrixField::Pattern => "pattern",
     };
-    writeln!(out, "%%MatrixMarket matrix coordinate {field} {sym}")?;
+    writeln!(out, "%%MatrixMarket matrix coordinate {kind} symmetric")?;
     writeln!(out, "% written by toppath (src/nlp/export.rs)")?;
-    writeln!(out, "{} {} {}", shape.0, shape.1, rows.len())?;
-    for (k, (&r, &c)) in rows.iter().zip(cols).enumerate() {
-        match values {
-            Some(v) => writeln!(out, "{} {} {:?}", r + 1, c + 1, v[k])?,
-            None => writeln!(out, "{} {}", r + 1, c + 1)?,
+    writeln!(out, "{} {} {}", lower.rows(), lower.cols(), lower.nnz())?;
+    for (v, (r, c)) in lower.iter() {
+        match field {
+            MatrixField::Real => writeln!(out, "{} {} {v:?}", r + 1, c + 1)?,
+            MatrixField::Pattern => writeln!(out, "{} {}", r + 1, c + 1)?,
         }
     }
     Ok(())
 }
 
+/// The NLP evaluated at an [`ExportPoint`].
+struct Evaluated {
+    objective: f64,
+    gradient: Vec<f64>,
+    constraints: Vec<f64>,
+    jacobian: CsMat<f64>,
+    hessian: CsMat<f64>,
+}
+
 /// Evaluates `nlp` at `point` and writes the files of the module documentation into `dir`
-/// (created if missing).
+/// (created if missing). Nothing is written when the point is rejected or the evaluation fails.
 pub fn export_nlp(
     nlp: &Nlp,
     point: &ExportPoint,
     dir: &Path,
 ) -> Result<ExportedFiles, ExportError> {
+    check_point(nlp, point)?;
+    let evaluated = evaluate(nlp, point)?;
+    std::fs::create_dir_all(dir).map_err(io_at(dir))?;
+    let files = ExportedFiles {
+        jacobian: dir.join("jacobian.mtx"),
+        jacobian_pattern: dir.join("jacobian_pattern.mtx"),
+        hessian: dir.join("hessian.mtx"),
+        hessian_pattern: dir.join("hessian_pattern.mtx"),
+        problem: dir.join("problem.json"),
+    };
+    let jacobian = &evaluated.jacobian;
+    sprs::io::write_matrix_market(&files.jacobian, jacobian).map_err(io_at(&files.jacobian))?;
+    sprs::io::write_matrix_market(&files.jacobian_pattern, &jacobian.map(|_| Pattern))
+        .map_err(io_at(&files.jacobian_pattern))?;
+    for (path, field) in [
+        (&files.hessian, MatrixField::Real),
+        (&files.hessian_pattern, MatrixField::Pattern),
+    ] {
+        let file = std::fs::File::create(path).map_err(io_at(path))?;
+        let mut out = std::io::BufWriter::new(file);
+        write_symmetric_lower(&mut out, &evaluated.hessian, field)
+            .and_then(|_| out.flush())
+            .map_err(io_at(path))?;
+    }
+    let text = serde_json::to_string_pretty(&problem_json(nlp, point, &evaluated, &files))
+        .expect("JSON of numbers and strings");
+    std::fs::write(&files.problem, text + "\n").map_err(io_at(&files.problem))?;
+    Ok(files)
+}
+
+/// Sizes and finiteness of the point.
+fn check_point(nlp: &Nlp, point: &ExportPoint) -> Result<(), ExportError> {
     let (n, m) = (nlp.num_variables(), nlp.num_constraints());
     if point.x.len() != n {
         return Err(ExportError::Size {
@@ -192,80 +243,43 @@ pub fn export_nlp(
             return Err(ExportError::NotFinite { what, value: v });
         }
     }
+    Ok(())
+}
 
+/// Values and derivatives at the (checked) point.
+fn evaluate(nlp: &Nlp, point: &ExportPoint) -> Result<Evaluated, EvalError> {
     let mut ws = nlp.workspace();
     let x = &point.x;
     let objective = nlp.objective(x, &mut ws)?;
-    let mut gradient = vec![0.0; n];
+    let mut gradient = vec![0.0; nlp.num_variables()];
     nlp.gradient(x, &mut gradient, &mut ws)?;
-    let mut g = vec![0.0; m];
-    nlp.constraints(x, &mut g, &mut ws)?;
-    let mut jac = vec![0.0; nlp.jacobian_nnz()];
-    nlp.jacobian_values(x, &mut jac, &mut ws)?;
-    let mut hess = vec![0.0; nlp.hessian_nnz()];
-    nlp.hessian_values(x, point.sigma, &point.lambda, &mut hess, &mut ws)?;
+    let mut constraints = vec![0.0; nlp.num_constraints()];
+    nlp.constraints(x, &mut constraints, &mut ws)?;
+    let jacobian = nlp.jacobian_at(x, &mut ws)?;
+    let hessian = nlp.hessian_at(x, point.sigma, &point.lambda, &mut ws)?;
+    Ok(Evaluated {
+        objective,
+        gradient,
+        constraints,
+        jacobian,
+        hessian,
+    })
+}
 
-    let io = |path: &Path| {
-        let path = path.to_path_buf();
-        move |source| ExportError::Io { path, source }
-    };
-    std::fs::create_dir_all(dir).map_err(io(dir))?;
-    let files = ExportedFiles {
-        jacobian: dir.join("jacobian.mtx"),
-        jacobian_pattern: dir.join("jacobian_pattern.mtx"),
-        hessian: dir.join("hessian.mtx"),
-        hessian_pattern: dir.join("hessian_pattern.mtx"),
-        problem: dir.join("problem.json"),
-    };
-    let write_mm =
-        |path: &Path, shape, rows: &[usize], cols: &[usize], values: Option<&[f64]>, symmetry| {
-            let file = std::fs::File::create(path).map_err(io(path))?;
-            let mut out = std::io::BufWriter::new(file);
-            write_matrix_market(&mut out, shape, rows, cols, values, symmetry)
-                .and_then(|_| out.flush())
-                .map_err(io(path))
-        };
-    let (jr, jc) = (nlp.jacobian_rows(), nlp.jacobian_cols());
-    let (hr, hc) = (nlp.hessian_rows(), nlp.hessian_cols());
-    write_mm(
-        &files.jacobian,
-        (m, n),
-        jr,
-        jc,
-        Some(&jac),
-        Symmetry::General,
-    )?;
-    write_mm(
-        &files.jacobian_pattern,
-        (m, n),
-        jr,
-        jc,
-        None,
-        Symmetry::General,
-    )?;
-    write_mm(
-        &files.hessian,
-        (n, n),
-        hr,
-        hc,
-        Some(&hess),
-        Symmetry::Symmetric,
-    )?;
-    write_mm(
-        &files.hessian_pattern,
-        (n, n),
-        hr,
-        hc,
-        None,
-        Symmetry::Symmetric,
-    )?;
-
+/// The content of `problem.json`.
+fn problem_json(
+    nlp: &Nlp,
+    point: &ExportPoint,
+    evaluated: &Evaluated,
+    files: &ExportedFiles,
+) -> serde_json::Value {
+    let (n, m) = (nlp.num_variables(), nlp.num_constraints());
     let file_name = |p: &Path| {
         p.file_name()
             .map(|f| f.to_string_lossy().into_owned())
             .unwrap_or_default()
     };
-    let json = serde_json::json!({
+    serde_json::json!({
         "format": "toppath NLP export 1",
         "problem": "minimise f(x) subject to g_L <= g(x) <= g_U, x_L <= x <= x_U; null = no bound",
         "num_variables": n,
@@ -278,18 +292,18 @@ pub fn export_nlp(
         "constraint_lower": nlp.constraint_lower(),
         "constraint_upper": nlp.constraint_upper(),
         "point": {
-            "x": x,
+            "x": point.x,
             "sigma": point.sigma,
             "lambda": point.lambda,
-            "objective": objective,
-            "gradient": gradient,
-            "constraints": g,
+            "objective": evaluated.objective,
+            "gradient": evaluated.gradient,
+            "constraints": evaluated.constraints,
         },
         "jacobian": {
             "values": file_name(&files.jacobian),
             "pattern": file_name(&files.jacobian_pattern),
             "shape": [m, n],
-            "nnz": jr.len(),
+            "nnz": evaluated.jacobian.nnz(),
         },
         "hessian": {
             "of": "sigma * f + sum_i lambda_i g_i at point",
@@ -297,12 +311,15 @@ pub fn export_nlp(
             "values": file_name(&files.hessian),
             "pattern": file_name(&files.hessian_pattern),
             "shape": [n, n],
-            "nnz": hr.len(),
+            "nnz": evaluated.hessian.nnz(),
         },
-    });
-    let text = serde_json::to_string_pretty(&json).expect("JSON of numbers and strings");
-    std::fs::write(&files.problem, text + "\n").map_err(io(&files.problem))?;
-    Ok(files)
+    })
+}
+
+/// The [`ExportError::Io`] of an I/O error at `path`.
+fn io_at(path: &Path) -> impl FnOnce(std::io::Error) -> ExportError {
+    let path = path.to_path_buf();
+    move |source| ExportError::Io { path, source }
 }
 
 #[cfg(test)]
@@ -310,27 +327,27 @@ mod tests {
     use super::*;
 
     #[test]
-    fn coordinate_format_is_one_based_with_a_size_line() {
+    fn symmetric_files_hold_the_lower_triangle_one_based_with_a_size_line() {
+        // [[0.1, ·], [-2, 3]] (lower triangle) of a 2 × 2 symmetric matrix.
+        let lower =
+            sprs::TriMat::from_triplets((2, 2), vec![0, 1, 1], vec![0, 0, 1], vec![0.1, -2.0, 3.0])
+                .to_csc();
         let mut out = Vec::new();
-        write_matrix_market(
-            &mut out,
-            (3, 2),
-            &[0, 2],
-            &[1, 0],
-            Some(&[0.1, -2.0]),
-            Symmetry::General,
-        )
-        .unwrap();
+        write_symmetric_lower(&mut out, &lower, MatrixField::Real).unwrap();
         let text = String::from_utf8(out).unwrap();
         let lines: Vec<&str> = text.lines().collect();
-        assert_eq!(lines[0], "%%MatrixMarket matrix coordinate real general");
-        assert_eq!(lines[2], "3 2 2");
-        assert_eq!(lines[3], "1 2 0.1");
-        assert_eq!(lines[4], "3 1 -2.0");
+        assert_eq!(lines[0], "%%MatrixMarket matrix coordinate real symmetric");
+        assert_eq!(lines[2], "2 2 3");
+        assert_eq!(&lines[3..], ["1 1 0.1", "2 1 -2.0", "2 2 3.0"]);
         let mut out = Vec::new();
-        write_matrix_market(&mut out, (2, 2), &[1], &[0], None, Symmetry::Symmetric).unwrap();
+        write_symmetric_lower(&mut out, &lower, MatrixField::Pattern).unwrap();
         let text = String::from_utf8(out).unwrap();
         assert!(text.starts_with("%%MatrixMarket matrix coordinate pattern symmetric\n"));
-        assert!(text.ends_with("2 2 1\n2 1\n"));
+        assert!(text.ends_with("2 2 3\n1 1\n2 1\n2 2\n"));
+        // An entry above the diagonal is refused, naming it.
+        let upper = sprs::TriMat::from_triplets((2, 2), vec![0], vec![1], vec![1.0]).to_csc();
+        let err = write_symmetric_lower(&mut Vec::new(), &upper, MatrixField::Real).unwrap_err();
+        assert_eq!(err.kind(), std::io::ErrorKind::InvalidInput);
+        assert!(err.to_string().contains("(0, 1)"), "{err}");
     }
 }

@@ -11,6 +11,9 @@
 //! - A [`Block`] owns a short list of variables and evaluates its outputs with one generic
 //!   function; [`Nlp`] evaluates it in `f64`, [`num_dual::Dual64`] and
 //!   [`num_dual::HyperDual64`] and scatters the dense block derivatives into triplets.
+//! - [`Nlp::jacobian_matrix`] and [`Nlp::hessian_matrix`] (or [`Nlp::jacobian_at`],
+//!   [`Nlp::hessian_at`]) give the derivatives as [`sprs::CsMat`] matrices (CSC, every
+//!   structural entry stored; the Hessian's lower triangle).
 //! - [`check_derivatives`] compares the AD derivatives with central finite differences.
 //! - [`NlpSolver`] is the backend interface that every NLP backend implements; results carry a
 //!   backend-neutral [`SolveStatus`] and the backend's own [`BackendStatus`] (name, code), so
@@ -26,6 +29,7 @@ mod evaluate;
 pub mod export;
 mod problem;
 mod solver;
+mod sparse;
 pub mod test_problems;
 
 pub use block::Block;
