@@ -125,94 +125,88 @@ fn index(what: &str, value: usize) -> Result<ffi::Index, SolveError> {
     })
 }
 
-impl NlpSolver for IpoptSolver {
-    fn name(&self) -> &'static str {
-        NAME
-    }
-
-    fn solve_monitored(
-        &self,
-        nlp: &Nlp,
-        start: &StartPoint,
-        monitor: &mut dyn SolveMonitor,
-    ) -> Result<NlpSolution, SolveError> {
-        let (n, m) = (nlp.num_variables(), nlp.num_constraints());
-        let mut x = match &start.x {
-            Some(x) if x.len() != n => {
-                return Err(SolveError::InvalidStart(format!(
-                    "x has length {}, the problem has {n} variables",
-                    x.len()
-                )))
-            }
-            Some(x) => x.clone(),
-            None => nlp.initial_point().to_vec(),
-        };
-        if let Some(i) = x.iter().position(|v| !v.is_finite()) {
+/// The checked start: `x` (length `n`, finite) and the multipliers (zeros, or the given ones
+/// when warm-starting).
+fn checked_start(
+    nlp: &Nlp,
+    start: &StartPoint,
+    warm_start: bool,
+) -> Result<(Vec<f64>, Multipliers), SolveError> {
+    let (n, m) = (nlp.num_variables(), nlp.num_constraints());
+    let x = match &start.x {
+        Some(x) if x.len() != n => {
             return Err(SolveError::InvalidStart(format!(
-                "x[{i}] ({}) is {}",
-                nlp.variable_label(i),
-                x[i]
-            )));
+                "x has length {}, the problem has {n} variables",
+                x.len()
+            )))
         }
-        let mut mult = Multipliers {
+        Some(x) => x.clone(),
+        None => nlp.initial_point().to_vec(),
+    };
+    if let Some(i) = x.iter().position(|v| !v.is_finite()) {
+        return Err(SolveError::InvalidStart(format!(
+            "x[{i}] ({}) is {}",
+            nlp.variable_label(i),
+            x[i]
+        )));
+    }
+    if !warm_start {
+        let zeros = Multipliers {
             constraints: vec![0.0; m],
             lower_bounds: vec![0.0; n],
             upper_bounds: vec![0.0; n],
         };
-        if self.options.warm_start {
-            let Some(given) = &start.multipliers else {
-                return Err(SolveError::InvalidStart(
-                    "warm_start is on but the start point has no multipliers; pass the \
-                     multipliers of a previous solution or turn warm_start off"
-                        .to_string(),
-                ));
-            };
-            if given.constraints.len() != m
-                || given.lower_bounds.len() != n
-                || given.upper_bounds.len() != n
-            {
-                return Err(SolveError::InvalidStart(format!(
-                    "multipliers have lengths {}/{}/{}, expected m = {m} and n = {n}",
-                    given.constraints.len(),
-                    given.lower_bounds.len(),
-                    given.upper_bounds.len()
-                )));
-            }
-            mult = given.clone();
-        }
-        let (n_i, m_i) = (index("n", n)?, index("m", m)?);
-        let nnz_jac = index("Jacobian non-zeros", nlp.jacobian_nnz())?;
-        let nnz_hess = index("Hessian non-zeros", nlp.hessian_nnz())?;
+        return Ok((x, zeros));
+    }
+    let Some(given) = &start.multipliers else {
+        return Err(SolveError::InvalidStart(
+            "warm_start is on but the start point has no multipliers; pass the \
+             multipliers of a previous solution or turn warm_start off"
+                .to_string(),
+        ));
+    };
+    if given.constraints.len() != m
+        || given.lower_bounds.len() != n
+        || given.upper_bounds.len() != n
+    {
+        return Err(SolveError::InvalidStart(format!(
+            "multipliers have lengths {}/{}/{}, expected m = {m} and n = {n}",
+            given.constraints.len(),
+            given.lower_bounds.len(),
+            given.upper_bounds.len()
+        )));
+    }
+    Ok((x, given.clone()))
+}
+
+/// The problem's sizes in Ipopt's index type: `n`, `m`, Jacobian and Hessian non-zeros.
+fn checked_sizes(nlp: &Nlp) -> Result<[ffi::Index; 4], SolveError> {
+    Ok([
+        index("n", nlp.num_variables())?,
+        index("m", nlp.num_constraints())?,
+        index("Jacobian non-zeros", nlp.jacobian_nnz())?,
+        index("Hessian non-zeros", nlp.hessian_nnz())?,
+    ])
+}
+
+impl ProblemHandle {
+    /// `CreateIpoptProblem` with the NLP's bounds, sizes and our callbacks.
+    fn create(nlp: &Nlp, sizes: [ffi::Index; 4]) -> Result<Self, SolveError> {
+        let [n, m, nnz_jac, nnz_hess] = sizes;
         let mut bounds = [
             nlp.variable_lower().to_vec(),
             nlp.variable_upper().to_vec(),
             nlp.constraint_lower().to_vec(),
             nlp.constraint_upper().to_vec(),
         ];
-        let log_file =
-            match &self.options.log_file {
-                Some(path) => Some(CString::new(path.to_string_lossy().as_bytes()).map_err(
-                    |_| SolveError::InvalidOption {
-                        name: "log_file".to_string(),
-                        value: path.display().to_string(),
-                        reason: "the path contains a NUL byte".to_string(),
-                    },
-                )?),
-                None => None,
-            };
-
-        let _guard = IPOPT_LOCK
-            .lock()
-            .unwrap_or_else(|poisoned| poisoned.into_inner());
-        let started = Instant::now();
         // SAFETY: the arrays have the declared sizes and are copied by Ipopt.
         let raw = unsafe {
             let [xl, xu, gl, gu] = &mut bounds;
             ffi::CreateIpoptProblem(
-                n_i,
+                n,
                 xl.as_mut_ptr(),
                 xu.as_mut_ptr(),
-                m_i,
+                m,
                 gl.as_mut_ptr(),
                 gu.as_mut_ptr(),
                 nnz_jac,
@@ -230,14 +224,22 @@ impl NlpSolver for IpoptSolver {
                 "CreateIpoptProblem returned null (the problem has no variables?)".to_string(),
             ));
         }
-        let problem = ProblemHandle(raw);
-        for (name, value) in self.options.to_ipopt() {
-            problem.add_option(&name, &value)?;
+        Ok(Self(raw))
+    }
+
+    /// Passes the options, opens the log file and installs the intermediate callback.
+    fn configure(
+        &self,
+        options: &IpoptOptions,
+        log_file: Option<&CString>,
+    ) -> Result<(), SolveError> {
+        for (name, value) in options.to_ipopt() {
+            self.add_option(&name, &value)?;
         }
-        if let Some(file) = &log_file {
-            let level = self.options.print_level.max(5) as i32;
+        if let Some(file) = log_file {
+            let level = options.print_level.max(5) as i32;
             // SAFETY: valid handle and NUL-terminated path.
-            if unsafe { ffi::OpenIpoptOutputFile(problem.0, file.as_ptr() as *mut _, level) } == 0 {
+            if unsafe { ffi::OpenIpoptOutputFile(self.0, file.as_ptr() as *mut _, level) } == 0 {
                 return Err(SolveError::InvalidOption {
                     name: "log_file".to_string(),
                     value: file.to_string_lossy().into_owned(),
@@ -246,7 +248,46 @@ impl NlpSolver for IpoptSolver {
             }
         }
         // SAFETY: valid handle and a callback of the declared type.
-        unsafe { ffi::SetIntermediateCallback(problem.0, Some(callbacks::intermediate)) };
+        unsafe { ffi::SetIntermediateCallback(self.0, Some(callbacks::intermediate)) };
+        Ok(())
+    }
+}
+
+/// The log file's path of `options` as a C string.
+fn log_file_c(options: &IpoptOptions) -> Result<Option<CString>, SolveError> {
+    let Some(path) = &options.log_file else {
+        return Ok(None);
+    };
+    CString::new(path.to_string_lossy().as_bytes())
+        .map(Some)
+        .map_err(|_| SolveError::InvalidOption {
+            name: "log_file".to_string(),
+            value: path.display().to_string(),
+            reason: "the path contains a NUL byte".to_string(),
+        })
+}
+
+impl NlpSolver for IpoptSolver {
+    fn name(&self) -> &'static str {
+        NAME
+    }
+
+    fn solve_monitored(
+        &self,
+        nlp: &Nlp,
+        start: &StartPoint,
+        monitor: &mut dyn SolveMonitor,
+    ) -> Result<NlpSolution, SolveError> {
+        let (mut x, mut mult) = checked_start(nlp, start, self.options.warm_start)?;
+        let sizes = checked_sizes(nlp)?;
+        let log_file = log_file_c(&self.options)?;
+
+        let _guard = IPOPT_LOCK
+            .lock()
+            .unwrap_or_else(|poisoned| poisoned.into_inner());
+        let started = Instant::now();
+        let problem = ProblemHandle::create(nlp, sizes)?;
+        problem.configure(&self.options, log_file.as_ref())?;
 
         let mut ctx = CallbackContext {
             nlp,
@@ -258,7 +299,7 @@ impl NlpSolver for IpoptSolver {
             iterations: 0,
             cancelled: false,
         };
-        let mut g = vec![0.0; m];
+        let mut g = vec![0.0; nlp.num_constraints()];
         let mut objective = f64::NAN;
         // SAFETY: all arrays have the declared sizes; ctx outlives the call.
         let raw_status = unsafe {
