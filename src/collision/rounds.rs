@@ -114,8 +114,8 @@ pub(crate) fn solve_rounds(
         if !solution.status.is_success() {
             outcome.status = CollisionStatus::SolverFailed(solution.status);
             outcome.message = format!(
-                "{} ended with {:?} ({:?})",
-                settings.backend.name(),
+                "{} ended with {:?} ({})",
+                solver.name(),
                 solution.status,
                 solution.backend_status
             );

@@ -104,7 +104,7 @@ impl FreeSpaceProblem<'_> {
         let solution = solver.solve_monitored(&problem.nlp, &StartPoint::default(), monitor)?;
         let b: Vec<f64> = problem.b.indices().map(|i| solution.x[i]).collect();
         let outcome = BackendOutcome {
-            backend: "ipopt", // MERGE: solver.name()
+            backend: solver.name(),
             status: solution.status,
             iterations: solution.iterations,
             timing: solution.timing,
@@ -172,7 +172,7 @@ pub fn solve_free_space_warm(
     let solution = solver.solve_monitored(&nlp.nlp, &start, &mut NoMonitor)?;
     let b: Vec<f64> = nlp.b.indices().map(|i| solution.x[i]).collect();
     let outcome = BackendOutcome {
-        backend: "ipopt", // MERGE: solver.name()
+        backend: solver.name(),
         status: solution.status,
         iterations: solution.iterations,
         timing: solution.timing,
