@@ -228,7 +228,7 @@ impl Block for SquaredDistanceOne {
 #[test]
 fn invalid_option_value_is_an_error_naming_the_option() {
     let options = IpoptOptions::default().with_option(
-        "nlp_scaling_method",
+        "fixed_variable_treatment",
         OptionValue::Str("no-such-method".into()),
     );
     let err = IpoptSolver::new(options)
@@ -237,7 +237,7 @@ fn invalid_option_value_is_an_error_naming_the_option() {
         .unwrap_err();
     match err {
         SolveError::InvalidOption { name, value, .. } => {
-            assert_eq!(name, "nlp_scaling_method");
+            assert_eq!(name, "fixed_variable_treatment");
             assert!(value.contains("no-such-method"));
         }
         other => panic!("unexpected {other:?}"),

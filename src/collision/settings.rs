@@ -1,7 +1,7 @@
 //! Typed settings of the collision-avoidance problem (13) and of Algorithm I, with their
 //! documented defaults and one validation.
 
-use crate::solvers::ipopt::{IpoptOptions, MuStrategy, OptionValue};
+use crate::solvers::ipopt::{IpoptOptions, MuStrategy};
 use crate::topp::{FreeSpaceBackend, FreeSpaceSettings, GridSpec};
 
 use super::error::CollisionError;
@@ -64,10 +64,10 @@ impl CollisionBackend {
             bound_relax_factor: 0.0,
             mu_strategy: MuStrategy::Adaptive,
             max_iterations: 1000,
+            mu_min: Some(1e-9),
             ..IpoptOptions::default()
         }
         .with_lean_mumps()
-        .with_option("mu_min", OptionValue::Num(1e-9))
     }
 }
 

@@ -5,7 +5,7 @@ use super::check::CheckSettings;
 use super::error::ToppError;
 use super::grid::Grid;
 use crate::solvers::clarabel::ClarabelOptions;
-use crate::solvers::ipopt::{IpoptOptions, MuStrategy, OptionValue};
+use crate::solvers::ipopt::{IpoptOptions, MuStrategy, NlpScaling};
 
 /// How the path parameter is discretised.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
@@ -81,10 +81,10 @@ impl FreeSpaceBackend {
             tolerance: 1e-9,
             bound_relax_factor: 0.0,
             mu_strategy: MuStrategy::Adaptive,
+            nlp_scaling: NlpScaling::None,
+            mehrotra: true,
             ..IpoptOptions::default()
         }
-        .with_option("nlp_scaling_method", OptionValue::Str("none".to_string()))
-        .with_option("mehrotra_algorithm", OptionValue::Str("yes".to_string()))
         .with_lean_mumps()
         .with_nested_dissection()
     }

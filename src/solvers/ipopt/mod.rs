@@ -42,7 +42,10 @@ use std::ffi::CString;
 use std::sync::Mutex;
 use std::time::Instant;
 
-pub use options::{HessianMode, IpoptOptions, IpoptPreset, LinearSolver, MuStrategy, OptionValue};
+pub use options::{
+    HessianMode, IpoptOptions, IpoptPreset, LinearSolver, MuStrategy, MumpsOptions, MumpsOrdering,
+    NlpScaling, OptionValue,
+};
 pub use status::IpoptStatus;
 
 use crate::nlp::{

@@ -33,6 +33,45 @@ pub enum LinearSolver {
     Mumps,
 }
 
+/// How Ipopt scales the NLP (option `nlp_scaling_method`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize)]
+pub enum NlpScaling {
+    /// Scaling from the gradients at the start point (Ipopt's default).
+    #[default]
+    GradientBased,
+    /// No scaling: the problem scales its rows and objective itself.
+    None,
+}
+
+/// How MUMPS orders the KKT matrix (option `mumps_pivot_order`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize)]
+pub enum MumpsOrdering {
+    /// MUMPS's automatic choice (`7`; AMD here). Ipopt's default.
+    #[default]
+    Automatic,
+    /// SCOTCH's nested dissection (`3`), see [`IpoptOptions::with_nested_dissection`].
+    NestedDissection,
+}
+
+/// MUMPS settings of the KKT factorisation.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+pub struct MumpsOptions {
+    /// MUMPS's own matrix scaling (`mumps_scaling = 77`, `mumps_permuting_scaling = 7`);
+    /// `false` sets both to 0. Default `true` (Ipopt's).
+    pub matrix_scaling: bool,
+    /// The ordering. Default [`MumpsOrdering::Automatic`].
+    pub ordering: MumpsOrdering,
+}
+
+impl Default for MumpsOptions {
+    fn default() -> Self {
+        Self {
+            matrix_scaling: true,
+            ordering: MumpsOrdering::Automatic,
+        }
+    }
+}
+
 /// A value for an option that has no typed field.
 #[derive(Debug, Clone, PartialEq)]
 pub enum OptionValue {
@@ -88,8 +127,20 @@ pub struct IpoptOptions {
     /// bounds exactly (useful when a function is undefined outside them, e.g. `√b` for `b < 0`).
     /// Default `1e-8` (Ipopt's).
     pub bound_relax_factor: f64,
+    /// `mu_min`, the smallest barrier parameter; `None` keeps Ipopt's 1e-11. Default `None`.
+    pub mu_min: Option<f64>,
+    /// `mehrotra_algorithm`: Mehrotra's predictor-corrector (for convex problems; it runs its
+    /// own adaptive barrier update). Default `false`.
+    pub mehrotra: bool,
+    /// `nlp_scaling_method`. Default [`NlpScaling::GradientBased`].
+    pub nlp_scaling: NlpScaling,
     /// `linear_solver`. Default [`LinearSolver::Mumps`].
     pub linear_solver: LinearSolver,
+    /// MUMPS's scaling and ordering. Default [`MumpsOptions::default`] (Ipopt's).
+    pub mumps: MumpsOptions,
+    /// `min_refinement_steps`: iterative-refinement steps always taken after a KKT solve.
+    /// Default 1 (Ipopt's).
+    pub min_refinement_steps: usize,
     /// A file that receives Ipopt's log at `print_level` `max(print_level, 5)`. Default `None`.
     pub log_file: Option<PathBuf>,
     /// Escape hatch: Ipopt options without a typed field, passed in order after the typed ones.
@@ -113,7 +164,12 @@ impl Default for IpoptOptions {
             warm_start: false,
             warm_start_push: 1e-9,
             bound_relax_factor: 1e-8,
+            mu_min: None,
+            mehrotra: false,
+            nlp_scaling: NlpScaling::GradientBased,
             linear_solver: LinearSolver::Mumps,
+            mumps: MumpsOptions::default(),
+            min_refinement_steps: 1,
             log_file: None,
             extra: Vec::new(),
         }
@@ -137,6 +193,13 @@ const TYPED: &[&str] = &[
     "warm_start_mult_bound_push",
     "bound_relax_factor",
     "linear_solver",
+    "mu_min",
+    "mehrotra_algorithm",
+    "nlp_scaling_method",
+    "mumps_scaling",
+    "mumps_permuting_scaling",
+    "mumps_pivot_order",
+    "min_refinement_steps",
     "option_file_name",
     "sb",
 ];
@@ -161,10 +224,10 @@ impl IpoptOptions {
     ///   about a third of the back-solves.
     ///
     /// Deterministic: the same problem gives the same iterates bit for bit.
-    pub fn with_lean_mumps(self) -> Self {
-        self.with_option("min_refinement_steps", OptionValue::Int(0))
-            .with_option("mumps_scaling", OptionValue::Int(0))
-            .with_option("mumps_permuting_scaling", OptionValue::Int(0))
+    pub fn with_lean_mumps(mut self) -> Self {
+        self.min_refinement_steps = 0;
+        self.mumps.matrix_scaling = false;
+        self
     }
 
     /// Orders the KKT system with SCOTCH's nested dissection (`mumps_pivot_order = 3`)
@@ -181,8 +244,9 @@ impl IpoptOptions {
     /// took 80 or 88 iterations), which is why [`crate::collision::CollisionSettings`] does not
     /// use it. Its threads spin-wait for each other: under valgrind run with `--fair-sched=yes`
     /// (the default scheduler starves them; a box_conveyor solve took minutes instead of 23 s).
-    pub fn with_nested_dissection(self) -> Self {
-        self.with_option("mumps_pivot_order", OptionValue::Int(3))
+    pub fn with_nested_dissection(mut self) -> Self {
+        self.mumps.ordering = MumpsOrdering::NestedDissection;
+        self
     }
 
     /// Checks the typed fields; Ipopt checks the rest when the solve starts.
@@ -202,6 +266,16 @@ impl IpoptOptions {
         }
         if let Some(mu) = self.mu_init {
             positive("mu_init", mu)?;
+        }
+        if let Some(mu) = self.mu_min {
+            positive("mu_min", mu)?;
+        }
+        if self.min_refinement_steps > i32::MAX as usize {
+            return Err(invalid(
+                "min_refinement_steps",
+                self.min_refinement_steps,
+                "must fit in a 32-bit int",
+            ));
         }
         if !(self.bound_relax_factor.is_finite() && self.bound_relax_factor >= 0.0) {
             return Err(invalid(
@@ -280,6 +354,7 @@ impl IpoptOptions {
         if let Some(mu) = self.mu_init {
             out.push(("mu_init".to_string(), Num(mu)));
         }
+        out.extend(self.algorithm_options());
         if self.warm_start {
             out.push(("warm_start_init_point".to_string(), s("yes")));
             for name in [
@@ -291,6 +366,36 @@ impl IpoptOptions {
             }
         }
         out.extend(self.extra.iter().cloned());
+        out
+    }
+}
+
+impl IpoptOptions {
+    /// The options of the typed algorithm fields that differ from Ipopt's defaults (only those
+    /// are passed, so that default options leave Ipopt untouched).
+    fn algorithm_options(&self) -> Vec<(String, OptionValue)> {
+        use OptionValue::{Int, Num, Str};
+        let mut out = Vec::new();
+        if self.nlp_scaling == NlpScaling::None {
+            out.push(("nlp_scaling_method".to_string(), Str("none".to_string())));
+        }
+        if self.mehrotra {
+            out.push(("mehrotra_algorithm".to_string(), Str("yes".to_string())));
+        }
+        if let Some(mu) = self.mu_min {
+            out.push(("mu_min".to_string(), Num(mu)));
+        }
+        if self.min_refinement_steps != 1 {
+            let steps = Int(self.min_refinement_steps as i32);
+            out.push(("min_refinement_steps".to_string(), steps));
+        }
+        if !self.mumps.matrix_scaling {
+            out.push(("mumps_scaling".to_string(), Int(0)));
+            out.push(("mumps_permuting_scaling".to_string(), Int(0)));
+        }
+        if self.mumps.ordering == MumpsOrdering::NestedDissection {
+            out.push(("mumps_pivot_order".to_string(), Int(3)));
+        }
         out
     }
 }
@@ -415,9 +520,9 @@ impl IpoptPreset {
     }
 
     /// `base` with this preset's Hessian, barrier update and warm start; every other field and
-    /// extra option of `base` is kept, except that a monotone preset removes
-    /// `mehrotra_algorithm` from `base.extra`: Mehrotra's predictor-corrector (the free-space
-    /// default) runs its own adaptive barrier update and would silently override the preset.
+    /// option of `base` is kept, except that a monotone preset turns `mehrotra` off:
+    /// Mehrotra's predictor-corrector (the free-space default) runs its own adaptive barrier
+    /// update and would silently override the preset.
     pub fn apply(&self, base: IpoptOptions) -> IpoptOptions {
         let mut options = IpoptOptions {
             hessian: self.hessian(),
@@ -426,9 +531,7 @@ impl IpoptPreset {
             ..base
         };
         if self.mu_strategy() == MuStrategy::Monotone {
-            options
-                .extra
-                .retain(|(name, _)| name != "mehrotra_algorithm");
+            options.mehrotra = false;
         }
         options
     }
@@ -487,17 +590,16 @@ mod preset_tests {
         let base = IpoptOptions {
             tolerance: 1e-9,
             bound_relax_factor: 0.0,
+            mehrotra: true,
             ..IpoptOptions::default()
         }
-        .with_option("mehrotra_algorithm", OptionValue::Str("yes".to_string()))
-        .with_option("mumps_scaling", OptionValue::Int(0));
+        .with_lean_mumps();
         let adaptive = IpoptPreset::ExactAdaptive.apply(base.clone());
         assert_eq!(adaptive.tolerance, 1e-9);
         assert_eq!(adaptive.bound_relax_factor, 0.0);
-        assert_eq!(adaptive.extra.len(), 2);
+        assert!(adaptive.mehrotra && !adaptive.mumps.matrix_scaling);
         let monotone = IpoptPreset::LimitedMemoryMonotoneWarm.apply(base);
-        assert_eq!(monotone.extra.len(), 1);
-        assert_eq!(monotone.extra[0].0, "mumps_scaling");
+        assert!(!monotone.mehrotra && !monotone.mumps.matrix_scaling);
         assert!(monotone.warm_start);
     }
 }
