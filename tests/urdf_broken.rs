@@ -4,7 +4,7 @@
 mod common;
 
 use std::panic::{catch_unwind, AssertUnwindSafe};
-use toppath::robot::{ModelError, RobotModel, UrdfOptions};
+use toppath::robot::{JointRole, LinkRole, ModelElement, ModelError, RobotModel, UrdfOptions};
 
 fn load(file: &str, base: &str, tip: &str) -> Result<RobotModel, ModelError> {
     let path = common::repo_path(&format!("tests/urdf_broken/{file}"));
@@ -92,7 +92,7 @@ fn every_broken_file_gets_its_specific_error() {
     );
     case(
         "unknown_parent_link.urdf",
-        &|e| matches!(e, E::UnknownLink { link, role, .. } if link == "l9" && role.contains("j2")),
+        &|e| matches!(e, E::UnknownLink { link, role, .. } if link == "l9" && *role == LinkRole::ParentOf("j2".into())),
     );
     case(
         "two_parents.urdf",
@@ -108,11 +108,11 @@ fn every_broken_file_gets_its_specific_error() {
     );
     case(
         "nan_origin.urdf",
-        &|e| matches!(e, E::NonFinite { element, field, value, .. } if element.contains("j2") && field == "origin xyz" && value.is_nan()),
+        &|e| matches!(e, E::NonFinite { element, field, value, .. } if *element == ModelElement::Joint("j2".into()) && field == "origin xyz" && value.is_nan()),
     );
     case(
         "infinite_inertia.urdf",
-        &|e| matches!(e, E::NonFinite { element, field, value, .. } if element.contains("l2") && field == "inertia" && value.is_infinite()),
+        &|e| matches!(e, E::NonFinite { element, field, value, .. } if *element == ModelElement::Link("l2".into()) && field == "inertia" && value.is_infinite()),
     );
     case(
         "zero_axis.urdf",
@@ -140,7 +140,11 @@ fn wrong_options_are_reported() {
     use ModelError as E;
     let e = load("valid_reference.urdf", "basis", "l2").unwrap_err();
     assert!(
-        matches!(&e, E::UnknownLink { link, role, .. } if link == "basis" && role == "the base link")
+        matches!(&e, E::UnknownLink { link, role, .. } if link == "basis" && *role == LinkRole::Base)
+    );
+    assert!(
+        e.to_string().contains("link `basis` (the base link)"),
+        "{e}"
     );
     let e = load("valid_reference.urdf", "l2", "l1").unwrap_err();
     assert!(matches!(&e, E::TipNotBelowBase { base, tip, .. } if base == "l2" && tip == "l1"));
@@ -151,13 +155,68 @@ fn wrong_options_are_reported() {
     let path = common::repo_path("tests/urdf_broken/valid_reference.urdf");
     let e = RobotModel::from_urdf_file(&path, &UrdfOptions::new("base", "l2").lock("j7", 0.0))
         .unwrap_err();
-    assert!(matches!(&e, E::UnknownJoint { joint, .. } if joint == "j7"));
+    assert!(
+        matches!(&e, E::UnknownJoint { joint, role, .. } if joint == "j7" && *role == JointRole::Locked)
+    );
+    assert!(e.to_string().contains("named in the locked joints"), "{e}");
     let e = RobotModel::from_urdf_file(
         &path,
         &UrdfOptions::new("base", "l2").gravity(nalgebra::Vector3::new(0.0, f64::NAN, 0.0)),
     )
     .unwrap_err();
-    assert!(matches!(&e, E::NonFinite { field, .. } if field == "gravity"));
+    assert!(
+        matches!(&e, E::NonFinite { element, field, .. } if *element == ModelElement::Options && field == "gravity")
+    );
+    assert!(
+        e.to_string()
+            .contains("the options has the non-finite value NaN in gravity"),
+        "{e}"
+    );
+}
+
+#[test]
+fn roles_and_elements_read_as_before() {
+    // The messages of the typed roles and elements are the texts the errors always had.
+    assert_eq!(LinkRole::Base.to_string(), "the base link");
+    assert_eq!(LinkRole::Tip.to_string(), "the tip link");
+    assert_eq!(
+        LinkRole::ParentOf("j2".into()).to_string(),
+        "the parent of joint `j2`"
+    );
+    assert_eq!(
+        LinkRole::ChildOf("j2".into()).to_string(),
+        "the child of joint `j2`"
+    );
+    assert_eq!(JointRole::Locked.to_string(), "locked joints");
+    assert_eq!(JointRole::LimitOverride.to_string(), "limit overrides");
+    assert_eq!(ModelElement::Link("l2".into()).to_string(), "link `l2`");
+    assert_eq!(ModelElement::Joint("j2".into()).to_string(), "joint `j2`");
+    assert_eq!(ModelElement::Options.to_string(), "the options");
+    assert_eq!(
+        ModelElement::LockedJoint("j1".into()).to_string(),
+        "locked joint `j1`"
+    );
+    let path = common::repo_path("tests/urdf_broken/valid_reference.urdf");
+    let e = RobotModel::from_urdf_file(
+        &path,
+        &UrdfOptions::new("base", "l2").limit_override("j9", Default::default()),
+    )
+    .unwrap_err();
+    assert!(
+        matches!(
+            &e,
+            ModelError::UnknownJoint {
+                role: JointRole::LimitOverride,
+                ..
+            }
+        ),
+        "{e:?}"
+    );
+    assert!(
+        e.to_string()
+            .ends_with("joint `j9` named in the limit overrides does not exist in the description"),
+        "{e}"
+    );
 }
 
 #[test]

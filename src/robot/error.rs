@@ -1,6 +1,74 @@
 //! Errors of loading and validating a robot description.
 
+use std::fmt;
+
 use thiserror::Error;
+
+/// Where the name of a missing link came from.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum LinkRole {
+    /// The base link of the options ([`crate::robot::UrdfOptions::new`]).
+    Base,
+    /// The tip link of the options.
+    Tip,
+    /// The parent link of the joint named here.
+    ParentOf(String),
+    /// The child link of the joint named here.
+    ChildOf(String),
+}
+
+impl fmt::Display for LinkRole {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            LinkRole::Base => f.write_str("the base link"),
+            LinkRole::Tip => f.write_str("the tip link"),
+            LinkRole::ParentOf(joint) => write!(f, "the parent of joint `{joint}`"),
+            LinkRole::ChildOf(joint) => write!(f, "the child of joint `{joint}`"),
+        }
+    }
+}
+
+/// Which option named a missing joint.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum JointRole {
+    /// [`crate::robot::UrdfOptions::lock`].
+    Locked,
+    /// [`crate::robot::UrdfOptions::limit_override`].
+    LimitOverride,
+}
+
+impl fmt::Display for JointRole {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            JointRole::Locked => "locked joints",
+            JointRole::LimitOverride => "limit overrides",
+        })
+    }
+}
+
+/// The element of a description (or of the options) that holds a non-finite number.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum ModelElement {
+    /// The link named here.
+    Link(String),
+    /// The joint named here.
+    Joint(String),
+    /// The options' gravity or base pose.
+    Options,
+    /// The value at which the options lock the joint named here.
+    LockedJoint(String),
+}
+
+impl fmt::Display for ModelElement {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            ModelElement::Link(name) => write!(f, "link `{name}`"),
+            ModelElement::Joint(name) => write!(f, "joint `{name}`"),
+            ModelElement::Options => f.write_str("the options"),
+            ModelElement::LockedJoint(name) => write!(f, "locked joint `{name}`"),
+        }
+    }
+}
 
 /// Why a robot description was rejected. Every variant names the file (or `<string>` for text
 /// given directly) and the offending link, joint or value, and says what to do.
@@ -40,8 +108,8 @@ pub enum ModelError {
         file: String,
         /// The missing link name.
         link: String,
-        /// Where the name came from, e.g. "the base link" or "the parent of joint `j2`".
-        role: String,
+        /// Where the name came from ("the base link", "the parent of joint `j2`", ...).
+        role: LinkRole,
     },
     /// A joint named by the options does not exist.
     #[error("{file}: joint `{joint}` named in the {role} does not exist in the description")]
@@ -51,7 +119,7 @@ pub enum ModelError {
         /// The missing joint name.
         joint: String,
         /// Which option named it ("locked joints", "limit overrides").
-        role: String,
+        role: JointRole,
     },
     /// A link is the child of more than one joint, or the parent relation has a cycle.
     #[error("{file}: link `{link}` closes a kinematic loop ({detail}); URDF must be a tree")]
@@ -172,7 +240,7 @@ pub enum ModelError {
         /// File path.
         file: String,
         /// The element, e.g. "joint `j1`" or "link `l2`".
-        element: String,
+        element: ModelElement,
         /// The field, e.g. "origin xyz".
         field: String,
         /// The value.

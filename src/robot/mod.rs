@@ -13,7 +13,9 @@ mod error;
 mod model;
 mod raw_xml;
 mod urdf;
+mod urdf_tree;
+mod urdf_values;
 
-pub use error::ModelError;
+pub use error::{JointRole, LinkRole, ModelElement, ModelError};
 pub use model::{Body, Frame, FrameId, FrameParent, Joint, JointKind, JointLimits, RobotModel};
 pub use urdf::{LimitOverride, UrdfOptions};

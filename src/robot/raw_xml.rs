@@ -8,6 +8,8 @@
 use std::collections::{HashMap, HashSet};
 use xml::{Element, Xml};
 
+use super::error::ModelError;
+
 /// Presence information for one link.
 #[derive(Debug, Default, Clone)]
 pub(crate) struct RawLink {
@@ -80,4 +82,32 @@ pub(crate) fn inspect(text: &str) -> Result<RawDocument, String> {
         doc.joints.insert(name.to_string(), raw);
     }
     Ok(doc)
+}
+
+/// Checks that the raw document has the elements and attributes urdf-rs would default silently
+/// or reject with a generic message: every `<inertial>` has `<mass>` and `<inertia>`, every
+/// `<limit>` a `velocity`.
+pub(crate) fn check_present(file: &str, raw: &RawDocument) -> Result<(), ModelError> {
+    for name in &raw.link_names {
+        let l = &raw.links[name];
+        if l.inertial && !(l.mass && l.inertia) {
+            let what = if l.mass { "<inertia>" } else { "<mass>" };
+            return Err(ModelError::NonPhysicalInertia {
+                file: file.into(),
+                link: name.clone(),
+                reason: format!("its <inertial> has no {what} element"),
+            });
+        }
+    }
+    for name in &raw.joint_names {
+        let j = &raw.joints[name];
+        if j.limit && !j.limit_attributes.contains("velocity") {
+            return Err(ModelError::MissingLimit {
+                file: file.into(),
+                joint: name.clone(),
+                what: "velocity attribute on <limit>".into(),
+            });
+        }
+    }
+    Ok(())
 }

@@ -1,19 +1,23 @@
 //! The URDF loader: extracts the chain from a base link to a tip link, lumps fixed and locked
 //! subtrees into the moving bodies and validates everything the algorithms rely on.
 //!
-//! Size: slightly over 600 lines; one concept (URDF to an immutable model, with every check it
-//! needs), kept in one file so that each check sits next to the field it validates.
+//! The loader reads as its steps: what urdf-rs hides ([`super::raw_xml`]), the document,
+//! unique names and the link tree ([`super::urdf_tree`]), finite numbers and joint limits
+//! ([`super::urdf_values`]), then the walk of the base's subtree that builds frames, joints
+//! and lumped bodies (this file).
 
-use super::error::ModelError;
-use super::model::{Body, Frame, FrameId, FrameParent, Joint, JointKind, JointLimits, RobotModel};
+use super::error::{JointRole, ModelError};
+use super::model::{Body, Frame, FrameId, FrameParent, Joint, JointKind, RobotModel};
 use super::raw_xml::{self, RawDocument};
+use super::urdf_tree::{Names, Tree};
+use super::urdf_values::{self, chain_limits};
 use crate::spatial::{axis_rotation, rpy_matrix, Inertia, Pose};
 use nalgebra::{Matrix3, Vector3};
 use std::collections::{HashMap, HashSet};
 use std::path::Path;
 
 /// Overrides of some limits of one joint; `None` keeps the value of the description.
-/// Units as in [`JointLimits`].
+/// Units as in [`JointLimits`](super::JointLimits).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct LimitOverride {
     /// Lower position limit.
@@ -32,12 +36,12 @@ pub struct LimitOverride {
 /// no limit overridden, base link at the world origin, gravity `(0, 0, -9.81)` m/s².
 #[derive(Clone, Debug, PartialEq)]
 pub struct UrdfOptions {
-    base: String,
-    tip: String,
-    locked: Vec<(String, f64)>,
-    overrides: Vec<(String, LimitOverride)>,
-    base_pose: Pose<f64>,
-    gravity: Vector3<f64>,
+    pub(super) base: String,
+    pub(super) tip: String,
+    pub(super) locked: Vec<(String, f64)>,
+    pub(super) overrides: Vec<(String, LimitOverride)>,
+    pub(super) base_pose: Pose<f64>,
+    pub(super) gravity: Vector3<f64>,
 }
 
 impl UrdfOptions {
@@ -110,57 +114,6 @@ impl RobotModel {
     }
 }
 
-fn check_finite(file: &str, element: &str, field: &str, values: &[f64]) -> Result<(), ModelError> {
-    match values.iter().find(|v| !v.is_finite()) {
-        Some(&value) => Err(ModelError::NonFinite {
-            file: file.into(),
-            element: element.into(),
-            field: field.into(),
-            value,
-        }),
-        None => Ok(()),
-    }
-}
-
-fn check_not_nan(file: &str, element: &str, field: &str, value: f64) -> Result<(), ModelError> {
-    if value.is_nan() {
-        return Err(ModelError::NonFinite {
-            file: file.into(),
-            element: element.into(),
-            field: field.into(),
-            value,
-        });
-    }
-    Ok(())
-}
-
-/// Checks that the raw document has the elements and attributes urdf-rs would default silently
-/// or reject with a generic message.
-fn check_raw(file: &str, raw: &RawDocument) -> Result<(), ModelError> {
-    for name in &raw.link_names {
-        let l = &raw.links[name];
-        if l.inertial && !(l.mass && l.inertia) {
-            let what = if l.mass { "<inertia>" } else { "<mass>" };
-            return Err(ModelError::NonPhysicalInertia {
-                file: file.into(),
-                link: name.clone(),
-                reason: format!("its <inertial> has no {what} element"),
-            });
-        }
-    }
-    for name in &raw.joint_names {
-        let j = &raw.joints[name];
-        if j.limit && !j.limit_attributes.contains("velocity") {
-            return Err(ModelError::MissingLimit {
-                file: file.into(),
-                joint: name.clone(),
-                what: "velocity attribute on <limit>".into(),
-            });
-        }
-    }
-    Ok(())
-}
-
 fn joint_type_name(t: &urdf_rs::JointType) -> &'static str {
     match t {
         urdf_rs::JointType::Revolute => "revolute",
@@ -215,292 +168,36 @@ fn load(text: &str, file: &str, options: &UrdfOptions) -> Result<RobotModel, Mod
         reason,
     };
     let raw = raw_xml::inspect(text).map_err(|e| parse_err(format!("XML: {e}")))?;
-    check_raw(file, &raw)?;
+    raw_xml::check_present(file, &raw)?;
     let robot = urdf_rs::read_from_string(text).map_err(|e| parse_err(e.to_string()))?;
-
-    // Names are unique.
-    let mut link_index: HashMap<&str, usize> = HashMap::new();
-    for (i, l) in robot.links.iter().enumerate() {
-        if link_index.insert(l.name.as_str(), i).is_some() {
-            return Err(ModelError::DuplicateName {
-                file: file.into(),
-                kind: "link",
-                name: l.name.clone(),
-            });
-        }
-    }
-    let mut joint_index: HashMap<&str, usize> = HashMap::new();
-    for (i, j) in robot.joints.iter().enumerate() {
-        if joint_index.insert(j.name.as_str(), i).is_some() {
-            return Err(ModelError::DuplicateName {
-                file: file.into(),
-                kind: "joint",
-                name: j.name.clone(),
-            });
-        }
-    }
-
-    // Finite numbers everywhere.
-    for l in &robot.links {
-        let el = format!("link `{}`", l.name);
-        let i = &l.inertial;
-        check_finite(file, &el, "inertial origin xyz", &i.origin.xyz[..])?;
-        check_finite(file, &el, "inertial origin rpy", &i.origin.rpy[..])?;
-        check_finite(file, &el, "mass", &[i.mass.value])?;
-        let t = &i.inertia;
-        check_finite(
-            file,
-            &el,
-            "inertia",
-            &[t.ixx, t.ixy, t.ixz, t.iyy, t.iyz, t.izz],
-        )?;
-    }
-    for j in &robot.joints {
-        let el = format!("joint `{}`", j.name);
-        check_finite(file, &el, "origin xyz", &j.origin.xyz[..])?;
-        check_finite(file, &el, "origin rpy", &j.origin.rpy[..])?;
-        check_finite(file, &el, "axis", &j.axis.xyz[..])?;
-        let lim = &j.limit;
-        for (field, v) in [
-            ("limit lower", lim.lower),
-            ("limit upper", lim.upper),
-            ("limit velocity", lim.velocity),
-            ("limit effort", lim.effort),
-        ] {
-            check_not_nan(file, &el, field, v)?;
-        }
-    }
-    let el = "the options".to_string();
-    check_finite(file, &el, "gravity", options.gravity.as_slice())?;
-    check_finite(
+    let names = Names::of(file, &robot)?;
+    urdf_values::check_document(file, &robot)?;
+    urdf_values::check_options(file, options)?;
+    let tree = Tree::of(file, &robot, &names)?;
+    let (base, tip) = tree.base_and_tip(file, &robot, &names, (&options.base, &options.tip))?;
+    let chain: HashSet<usize> = tree
+        .chain(file, &robot, &names, (base, tip))?
+        .into_iter()
+        .collect();
+    let joint_options = JointOptions::of(file, options, &names)?;
+    let mut walk = Walk {
         file,
-        &el,
-        "base pose rotation",
-        options.base_pose.rotation.as_slice(),
-    )?;
-    check_finite(
-        file,
-        &el,
-        "base pose translation",
-        options.base_pose.translation.as_slice(),
-    )?;
-    for (name, v) in &options.locked {
-        check_finite(file, &format!("locked joint `{name}`"), "value", &[*v])?;
-    }
-
-    // Tree structure: parent joint of every link.
-    let mut parent_joint: Vec<Option<usize>> = vec![None; robot.links.len()];
-    for (ji, j) in robot.joints.iter().enumerate() {
-        for (role, name) in [("parent", &j.parent.link), ("child", &j.child.link)] {
-            if !link_index.contains_key(name.as_str()) {
-                return Err(ModelError::UnknownLink {
-                    file: file.into(),
-                    link: name.clone(),
-                    role: format!("the {role} of joint `{}`", j.name),
-                });
-            }
-        }
-        let c = link_index[j.child.link.as_str()];
-        if let Some(other) = parent_joint[c] {
-            return Err(ModelError::Loop {
-                file: file.into(),
-                link: j.child.link.clone(),
-                detail: format!(
-                    "it is the child of both `{}` and `{}`",
-                    robot.joints[other].name, j.name
-                ),
-            });
-        }
-        parent_joint[c] = Some(ji);
-    }
-    let parent_link =
-        |l: usize| parent_joint[l].map(|j| link_index[robot.joints[j].parent.link.as_str()]);
-    // Roots, with cycle detection.
-    let n_links = robot.links.len();
-    let mut root_of = vec![usize::MAX; n_links];
-    for start in 0..n_links {
-        let mut l = start;
-        let mut steps = 0;
-        while let Some(p) = parent_link(l) {
-            l = p;
-            steps += 1;
-            if steps > n_links {
-                let j = parent_joint[start].map_or(String::new(), |j| robot.joints[j].name.clone());
-                return Err(ModelError::Loop {
-                    file: file.into(),
-                    link: robot.links[start].name.clone(),
-                    detail: format!(
-                        "following parent joints from joint `{j}` never reaches a root"
-                    ),
-                });
-            }
-        }
-        root_of[start] = l;
-    }
-    let base = *link_index
-        .get(options.base.as_str())
-        .ok_or_else(|| ModelError::UnknownLink {
-            file: file.into(),
-            link: options.base.clone(),
-            role: "the base link".into(),
-        })?;
-    let tip = *link_index
-        .get(options.tip.as_str())
-        .ok_or_else(|| ModelError::UnknownLink {
-            file: file.into(),
-            link: options.tip.clone(),
-            role: "the tip link".into(),
-        })?;
-    let root = root_of[base];
-    if let Some(other) = (0..n_links).find(|&l| root_of[l] != root) {
-        return Err(ModelError::Disconnected {
-            file: file.into(),
-            link: robot.links[root_of[other]].name.clone(),
-            root: robot.links[root].name.clone(),
-        });
-    }
-
-    // The chain: joints from the base down to the tip.
-    let mut chain: Vec<usize> = Vec::new();
-    let mut l = tip;
-    while l != base {
-        match parent_joint[l] {
-            Some(j) => {
-                chain.push(j);
-                l = link_index[robot.joints[j].parent.link.as_str()];
-            }
-            None => {
-                return Err(ModelError::TipNotBelowBase {
-                    file: file.into(),
-                    base: options.base.clone(),
-                    tip: options.tip.clone(),
-                })
-            }
-        }
-    }
-    chain.reverse();
-    let chain_set: HashSet<usize> = chain.iter().copied().collect();
-
-    // Option names exist.
-    let mut locked: HashMap<&str, f64> = HashMap::new();
-    for (name, v) in &options.locked {
-        if !joint_index.contains_key(name.as_str()) {
-            return Err(ModelError::UnknownJoint {
-                file: file.into(),
-                joint: name.clone(),
-                role: "locked joints".into(),
-            });
-        }
-        locked.insert(name.as_str(), *v);
-    }
-    let mut overrides: HashMap<&str, LimitOverride> = HashMap::new();
-    for (name, o) in &options.overrides {
-        if !joint_index.contains_key(name.as_str()) {
-            return Err(ModelError::UnknownJoint {
-                file: file.into(),
-                joint: name.clone(),
-                role: "limit overrides".into(),
-            });
-        }
-        overrides.insert(name.as_str(), *o);
-    }
-
-    // Children of every link.
-    let mut child_joints: Vec<Vec<usize>> = vec![Vec::new(); n_links];
-    for (ji, j) in robot.joints.iter().enumerate() {
-        child_joints[link_index[j.parent.link.as_str()]].push(ji);
-    }
-
-    // Walk the subtree of the base: frames, joints, lumped inertias.
-    let mut frames: Vec<Frame> = Vec::new();
-    let mut joints: Vec<Joint> = Vec::new();
-    let mut bodies: Vec<Body> = Vec::new();
-    let mut body_has_inertial: Vec<bool> = Vec::new();
-    let mut body_joint_name: Vec<String> = Vec::new();
-    let mut stack: Vec<(usize, FrameParent, Pose<f64>)> =
-        vec![(base, FrameParent::Base, Pose::identity())];
-    while let Some((li, parent, placement)) = stack.pop() {
-        let link = &robot.links[li];
-        frames.push(Frame {
-            name: link.name.clone(),
-            parent,
-            placement,
-        });
-        if raw.links.get(&link.name).is_some_and(|r| r.inertial) {
-            let inertia = link_inertia(link);
-            inertia
-                .check_physical(false)
-                .map_err(|reason| ModelError::NonPhysicalInertia {
-                    file: file.into(),
-                    link: link.name.clone(),
-                    reason,
-                })?;
-            if let FrameParent::Body(b) = parent {
-                bodies[b].inertia = bodies[b].inertia.add(&inertia.transformed(&placement));
-                body_has_inertial[b] = true;
-                if bodies[b].link != link.name {
-                    bodies[b].lumped.push(link.name.clone());
-                }
-            }
-        }
-        // Push children in reverse so that they are visited in document order.
-        for &ji in child_joints[li].iter().rev() {
-            let j = &robot.joints[ji];
-            let child = link_index[j.child.link.as_str()];
-            let origin = origin_pose(&j.origin);
-            let kind = match &j.joint_type {
-                urdf_rs::JointType::Fixed => None,
-                t => match movable_kind(t) {
-                    Some(k) => Some(k),
-                    None => {
-                        return Err(ModelError::UnsupportedJoint {
-                            file: file.into(),
-                            joint: j.name.clone(),
-                            kind: joint_type_name(t).into(),
-                        })
-                    }
-                },
-            };
-            let Some(kind) = kind else {
-                stack.push((child, parent, placement.compose(&origin)));
-                continue;
-            };
-            let axis_raw = Vector3::from(*j.axis.xyz);
-            let norm = axis_raw.norm();
-            if norm < 1e-12 {
-                return Err(ModelError::BadAxis {
-                    file: file.into(),
-                    joint: j.name.clone(),
-                    axis: *j.axis.xyz,
-                });
-            }
-            let axis = axis_raw / norm;
-            let lock = locked.get(j.name.as_str()).copied();
-            if chain_set.contains(&ji) && lock.is_none() {
-                let limits = chain_limits(file, j, kind, &raw, overrides.get(j.name.as_str()))?;
-                joints.push(Joint {
-                    name: j.name.clone(),
-                    kind,
-                    placement: placement.compose(&origin),
-                    axis,
-                    limits,
-                });
-                let b = bodies.len();
-                bodies.push(Body {
-                    link: j.child.link.clone(),
-                    inertia: Inertia::zero(),
-                    lumped: vec![j.child.link.clone()],
-                });
-                body_has_inertial.push(false);
-                body_joint_name.push(j.name.clone());
-                stack.push((child, FrameParent::Body(b), Pose::identity()));
-            } else {
-                let value = lock.unwrap_or(0.0);
-                let motion = joint_motion(kind, &axis, value);
-                stack.push((child, parent, placement.compose(&origin).compose(&motion)));
-            }
-        }
-    }
+        robot: &robot,
+        raw: &raw,
+        names: &names,
+        chain: &chain,
+        options: &joint_options,
+        frames: Vec::new(),
+        joints: Vec::new(),
+        bodies: Vec::new(),
+    };
+    walk.subtree(&tree, base)?;
+    let Walk {
+        frames,
+        joints,
+        bodies,
+        ..
+    } = walk;
     if joints.is_empty() {
         return Err(ModelError::NoMovingJoint {
             file: file.into(),
@@ -508,26 +205,7 @@ fn load(text: &str, file: &str, options: &UrdfOptions) -> Result<RobotModel, Mod
             tip: options.tip.clone(),
         });
     }
-    for (b, body) in bodies.iter().enumerate() {
-        if !body_has_inertial[b] {
-            return Err(ModelError::MissingInertial {
-                file: file.into(),
-                link: body.link.clone(),
-                joint: body_joint_name[b].clone(),
-            });
-        }
-        body.inertia
-            .check_physical(true)
-            .map_err(|reason| ModelError::NonPhysicalInertia {
-                file: file.into(),
-                link: body.link.clone(),
-                reason: if body.lumped.len() > 1 {
-                    format!("{reason} (lumped with {})", body.lumped[1..].join(", "))
-                } else {
-                    reason
-                },
-            })?;
-    }
+    let bodies = check_bodies(file, bodies)?;
     let tip_frame = FrameId(
         frames
             .iter()
@@ -548,76 +226,195 @@ fn load(text: &str, file: &str, options: &UrdfOptions) -> Result<RobotModel, Mod
     })
 }
 
-/// The limits of a chain joint: from the description, overridden, validated.
-fn chain_limits(
-    file: &str,
-    j: &urdf_rs::Joint,
-    kind: JointKind,
-    raw: &RawDocument,
-    ov: Option<&LimitOverride>,
-) -> Result<JointLimits, ModelError> {
-    let ov = ov.copied().unwrap_or_default();
-    let rj = raw.joints.get(&j.name);
-    let has = |attr: &str| rj.is_some_and(|r| r.limit && r.limit_attributes.contains(attr));
-    let missing = |what: &str| ModelError::MissingLimit {
-        file: file.into(),
-        joint: j.name.clone(),
-        what: what.into(),
-    };
-    let pick = |attr: &str, written: f64, over: Option<f64>| -> Option<f64> {
-        over.or(if has(attr) { Some(written) } else { None })
-    };
-    let (lower, upper) = match kind {
-        JointKind::Continuous => (
-            ov.lower.unwrap_or(f64::NEG_INFINITY),
-            ov.upper.unwrap_or(f64::INFINITY),
-        ),
-        JointKind::Revolute | JointKind::Prismatic => {
-            let lower = pick("lower", j.limit.lower, ov.lower);
-            let upper = pick("upper", j.limit.upper, ov.upper);
-            match (lower, upper) {
-                (Some(l), Some(u)) => (l, u),
-                _ if !rj.is_some_and(|r| r.limit) && ov == LimitOverride::default() => {
-                    return Err(missing("<limit> element"))
-                }
-                (None, _) => return Err(missing("lower position limit")),
-                (_, None) => return Err(missing("upper position limit")),
+/// The locked values and limit overrides of the options, by joint name (each a joint of the
+/// document).
+struct JointOptions<'o> {
+    locked: HashMap<&'o str, f64>,
+    overrides: HashMap<&'o str, LimitOverride>,
+}
+
+impl<'o> JointOptions<'o> {
+    /// # Errors
+    /// [`ModelError::UnknownJoint`].
+    fn of(file: &str, options: &'o UrdfOptions, names: &Names<'_>) -> Result<Self, ModelError> {
+        let unknown = |joint: &str, role: JointRole| ModelError::UnknownJoint {
+            file: file.into(),
+            joint: joint.to_string(),
+            role,
+        };
+        let mut locked = HashMap::new();
+        for (name, v) in &options.locked {
+            if !names.joints.contains_key(name.as_str()) {
+                return Err(unknown(name, JointRole::Locked));
+            }
+            locked.insert(name.as_str(), *v);
+        }
+        let mut overrides = HashMap::new();
+        for (name, o) in &options.overrides {
+            if !names.joints.contains_key(name.as_str()) {
+                return Err(unknown(name, JointRole::LimitOverride));
+            }
+            overrides.insert(name.as_str(), *o);
+        }
+        Ok(Self { locked, overrides })
+    }
+}
+
+/// A moving body being built: the body, whether one of its links has an `<inertial>`, and
+/// the joint that moves it.
+struct BodyInProgress {
+    body: Body,
+    has_inertial: bool,
+    joint: String,
+}
+
+/// The walk of the base's subtree: frames, chain joints and bodies with lumped inertias.
+struct Walk<'w> {
+    file: &'w str,
+    robot: &'w urdf_rs::Robot,
+    raw: &'w RawDocument,
+    names: &'w Names<'w>,
+    chain: &'w HashSet<usize>,
+    options: &'w JointOptions<'w>,
+    frames: Vec<Frame>,
+    joints: Vec<Joint>,
+    bodies: Vec<BodyInProgress>,
+}
+
+/// A link to visit: its index, the frame it moves with and its placement in that frame.
+type Visit = (usize, FrameParent, Pose<f64>);
+
+impl Walk<'_> {
+    /// Visits the subtree of link `base` depth first, children in document order.
+    fn subtree(&mut self, tree: &Tree, base: usize) -> Result<(), ModelError> {
+        let mut stack: Vec<Visit> = vec![(base, FrameParent::Base, Pose::identity())];
+        while let Some((li, parent, placement)) = stack.pop() {
+            self.link(li, parent, placement)?;
+            // Push children in reverse so that they are visited in document order.
+            for &ji in tree.child_joints[li].iter().rev() {
+                stack.push(self.child(ji, parent, placement)?);
             }
         }
-    };
-    let velocity =
-        pick("velocity", j.limit.velocity, ov.velocity).ok_or_else(|| missing("velocity limit"))?;
-    let effort =
-        pick("effort", j.limit.effort, ov.effort).ok_or_else(|| missing("effort limit"))?;
-    let el = format!("joint `{}`", j.name);
-    for (field, v) in [
-        ("lower limit", lower),
-        ("upper limit", upper),
-        ("velocity limit", velocity),
-        ("effort limit", effort),
-    ] {
-        check_not_nan(file, &el, field, v)?;
+        Ok(())
     }
-    let invalid = |reason: String| ModelError::InvalidLimit {
-        file: file.into(),
-        joint: j.name.clone(),
-        reason,
-    };
-    if lower > upper {
-        return Err(invalid(format!("lower {lower} is above upper {upper}")));
+
+    /// Link `li`'s frame, and its inertia lumped into the body it moves with.
+    fn link(
+        &mut self,
+        li: usize,
+        parent: FrameParent,
+        placement: Pose<f64>,
+    ) -> Result<(), ModelError> {
+        let link = &self.robot.links[li];
+        self.frames.push(Frame {
+            name: link.name.clone(),
+            parent,
+            placement,
+        });
+        if !self.raw.links.get(&link.name).is_some_and(|r| r.inertial) {
+            return Ok(());
+        }
+        let inertia = link_inertia(link);
+        inertia
+            .check_physical(false)
+            .map_err(|reason| ModelError::NonPhysicalInertia {
+                file: self.file.into(),
+                link: link.name.clone(),
+                reason,
+            })?;
+        if let FrameParent::Body(b) = parent {
+            let b = &mut self.bodies[b];
+            b.body.inertia = b.body.inertia.add(&inertia.transformed(&placement));
+            b.has_inertial = true;
+            if b.body.link != link.name {
+                b.body.lumped.push(link.name.clone());
+            }
+        }
+        Ok(())
     }
-    if velocity <= 0.0 {
-        return Err(invalid(format!(
-            "velocity limit {velocity} is not positive"
-        )));
+
+    /// The child link of joint `ji` (of a link moving with `parent` at `placement`) to visit:
+    /// a chain joint starts a new body, a fixed or locked joint moves its child rigidly.
+    fn child(
+        &mut self,
+        ji: usize,
+        parent: FrameParent,
+        placement: Pose<f64>,
+    ) -> Result<Visit, ModelError> {
+        let j = &self.robot.joints[ji];
+        let child = self.names.links[j.child.link.as_str()];
+        let origin = origin_pose(&j.origin);
+        let kind = match &j.joint_type {
+            urdf_rs::JointType::Fixed => return Ok((child, parent, placement.compose(&origin))),
+            t => movable_kind(t).ok_or_else(|| ModelError::UnsupportedJoint {
+                file: self.file.into(),
+                joint: j.name.clone(),
+                kind: joint_type_name(t).into(),
+            })?,
+        };
+        let axis_raw = Vector3::from(*j.axis.xyz);
+        let norm = axis_raw.norm();
+        if norm < 1e-12 {
+            return Err(ModelError::BadAxis {
+                file: self.file.into(),
+                joint: j.name.clone(),
+                axis: *j.axis.xyz,
+            });
+        }
+        let axis = axis_raw / norm;
+        let lock = self.options.locked.get(j.name.as_str()).copied();
+        if !self.chain.contains(&ji) || lock.is_some() {
+            let motion = joint_motion(kind, &axis, lock.unwrap_or(0.0));
+            return Ok((child, parent, placement.compose(&origin).compose(&motion)));
+        }
+        let overrides = self.options.overrides.get(j.name.as_str());
+        let limits = chain_limits(self.file, j, kind, self.raw, overrides)?;
+        self.joints.push(Joint {
+            name: j.name.clone(),
+            kind,
+            placement: placement.compose(&origin),
+            axis,
+            limits,
+        });
+        let b = self.bodies.len();
+        self.bodies.push(BodyInProgress {
+            body: Body {
+                link: j.child.link.clone(),
+                inertia: Inertia::zero(),
+                lumped: vec![j.child.link.clone()],
+            },
+            has_inertial: false,
+            joint: j.name.clone(),
+        });
+        Ok((child, FrameParent::Body(b), Pose::identity()))
     }
-    if effort <= 0.0 {
-        return Err(invalid(format!("effort limit {effort} is not positive")));
+}
+
+/// Every moving body has an `<inertial>` in one of its links, and a physical lumped inertia.
+///
+/// # Errors
+/// [`ModelError::MissingInertial`], [`ModelError::NonPhysicalInertia`].
+fn check_bodies(file: &str, bodies: Vec<BodyInProgress>) -> Result<Vec<Body>, ModelError> {
+    for b in &bodies {
+        let body = &b.body;
+        if !b.has_inertial {
+            return Err(ModelError::MissingInertial {
+                file: file.into(),
+                link: body.link.clone(),
+                joint: b.joint.clone(),
+            });
+        }
+        body.inertia
+            .check_physical(true)
+            .map_err(|reason| ModelError::NonPhysicalInertia {
+                file: file.into(),
+                link: body.link.clone(),
+                reason: if body.lumped.len() > 1 {
+                    format!("{reason} (lumped with {})", body.lumped[1..].join(", "))
+                } else {
+                    reason
+                },
+            })?;
     }
-    Ok(JointLimits {
-        lower,
-        upper,
-        velocity,
-        effort,
-    })
+    Ok(bodies.into_iter().map(|b| b.body).collect())
 }

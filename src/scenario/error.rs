@@ -167,11 +167,30 @@ pub(crate) struct Source<'a> {
 }
 
 impl<'a> Source<'a> {
+    /// `text` parsed for its spans (no spans when it is not valid TOML).
     pub fn new(text: &'a str, file: &'a str) -> Self {
         Self {
             text,
             file,
             doc: DeTable::parse(text).ok(),
+        }
+    }
+
+    /// `text` with the tree `doc` already parsed from it.
+    pub fn with_doc(text: &'a str, file: &'a str, doc: Spanned<DeTable<'a>>) -> Self {
+        Self {
+            text,
+            file,
+            doc: Some(doc),
+        }
+    }
+
+    /// `text` that is not valid TOML (errors have no field paths).
+    pub fn unparsed(text: &'a str, file: &'a str) -> Self {
+        Self {
+            text,
+            file,
+            doc: None,
         }
     }
 

@@ -45,6 +45,7 @@ pub mod file;
 mod output;
 mod resolve;
 mod result;
+mod settings;
 mod solve;
 
 use std::path::Path;
@@ -55,6 +56,7 @@ pub use output::{
     motion_file_name, uncertified_motion_file_name, UncertifiedMotions, WrittenOutputs,
 };
 pub use result::{RobotResult, RobotStatus, SampleError, ScenarioResult};
+pub use settings::ScenarioSetting;
 pub use solve::{PairIntervals, Phase, ProgressEvent, RobotCheck, ScenarioCheck};
 
 use crate::collision::CollisionSettings;

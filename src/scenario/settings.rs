@@ -1,0 +1,109 @@
+//! The settings of a scenario that a caller may change after reading it, and the one check
+//! per quantity that the resolver uses for the file's values.
+
+/// A setting of a validated [`super::Scenario`] that can be changed after reading it; each is one
+/// field of the scenario file (its [`ScenarioSetting::field`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+pub enum ScenarioSetting {
+    /// `problem.intervals`: the number of path intervals `N`, 2 to 100000.
+    Intervals,
+    /// `problem.eps`: the default minimal distance of every body–obstacle pair (m, >= 0).
+    Eps,
+    /// `problem.gamma_t`: the weight of the cumulative time (>= 0).
+    GammaT,
+    /// `problem.gamma_e`: the weight of the energy (>= 0).
+    GammaE,
+    /// `solver.max_iterations`: Ipopt's iteration limit, 1 to 1000000.
+    MaxIterations,
+    /// `solver.print_level`: Ipopt's print level, 0 (silent) to 12.
+    PrintLevel,
+}
+
+impl ScenarioSetting {
+    /// The field path of the setting in the scenario file, e.g. `problem.intervals`.
+    pub fn field(self) -> &'static str {
+        match self {
+            ScenarioSetting::Intervals => "problem.intervals",
+            ScenarioSetting::Eps => "problem.eps",
+            ScenarioSetting::GammaT => "problem.gamma_t",
+            ScenarioSetting::GammaE => "problem.gamma_e",
+            ScenarioSetting::MaxIterations => "solver.max_iterations",
+            ScenarioSetting::PrintLevel => "solver.print_level",
+        }
+    }
+}
+
+impl std::fmt::Display for ScenarioSetting {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.field())
+    }
+}
+
+/// The checks of the settings: the value to store, or why it is refused (the message the
+/// error gives after the field). Integers are taken as `i128` so that both the file's `i64`
+/// and a caller's `usize` are checked without a conversion that could wrap.
+pub(crate) mod check {
+    /// Largest number of path intervals `N`.
+    pub const MAX_INTERVALS: i128 = 100_000;
+    /// Largest Ipopt iteration limit.
+    pub const MAX_ITERATIONS: i128 = 1_000_000;
+    /// Largest Ipopt print level.
+    pub const MAX_PRINT_LEVEL: i128 = 12;
+
+    /// `v` (a `what`, e.g. "tolerance") must be finite and > 0.
+    pub fn positive(v: f64, what: &str) -> Result<f64, String> {
+        if v.is_finite() && v > 0.0 {
+            Ok(v)
+        } else {
+            Err(format!("{what} {v} must be a finite number > 0"))
+        }
+    }
+
+    /// `v` (a `what`, e.g. "margin") must be finite and >= 0.
+    pub fn non_negative(v: f64, what: &str) -> Result<f64, String> {
+        if v.is_finite() && v >= 0.0 {
+            Ok(v)
+        } else {
+            Err(format!("{what} {v} must be a finite number >= 0"))
+        }
+    }
+
+    /// `problem.intervals`: 2 to [`MAX_INTERVALS`].
+    pub fn intervals(n: i128) -> Result<usize, String> {
+        if n < 2 {
+            return Err(format!("N = {n}: at least 2 path intervals are needed"));
+        }
+        if n > MAX_INTERVALS {
+            return Err(format!("N = {n} is too large (at most {MAX_INTERVALS})"));
+        }
+        Ok(n as usize)
+    }
+
+    /// `problem.eps` (m): finite, >= 0.
+    pub fn eps(v: f64) -> Result<f64, String> {
+        non_negative(v, "eps")
+    }
+
+    /// `problem.gamma_t`, `problem.gamma_e`: finite, >= 0.
+    pub fn weight(v: f64) -> Result<f64, String> {
+        non_negative(v, "weight")
+    }
+
+    /// `solver.max_iterations`: 1 to [`MAX_ITERATIONS`].
+    pub fn max_iterations(m: i128) -> Result<usize, String> {
+        if (1..=MAX_ITERATIONS).contains(&m) {
+            Ok(m as usize)
+        } else {
+            Err(format!("{m} must be between 1 and {MAX_ITERATIONS}"))
+        }
+    }
+
+    /// `solver.print_level`: 0 to [`MAX_PRINT_LEVEL`].
+    pub fn print_level(l: i128) -> Result<u8, String> {
+        if (0..=MAX_PRINT_LEVEL).contains(&l) {
+            Ok(l as u8)
+        } else {
+            Err(format!("{l} must be between 0 and {MAX_PRINT_LEVEL}"))
+        }
+    }
+}
