@@ -155,7 +155,9 @@ fn solve(
         Err(e) => return fail(&e),
     };
     if verbose {
-        scenario.set_print_level(5);
+        if let Err(e) = scenario.set_print_level(5) {
+            return fail(&e);
+        }
     }
     let out = out.unwrap_or_else(|| Path::new("out").join(scenario.name()));
     if !quiet {

@@ -224,7 +224,7 @@ pub unsafe extern "C" fn toppath_problem_from_string(
         } else {
             str_arg(file_label, "file_label")?
         };
-        let problem = Problem::from_text(text.to_string(), Path::new(base_dir), label)?;
+        let problem = Problem::from_text(text, Path::new(base_dir), label)?;
         hand_out(problem, out);
         Ok(())
     })
@@ -247,8 +247,8 @@ pub unsafe extern "C" fn toppath_problem_destroy(problem: *mut ToppathProblem) {
 }
 
 // ------------------------------------------------------------------------------------------
-// Options. Each is validated by the scenario's own checks at once; on failure
-// (TOPPATH_CODE_INVALID_ARGUMENT) the handle keeps its settings and results.
+// Options. Each is validated at once by the scenario's setter (the check the file's value
+// gets); on failure (TOPPATH_CODE_INVALID_ARGUMENT) the handle keeps its settings and results.
 
 /// Sets a scenario option (the shared body of the setters).
 ///
@@ -257,22 +257,9 @@ pub unsafe extern "C" fn toppath_problem_destroy(problem: *mut ToppathProblem) {
 unsafe fn set_option(
     function: &str,
     problem: *mut ToppathProblem,
-    option: impl FnOnce() -> Result<ScenarioOption, CapiError>,
+    option: ScenarioOption,
 ) -> ToppathCode {
-    guard(function, || {
-        let p = problem_mut(problem)?;
-        p.set_option(option()?)
-    })
-}
-
-/// A `size_t` option as the file's integer.
-fn integer_option(value: usize, what: &str) -> Result<i64, CapiError> {
-    i64::try_from(value).map_err(|_| {
-        CapiError::new(
-            ToppathCode::InvalidArgument,
-            format!("{what} = {value} is too large"),
-        )
-    })
+    guard(function, || problem_mut(problem)?.set_option(option))
 }
 
 /// Sets the number of path intervals `N` (the file's `problem.intervals`; 2 to 100000) of
@@ -288,9 +275,11 @@ pub unsafe extern "C" fn toppath_set_intervals(
     problem: *mut ToppathProblem,
     intervals: usize,
 ) -> ToppathCode {
-    set_option("toppath_set_intervals", problem, || {
-        integer_option(intervals, "intervals").map(ScenarioOption::Intervals)
-    })
+    set_option(
+        "toppath_set_intervals",
+        problem,
+        ScenarioOption::Intervals(intervals),
+    )
 }
 
 /// Sets the default minimal distance `eps` (m, >= 0) of every body–obstacle pair (the file's
@@ -302,7 +291,7 @@ pub unsafe extern "C" fn toppath_set_intervals(
 /// `problem` is NULL or a live handle.
 #[no_mangle]
 pub unsafe extern "C" fn toppath_set_eps(problem: *mut ToppathProblem, eps: f64) -> ToppathCode {
-    set_option("toppath_set_eps", problem, || Ok(ScenarioOption::Eps(eps)))
+    set_option("toppath_set_eps", problem, ScenarioOption::Eps(eps))
 }
 
 /// Sets the weight `gamma_t` (>= 0) of the cumulative time in the collision objective (the
@@ -317,9 +306,11 @@ pub unsafe extern "C" fn toppath_set_gamma_t(
     problem: *mut ToppathProblem,
     gamma_t: f64,
 ) -> ToppathCode {
-    set_option("toppath_set_gamma_t", problem, || {
-        Ok(ScenarioOption::GammaT(gamma_t))
-    })
+    set_option(
+        "toppath_set_gamma_t",
+        problem,
+        ScenarioOption::GammaT(gamma_t),
+    )
 }
 
 /// Sets the weight `gamma_e` (>= 0) of the energy in the collision objective (the file's
@@ -334,9 +325,11 @@ pub unsafe extern "C" fn toppath_set_gamma_e(
     problem: *mut ToppathProblem,
     gamma_e: f64,
 ) -> ToppathCode {
-    set_option("toppath_set_gamma_e", problem, || {
-        Ok(ScenarioOption::GammaE(gamma_e))
-    })
+    set_option(
+        "toppath_set_gamma_e",
+        problem,
+        ScenarioOption::GammaE(gamma_e),
+    )
 }
 
 /// Sets Ipopt's iteration limit `max_iter` (1 to 1000000) of every solve (the file's
@@ -351,9 +344,11 @@ pub unsafe extern "C" fn toppath_set_max_iterations(
     problem: *mut ToppathProblem,
     max_iterations: usize,
 ) -> ToppathCode {
-    set_option("toppath_set_max_iterations", problem, || {
-        integer_option(max_iterations, "max_iterations").map(ScenarioOption::MaxIterations)
-    })
+    set_option(
+        "toppath_set_max_iterations",
+        problem,
+        ScenarioOption::MaxIterations(max_iterations),
+    )
 }
 
 /// Sets Ipopt's `print_level` (0 silent to 12; Ipopt's log goes to standard output) of every
@@ -368,9 +363,8 @@ pub unsafe extern "C" fn toppath_set_print_level(
     problem: *mut ToppathProblem,
     print_level: c_int,
 ) -> ToppathCode {
-    guard("toppath_set_print_level", || {
-        problem_mut(problem)?.set_print_level(print_level)
-    })
+    let option = ScenarioOption::PrintLevel(i64::from(print_level));
+    set_option("toppath_set_print_level", problem, option)
 }
 
 // ------------------------------------------------------------------------------------------

@@ -1,16 +1,10 @@
 //! The safe side of the C API: a validated scenario, the options a C caller set on it, and the
 //! outcome of its last solve. No raw pointer reaches this module.
 //!
-//! The scenario API has no setters for its problem settings (only
-//! [`Scenario::set_print_level`]), so an option is applied to the scenario *text*: the value is
-//! written in place into the `[problem]` or `[solver]` table with `toml_edit` (every other
-//! line keeps its position and comments) and the edited text is validated again by
-//! [`Scenario::from_str`]. The scenario's own checks are thus the only ones, and an error still
-//! points into the caller's file.
+//! An option goes through the scenario's validated setter ([`Scenario::set_intervals`], ...),
+//! which checks it with the check the file's value gets; the scenario is not read again.
 
-use std::path::{Path, PathBuf};
-
-use toml_edit::{DocumentMut, Item, Value};
+use std::path::Path;
 
 use super::codes::{ToppathCode, ToppathStatus};
 use super::last_error::CapiError;
@@ -24,11 +18,11 @@ use crate::topp::{controller_times, JointState, MotionEvaluator};
 /// would exhaust memory): 10⁷, e.g. 10 s at 1 MHz.
 pub(crate) const MAX_SAMPLES: usize = 10_000_000;
 
-/// An option of the scenario file that the C API sets.
+/// An option of the scenario that the C API sets, with its value.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) enum ScenarioOption {
     /// `problem.intervals`: `N`.
-    Intervals(i64),
+    Intervals(usize),
     /// `problem.eps` (m): the default minimal distance (per-pair `problem.pairs` entries keep
     /// theirs).
     Eps(f64),
@@ -37,35 +31,9 @@ pub(crate) enum ScenarioOption {
     /// `problem.gamma_e`.
     GammaE(f64),
     /// `solver.max_iterations`.
-    MaxIterations(i64),
-}
-
-impl ScenarioOption {
-    /// The table and the key of the option in the file.
-    fn key(self) -> (&'static str, &'static str) {
-        match self {
-            ScenarioOption::Intervals(_) => ("problem", "intervals"),
-            ScenarioOption::Eps(_) => ("problem", "eps"),
-            ScenarioOption::GammaT(_) => ("problem", "gamma_t"),
-            ScenarioOption::GammaE(_) => ("problem", "gamma_e"),
-            ScenarioOption::MaxIterations(_) => ("solver", "max_iterations"),
-        }
-    }
-
-    fn value(self) -> Value {
-        match self {
-            ScenarioOption::Intervals(v) | ScenarioOption::MaxIterations(v) => Value::from(v),
-            ScenarioOption::Eps(v) | ScenarioOption::GammaT(v) | ScenarioOption::GammaE(v) => {
-                Value::from(v)
-            }
-        }
-    }
-
-    /// The field path the scenario's errors use, e.g. `problem.intervals`.
-    fn field(self) -> String {
-        let (table, key) = self.key();
-        format!("{table}.{key}")
-    }
+    MaxIterations(usize),
+    /// `solver.print_level`.
+    PrintLevel(i64),
 }
 
 /// Where the last solve stands.
@@ -82,15 +50,7 @@ enum SolveState {
 /// The content of a `ToppathProblem` handle.
 #[derive(Debug)]
 pub(crate) struct Problem {
-    /// The scenario text as given.
-    text: String,
-    base_dir: PathBuf,
-    label: String,
-    /// Options set so far, in the order set; a later value of the same key replaces the
-    /// earlier one.
-    options: Vec<ScenarioOption>,
-    print_level: Option<u8>,
-    /// `text` with `options` applied, validated, with `print_level` applied.
+    /// The scenario with the options set so far.
     scenario: Scenario,
     state: SolveState,
 }
@@ -99,72 +59,36 @@ impl Problem {
     /// Reads and validates the scenario file at `path` (relative paths in it are relative to
     /// its folder), as [`Scenario::from_path`] does.
     pub fn from_file(path: &Path) -> Result<Problem, CapiError> {
-        let label = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|e| {
-            scenario_error(ScenarioError::Read {
-                file: label.clone(),
-                reason: e.to_string(),
-            })
-        })?;
-        let base_dir = path.parent().unwrap_or(Path::new("."));
-        Problem::from_text(text, base_dir, &label)
+        let scenario = Scenario::from_path(path).map_err(scenario_error)?;
+        Ok(Problem::new(scenario))
     }
 
     /// Validates scenario `text` (see [`Scenario::from_str`]).
-    pub fn from_text(text: String, base_dir: &Path, label: &str) -> Result<Problem, CapiError> {
-        let scenario = Scenario::from_str(&text, base_dir, label).map_err(scenario_error)?;
-        Ok(Problem {
-            text,
-            base_dir: base_dir.to_path_buf(),
-            label: label.to_string(),
-            options: Vec::new(),
-            print_level: None,
+    pub fn from_text(text: &str, base_dir: &Path, label: &str) -> Result<Problem, CapiError> {
+        let scenario = Scenario::from_str(text, base_dir, label).map_err(scenario_error)?;
+        Ok(Problem::new(scenario))
+    }
+
+    fn new(scenario: Scenario) -> Problem {
+        Problem {
             scenario,
             state: SolveState::NotSolved,
-        })
-    }
-
-    /// Sets `option`, validating the scenario with it; discards the results of an earlier
-    /// solve. On error nothing changes.
-    pub fn set_option(&mut self, option: ScenarioOption) -> Result<(), CapiError> {
-        let mut options: Vec<ScenarioOption> = self
-            .options
-            .iter()
-            .copied()
-            .filter(|o| o.key() != option.key())
-            .collect();
-        options.push(option);
-        let text = edited_text(&self.text, &options)?;
-        let mut scenario = Scenario::from_str(&text, &self.base_dir, &self.label).map_err(|e| {
-            if e.field() == Some(option.field().as_str()) {
-                CapiError::new(ToppathCode::InvalidArgument, e.to_string())
-            } else {
-                scenario_error(e)
-            }
-        })?;
-        if let Some(level) = self.print_level {
-            scenario.set_print_level(level);
         }
-        self.options = options;
-        self.scenario = scenario;
-        self.state = SolveState::NotSolved;
-        Ok(())
     }
 
-    /// Sets Ipopt's print level (0..=12) of every solve; discards the results of an earlier
-    /// solve.
-    pub fn set_print_level(&mut self, level: i32) -> Result<(), CapiError> {
-        let level = u8::try_from(level)
-            .ok()
-            .filter(|l| *l <= 12)
-            .ok_or_else(|| {
-                CapiError::new(
-                    ToppathCode::InvalidArgument,
-                    format!("print level {level} must be between 0 and 12"),
-                )
-            })?;
-        self.scenario.set_print_level(level);
-        self.print_level = Some(level);
+    /// Sets `option` through the scenario's validated setter; discards the results of an
+    /// earlier solve. On error (`InvalidArgument`, the setter's message) nothing changes.
+    pub fn set_option(&mut self, option: ScenarioOption) -> Result<(), CapiError> {
+        let s = &mut self.scenario;
+        match option {
+            ScenarioOption::Intervals(n) => s.set_intervals(n),
+            ScenarioOption::Eps(v) => s.set_eps(v),
+            ScenarioOption::GammaT(v) => s.set_gamma_t(v),
+            ScenarioOption::GammaE(v) => s.set_gamma_e(v),
+            ScenarioOption::MaxIterations(m) => s.set_max_iterations(m),
+            ScenarioOption::PrintLevel(l) => s.set_print_level(l),
+        }
+        .map_err(|e| CapiError::new(ToppathCode::InvalidArgument, e.to_string()))?;
         self.state = SolveState::NotSolved;
         Ok(())
     }
@@ -378,69 +302,4 @@ fn scenario_error(e: ScenarioError) -> CapiError {
         ErrorClass::Output => ToppathCode::Internal,
     };
     CapiError::new(code, e.to_string())
-}
-
-/// `text` with `options` written into its tables, values replaced in place (keeping their
-/// comments), missing keys and tables added.
-fn edited_text(text: &str, options: &[ScenarioOption]) -> Result<String, CapiError> {
-    // The text was validated as TOML when the problem was created.
-    let internal = |why: String| CapiError::new(ToppathCode::Internal, why);
-    let mut doc: DocumentMut = text
-        .parse()
-        .map_err(|e| internal(format!("cannot edit the scenario text: {e}")))?;
-    for option in options {
-        let (table, key) = option.key();
-        let table = doc
-            .as_table_mut()
-            .entry(table)
-            .or_insert_with(toml_edit::table)
-            .as_table_like_mut()
-            .ok_or_else(|| internal(format!("`{table}` of the scenario is not a table")))?;
-        if key == "gamma_e" {
-            // The file may spell it with its alias; both would be a duplicate field.
-            table.remove("gamma_E");
-        }
-        let mut value = option.value();
-        match table.get_mut(key) {
-            Some(Item::Value(old)) => {
-                *value.decor_mut() = old.decor().clone();
-                *old = value;
-            }
-            Some(item) => *item = Item::Value(value),
-            None => {
-                table.insert(key, Item::Value(value));
-            }
-        }
-    }
-    Ok(doc.to_string())
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn edits_keep_every_other_line_and_the_comments() {
-        let text = "version = 1\n# robots\n[problem]\nintervals = 50 # N\ngamma_E = 1.0\n";
-        let edited = edited_text(
-            text,
-            &[
-                ScenarioOption::Intervals(20),
-                ScenarioOption::GammaE(0.5),
-                ScenarioOption::MaxIterations(7),
-            ],
-        )
-        .unwrap();
-        assert_eq!(
-            edited,
-            "version = 1\n# robots\n[problem]\nintervals = 20 # N\ngamma_e = 0.5\n\n\
-             [solver]\nmax_iterations = 7\n"
-        );
-        let inline = edited_text(
-            "version = 1\nproblem = { eps = 0.02 }\n",
-            &[ScenarioOption::Eps(0.03)],
-        )
-        .unwrap();
-        assert_eq!(inline, "version = 1\nproblem = { eps = 0.03 }\n");
-    }
 }

@@ -11,6 +11,8 @@ use thiserror::Error;
 use toml::de::{DeTable, DeValue};
 use toml::Spanned;
 
+use super::settings::ScenarioSetting;
+
 /// `field: ` or nothing for an empty field path.
 fn field_prefix(field: &str) -> String {
     if field.is_empty() {
@@ -83,6 +85,18 @@ pub enum ScenarioError {
         /// What is wrong and what to do.
         message: String,
     },
+    /// A value given to a setter of [`crate::scenario::Scenario`] (not read from the file) is
+    /// out of its range; the same value in the file gives [`ScenarioError::Invalid`] at its
+    /// line.
+    #[error("{setting}: {reason}")]
+    InvalidValue {
+        /// The setting, by its field in the file (e.g. `problem.intervals`).
+        setting: ScenarioSetting,
+        /// The value given, as written by Rust's `Display`.
+        value: String,
+        /// What is wrong and what range is allowed.
+        reason: String,
+    },
     /// The problem of a robot has no solution, found before solving (path not admissible under
     /// the limits).
     #[error("{location}: {field}: robot `{robot}`: {message}")]
@@ -120,7 +134,8 @@ impl ScenarioError {
         match self {
             ScenarioError::Read { .. }
             | ScenarioError::Parse { .. }
-            | ScenarioError::Invalid { .. } => ErrorClass::Input,
+            | ScenarioError::Invalid { .. }
+            | ScenarioError::InvalidValue { .. } => ErrorClass::Input,
             ScenarioError::Infeasible { .. } => ErrorClass::Infeasible,
             ScenarioError::Solver { .. } => ErrorClass::Solver,
             ScenarioError::Output { .. } => ErrorClass::Output,
@@ -153,6 +168,7 @@ impl ScenarioError {
             ScenarioError::Parse { field, .. }
             | ScenarioError::Invalid { field, .. }
             | ScenarioError::Infeasible { field, .. } => Some(field),
+            ScenarioError::InvalidValue { setting, .. } => Some(setting.field()),
             _ => None,
         }
     }

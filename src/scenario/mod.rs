@@ -266,10 +266,6 @@ impl Scenario {
         &self.output
     }
 
-    /// Sets Ipopt's `print_level` (0..=12) of every solve, e.g. 5 for `--verbose`.
-    pub fn set_print_level(&mut self, level: u8) {
-        let level = level.min(12);
-        self.collision.ipopt.print_level = level;
-        self.free_space.ipopt.print_level = level;
-    }
+    // The validated setters (`set_intervals`, `set_eps`, `set_gamma_t`, `set_gamma_e`,
+    // `set_max_iterations`, `set_print_level`) are in settings.rs, next to their checks.
 }

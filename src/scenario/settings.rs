@@ -1,7 +1,11 @@
-//! The settings of a scenario that a caller may change after reading it, and the one check
-//! per quantity that the resolver uses for the file's values.
+//! Validated setters of a scenario's problem and solver settings, and the one check per
+//! quantity that both the resolver (values from the file, errors at their file:line) and the
+//! setters (values from a caller, [`ScenarioError::InvalidValue`]) use.
 
-/// A setting of a validated [`super::Scenario`] that can be changed after reading it; each is one
+use super::{Scenario, ScenarioError};
+use crate::topp::GridSpec;
+
+/// A setting of a validated [`Scenario`] that can be changed after reading it; each is one
 /// field of the scenario file (its [`ScenarioSetting::field`]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
 pub enum ScenarioSetting {
@@ -105,5 +109,96 @@ pub(crate) mod check {
         } else {
             Err(format!("{l} must be between 0 and {MAX_PRINT_LEVEL}"))
         }
+    }
+}
+
+/// The value of `setting` checked, or the caller's error naming it.
+fn checked<T>(
+    setting: ScenarioSetting,
+    value: impl std::fmt::Display,
+    result: Result<T, String>,
+) -> Result<T, ScenarioError> {
+    result.map_err(|reason| ScenarioError::InvalidValue {
+        setting,
+        value: value.to_string(),
+        reason,
+    })
+}
+
+/// Setters of the settings a caller may change after reading the file (the C API's options,
+/// the CLI's `--verbose`). Each checks its value with the check the file's value gets, and
+/// sets what resolving the file with that value would have set; on error nothing changes.
+impl Scenario {
+    /// Sets the number of path intervals `N` (2 to 100000; the file's `problem.intervals`) of
+    /// the collision and free-space solves.
+    ///
+    /// # Errors
+    /// [`ScenarioError::InvalidValue`] for [`ScenarioSetting::Intervals`].
+    pub fn set_intervals(&mut self, intervals: usize) -> Result<(), ScenarioError> {
+        let setting = ScenarioSetting::Intervals;
+        let n = checked(setting, intervals, check::intervals(intervals as i128))?;
+        self.collision.grid = GridSpec::Uniform(n);
+        self.free_space.grid = GridSpec::Uniform(n);
+        Ok(())
+    }
+
+    /// Sets the default minimal distance `eps` (m, >= 0; the file's `problem.eps`) of every
+    /// body–obstacle pair; pairs listed in `problem.pairs` keep their own.
+    ///
+    /// # Errors
+    /// [`ScenarioError::InvalidValue`] for [`ScenarioSetting::Eps`].
+    pub fn set_eps(&mut self, eps: f64) -> Result<(), ScenarioError> {
+        self.eps = checked(ScenarioSetting::Eps, eps, check::eps(eps))?;
+        Ok(())
+    }
+
+    /// Sets the weight `gamma_t` (>= 0; the file's `problem.gamma_t`) of the cumulative time
+    /// in the collision objective.
+    ///
+    /// # Errors
+    /// [`ScenarioError::InvalidValue`] for [`ScenarioSetting::GammaT`].
+    pub fn set_gamma_t(&mut self, gamma_t: f64) -> Result<(), ScenarioError> {
+        self.collision.gamma_t = checked(ScenarioSetting::GammaT, gamma_t, check::weight(gamma_t))?;
+        Ok(())
+    }
+
+    /// Sets the weight `gamma_e` (>= 0; the file's `problem.gamma_e`) of the energy in the
+    /// collision objective.
+    ///
+    /// # Errors
+    /// [`ScenarioError::InvalidValue`] for [`ScenarioSetting::GammaE`].
+    pub fn set_gamma_e(&mut self, gamma_e: f64) -> Result<(), ScenarioError> {
+        self.collision.gamma_e = checked(ScenarioSetting::GammaE, gamma_e, check::weight(gamma_e))?;
+        Ok(())
+    }
+
+    /// Sets Ipopt's iteration limit `max_iter` (1 to 1000000; the file's
+    /// `solver.max_iterations`) of every solve.
+    ///
+    /// # Errors
+    /// [`ScenarioError::InvalidValue`] for [`ScenarioSetting::MaxIterations`].
+    pub fn set_max_iterations(&mut self, max_iterations: usize) -> Result<(), ScenarioError> {
+        let setting = ScenarioSetting::MaxIterations;
+        let m = checked(
+            setting,
+            max_iterations,
+            check::max_iterations(max_iterations as i128),
+        )?;
+        self.collision.ipopt.max_iterations = m;
+        self.free_space.ipopt.max_iterations = m;
+        Ok(())
+    }
+
+    /// Sets Ipopt's `print_level` (0 silent to 12, e.g. 5 for the CLI's `--verbose`; the
+    /// file's `solver.print_level`) of every solve. Ipopt's log goes to standard output.
+    ///
+    /// # Errors
+    /// [`ScenarioError::InvalidValue`] for [`ScenarioSetting::PrintLevel`].
+    pub fn set_print_level(&mut self, level: i64) -> Result<(), ScenarioError> {
+        let setting = ScenarioSetting::PrintLevel;
+        let level = checked(setting, level, check::print_level(level.into()))?;
+        self.collision.ipopt.print_level = level;
+        self.free_space.ipopt.print_level = level;
+        Ok(())
     }
 }
