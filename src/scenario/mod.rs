@@ -3,7 +3,9 @@
 //!
 //! Data flow: [`Scenario::from_path`] / [`Scenario::from_str`] read the text ([`file`](mod@file) is the
 //! format), check every value and build the models, paths, bodies and obstacles; errors name
-//! the file, line, column and field ([`ScenarioError`]). [`Scenario::solve`] solves every robot
+//! the file, line, column and field ([`ScenarioError`]). The setters ([`Scenario::set_intervals`],
+//! [`Scenario::set_eps`], ...) change a setting afterwards with the check the file's value gets
+//! ([`ScenarioSetting`]). [`Scenario::solve`] solves every robot
 //! in priority order (a robot whose motion another robot's obstacle follows is solved first):
 //! free space ([`crate::topp::solve_free_space`]) when no obstacle concerns the robot,
 //! Algorithm I ([`crate::collision::solve_collision_with`]) otherwise, reporting progress as
