@@ -3,7 +3,9 @@
 //!
 //! Data flow: [`Scenario::from_path`] / [`Scenario::from_str`] read the text ([`file`](mod@file) is the
 //! format), check every value and build the models, paths, bodies and obstacles; errors name
-//! the file, line, column and field ([`ScenarioError`]). [`Scenario::solve`] solves every robot
+//! the file, line, column and field ([`ScenarioError`]). The setters ([`Scenario::set_intervals`],
+//! [`Scenario::set_eps`], ...) change a setting afterwards with the check the file's value gets
+//! ([`ScenarioSetting`]). [`Scenario::solve`] solves every robot
 //! in priority order (a robot whose motion another robot's obstacle follows is solved first):
 //! free space ([`crate::topp::solve_free_space`]) when no obstacle concerns the robot,
 //! Algorithm I ([`crate::collision::solve_collision_with`]) otherwise, reporting progress as
@@ -48,6 +50,7 @@ mod progress;
 mod resolve;
 mod result;
 mod scene;
+mod settings;
 mod solve;
 mod solve_error;
 
@@ -61,6 +64,7 @@ pub use output::{
 };
 pub use progress::{Phase, ProgressEvent};
 pub use result::{RobotResult, RobotStatus, SampleError, ScenarioResult};
+pub use settings::ScenarioSetting;
 
 use crate::collision::CollisionSettings;
 use crate::geometry::RobotBody;
@@ -269,15 +273,6 @@ impl Scenario {
         &self.output
     }
 
-    /// Sets Ipopt's `print_level` (0..=12) of every solve, e.g. 5 for `--verbose`.
-    pub fn set_print_level(&mut self, level: u8) {
-        let level = level.min(12);
-        let backends = [
-            self.collision.backend.ipopt_options_mut(),
-            self.free_space.backend.ipopt_options_mut(),
-        ];
-        for options in backends.into_iter().flatten() {
-            options.print_level = level;
-        }
-    }
+    // The validated setters (`set_intervals`, `set_eps`, `set_gamma_t`, `set_gamma_e`,
+    // `set_max_iterations`, `set_print_level`) are in settings.rs, next to their checks.
 }
