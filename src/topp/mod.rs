@@ -56,7 +56,9 @@ pub use reachability::{
 pub use samples::{PathSamples, PointSample};
 pub use sampling::sample_path;
 pub use socp::{build_free_space_socp, solve_free_space_socp};
-pub use trajectory::{controller_times, write_csv, JointState, MotionEvaluator, PathState, Timing};
+pub use trajectory::{
+    controller_times, write_csv, CsvWriteError, JointState, MotionEvaluator, PathState, Timing,
+};
 pub use transcription::{
     add_limit_rows, build_free_space_nlp, lower_limits, FreeSpaceNlp, IntervalRow, LimitKind,
     LoweredLimits,

@@ -207,46 +207,78 @@ pub fn controller_times(duration: f64, rate_hz: f64) -> Vec<f64> {
     times
 }
 
-/// Writes the motion sampled at `rate_hz` as CSV: `t [s], s [-], sdot [1/s]`, then per joint
-/// `q`, `qdot`, `qddot`, `tau` with units in the header.
+/// Why [`write_csv`] could not write the motion.
+#[derive(Debug, thiserror::Error)]
+pub enum CsvWriteError {
+    /// The motion could not be evaluated at a sample time (path or dynamics).
+    #[error("cannot evaluate the motion at t = {t} s: {source}")]
+    Motion {
+        /// The sample time (s).
+        t: f64,
+        /// The evaluation error.
+        #[source]
+        source: ToppError,
+    },
+    /// The CSV writer failed: the destination's I/O error (a full disk, a closed pipe, ...).
+    #[error("cannot write the CSV text: {0}")]
+    Write(#[from] csv::Error),
+}
+
+/// Writes the motion sampled at `rate_hz` as CSV (RFC 4180 quoting, `\n` line ends): a header
+/// `t [s], s [-], sdot [1/s]`, then per joint `q_NAME`, `qdot_NAME`, `qddot_NAME`, `tau_NAME`
+/// with units in brackets (a joint name with a comma or a quote is quoted), then one row per
+/// sample time of [`controller_times`]: `t` with 6 decimals, every other value with 9.
+///
+/// # Errors
+/// [`CsvWriteError::Motion`] when a sample cannot be evaluated, [`CsvWriteError::Write`] when
+/// `out` fails.
 pub fn write_csv(
     out: &mut dyn Write,
     timing: &Timing,
     evaluator: &mut MotionEvaluator<'_>,
     rate_hz: f64,
-) -> Result<(), ToppError> {
-    let io = |e: std::io::Error| ToppError::InvalidSetting {
-        field: "csv output".to_string(),
-        reason: e.to_string(),
-    };
-    let model = evaluator.model;
+) -> Result<(), CsvWriteError> {
+    let mut writer = csv::WriterBuilder::new()
+        .terminator(csv::Terminator::Any(b'\n'))
+        .from_writer(out);
+    writer.write_record(csv_header(evaluator.model))?;
+    let mut record: Vec<String> = Vec::new();
+    for t in controller_times(timing.duration(), rate_hz) {
+        let js = evaluator
+            .joint_state(timing.state_at(t))
+            .map_err(|source| CsvWriteError::Motion { t, source })?;
+        record.clear();
+        record.push(format!("{:.6}", js.path.t));
+        record.push(format!("{:.9}", js.path.s));
+        record.push(format!("{:.9}", js.path.sdot));
+        for v in js.q.iter().chain(&js.qdot).chain(&js.qddot).chain(&js.tau) {
+            record.push(format!("{v:.9}"));
+        }
+        writer.write_record(&record)?;
+    }
+    writer.flush().map_err(csv::Error::from)?;
+    Ok(())
+}
+
+/// The column names of [`write_csv`], with units.
+fn csv_header(model: &RobotModel) -> Vec<String> {
     let mut header = vec![
         "t [s]".to_string(),
         "s [-]".to_string(),
         "sdot [1/s]".to_string(),
     ];
-    let units: Vec<(&str, &str, &str, &str)> = model
+    let units: Vec<[&str; 4]> = model
         .joints()
         .iter()
         .map(|j| match j.kind() {
-            JointKind::Prismatic => ("m", "m/s", "m/s^2", "N"),
-            _ => ("rad", "rad/s", "rad/s^2", "N m"),
+            JointKind::Prismatic => ["m", "m/s", "m/s^2", "N"],
+            _ => ["rad", "rad/s", "rad/s^2", "N m"],
         })
         .collect();
-    for (prefix, which) in [("q", 0), ("qdot", 1), ("qddot", 2), ("tau", 3)] {
-        for (j, u) in model.joints().iter().zip(&units) {
-            let unit = [u.0, u.1, u.2, u.3][which];
-            header.push(format!("{prefix}_{} [{unit}]", j.name()));
+    for (which, prefix) in ["q", "qdot", "qddot", "tau"].iter().enumerate() {
+        for (j, unit) in model.joints().iter().zip(&units) {
+            header.push(format!("{prefix}_{} [{}]", j.name(), unit[which]));
         }
     }
-    writeln!(out, "{}", header.join(",")).map_err(io)?;
-    for t in controller_times(timing.duration(), rate_hz) {
-        let js = evaluator.joint_state(timing.state_at(t))?;
-        let mut line = format!("{:.6},{:.9},{:.9}", js.path.t, js.path.s, js.path.sdot);
-        for v in js.q.iter().chain(&js.qdot).chain(&js.qddot).chain(&js.tau) {
-            line.push_str(&format!(",{v:.9}"));
-        }
-        writeln!(out, "{line}").map_err(io)?;
-    }
-    Ok(())
+    header
 }

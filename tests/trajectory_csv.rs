@@ -1,0 +1,142 @@
+//! The trajectory CSV is RFC 4180: a joint name with a comma or a quote is quoted in the
+//! header, so that a CSV reader gets every column back; its write errors are typed.
+
+use std::io::Write;
+
+use toppath::path::JointLine;
+use toppath::robot::{RobotModel, UrdfOptions};
+use toppath::topp::{write_csv, CsvWriteError, MotionEvaluator, Timing};
+
+const AWKWARD: [&str; 2] = ["shoulder, left", "elbow \"the second\""];
+
+/// A two-joint planar arm whose joints are named [`AWKWARD`] (XML-escaped in the URDF).
+fn awkward_arm() -> RobotModel {
+    let link = |name: &str| {
+        format!(
+            r#"<link name="{name}"><inertial><mass value="1"/><origin xyz="0.2 0 0"/>
+               <inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial></link>"#
+        )
+    };
+    let joint = |name: &str, parent: &str, child: &str, x: f64| {
+        format!(
+            r#"<joint name="{name}" type="revolute"><parent link="{parent}"/><child link="{child}"/>
+               <origin xyz="{x} 0 0"/><axis xyz="0 0 1"/>
+               <limit lower="-3" upper="3" velocity="2" effort="50"/></joint>"#
+        )
+    };
+    let urdf = format!(
+        r#"<robot name="awkward">{}{}{}{}{}</robot>"#,
+        link("base"),
+        link("upper"),
+        link("lower"),
+        joint("shoulder, left", "base", "upper", 0.0),
+        joint("elbow &quot;the second&quot;", "upper", "lower", 0.4),
+    );
+    RobotModel::from_urdf_str(&urdf, &UrdfOptions::new("base", "lower")).unwrap()
+}
+
+/// Constant path speed 1/s from s = 0 to 1: T = 1 s.
+fn one_second() -> Timing {
+    Timing {
+        s: vec![0.0, 1.0],
+        b: vec![1.0, 1.0],
+        a: vec![0.0],
+        t: vec![0.0, 1.0],
+    }
+}
+
+#[test]
+fn joint_names_with_a_comma_and_a_quote_are_quoted_and_read_back() {
+    let model = awkward_arm();
+    assert_eq!(model.joint_names(), AWKWARD);
+    let path = JointLine::new(&[-0.5, 0.2], &[0.5, 1.2]).unwrap();
+    let mut evaluator = MotionEvaluator::new(&model, &path);
+    let mut bytes = Vec::new();
+    write_csv(&mut bytes, &one_second(), &mut evaluator, 10.0).unwrap();
+    let text = String::from_utf8(bytes.clone()).unwrap();
+    // RFC 4180: the field is quoted, an inner quote doubled.
+    let first_line = text.lines().next().unwrap();
+    assert!(
+        first_line.contains(r#","q_shoulder, left [rad]","#)
+            && first_line.contains(r#","tau_elbow ""the second"" [N m]""#),
+        "{first_line}"
+    );
+    let mut reader = csv::Reader::from_reader(bytes.as_slice());
+    let header: Vec<String> = reader.headers().unwrap().iter().map(String::from).collect();
+    let mut expected = vec!["t [s]", "s [-]", "sdot [1/s]"]
+        .into_iter()
+        .map(String::from)
+        .collect::<Vec<_>>();
+    for (prefix, unit) in [
+        ("q", "rad"),
+        ("qdot", "rad/s"),
+        ("qddot", "rad/s^2"),
+        ("tau", "N m"),
+    ] {
+        for name in AWKWARD {
+            expected.push(format!("{prefix}_{name} [{unit}]"));
+        }
+    }
+    assert_eq!(header, expected);
+    let rows: Vec<Vec<f64>> = reader
+        .records()
+        .map(|r| r.unwrap().iter().map(|v| v.parse().unwrap()).collect())
+        .collect();
+    // 10 Hz over 1 s, the end included; every row as wide as the header.
+    assert_eq!(rows.len(), 11);
+    assert!(rows.iter().all(|r| r.len() == 3 + 4 * 2));
+    let last = &rows[10];
+    assert_eq!((last[0], last[1], last[2]), (1.0, 1.0, 1.0));
+    assert_eq!((last[3], last[4]), (0.5, 1.2));
+    // Numbers keep their format: t with 6 decimals, the rest with 9.
+    let second_line = text.lines().nth(2).unwrap();
+    assert!(
+        second_line.starts_with("0.100000,0.100000000,1.000000000,"),
+        "{second_line}"
+    );
+}
+
+/// A destination that accepts `capacity` bytes, then fails like a full disk.
+struct FullDisk {
+    capacity: usize,
+}
+
+impl Write for FullDisk {
+    fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+        if self.capacity == 0 {
+            return Err(std::io::Error::new(
+                std::io::ErrorKind::StorageFull,
+                "no space left on the test device",
+            ));
+        }
+        let n = buf.len().min(self.capacity);
+        self.capacity -= n;
+        Ok(n)
+    }
+
+    fn flush(&mut self) -> std::io::Result<()> {
+        Ok(())
+    }
+}
+
+#[test]
+fn a_failing_destination_is_a_write_error_with_its_io_source() {
+    let model = awkward_arm();
+    let path = JointLine::new(&[-0.5, 0.2], &[0.5, 1.2]).unwrap();
+    let mut evaluator = MotionEvaluator::new(&model, &path);
+    let mut out = FullDisk { capacity: 100 };
+    let e = write_csv(&mut out, &one_second(), &mut evaluator, 1000.0).unwrap_err();
+    assert!(matches!(e, CsvWriteError::Write(_)), "{e:?}");
+    assert!(
+        e.to_string().contains("no space left on the test device"),
+        "{e}"
+    );
+    let source = std::error::Error::source(&e).expect("the csv error is the source");
+    let CsvWriteError::Write(csv_error) = &e else {
+        unreachable!()
+    };
+    match csv_error.kind() {
+        csv::ErrorKind::Io(io) => assert_eq!(io.kind(), std::io::ErrorKind::StorageFull),
+        other => panic!("not an I/O error: {other:?} ({source})"),
+    }
+}
