@@ -22,7 +22,7 @@ use toppath::collision::{
     solve_collision, ClearanceEvaluator, CollisionScene, CollisionSettings, CollisionSolution,
 };
 use toppath::path::JointLine;
-use toppath::plot::{grid_of_svgs, LinePlot, Series};
+use toppath::plot::{grid_of_plots, LinePlot, Series};
 use toppath::robot::RobotModel;
 use toppath::scenarios::box_conveyor;
 use toppath::topp::{
@@ -215,7 +215,10 @@ fn run() -> Result<ExitCode, String> {
             torque.clone(),
         ));
     }
-    write("box_conveyor_fig3.svg", fig3.to_svg())?;
+    write(
+        "box_conveyor_fig3.svg",
+        fig3.to_svg().map_err(|e| e.to_string())?,
+    )?;
 
     // Fig. 4: joint-1 torque and clearance with and without avoidance.
     let avoid_clearance = clearance_curve(&model, &path, &scene, &solutions[1].timing)?;
@@ -250,7 +253,7 @@ fn run() -> Result<ExitCode, String> {
         ));
     write(
         "box_conveyor_fig4.svg",
-        grid_of_svgs(&[fig4_torque.to_svg(), fig4_clearance.to_svg()], 1, 1.0),
+        grid_of_plots(&[fig4_torque, fig4_clearance], 1, 1.0).map_err(|e| e.to_string())?,
     )?;
 
     if let Some(json_path) = &args.json {

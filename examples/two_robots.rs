@@ -290,7 +290,7 @@ fn run() -> Result<ExitCode, String> {
         }
         write(
             &format!("two_robots_clearance_priority_{leader}.svg"),
-            plot.to_svg(),
+            plot.to_svg().map_err(|e| e.to_string())?,
         )?;
     }
 
@@ -316,7 +316,10 @@ fn run() -> Result<ExitCode, String> {
             sdot_curve(&o.solution.timing),
         ));
     }
-    write("two_robots_sdot.svg", sdot.to_svg())?;
+    write(
+        "two_robots_sdot.svg",
+        sdot.to_svg().map_err(|e| e.to_string())?,
+    )?;
 
     if let Some(json_path) = &args.json {
         let variants: Vec<serde_json::Value> = outcomes

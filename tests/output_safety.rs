@@ -8,7 +8,9 @@
 //!   `ROBOT.csv`; `RobotResult::sample` and `toppath_sample` refuse it with their own error and
 //!   code, the `_uncertified` variants give it;
 //! - an obstacle that would be silently ignored (a robot as its own obstacle, an obstacle no
-//!   robot can avoid) is rejected; progress lines never show NaN.
+//!   robot can avoid) is rejected; progress lines never show NaN;
+//! - an output that cannot be written is a typed `OutputError` naming the path, with the
+//!   operating system's error as its source (CLI exit code 1), and leaves nothing behind.
 
 mod common;
 
@@ -19,7 +21,8 @@ use std::ptr;
 
 use toppath::capi::*;
 use toppath::scenario::{
-    ProgressEvent, RobotStatus, SampleError, Scenario, ScenarioError, UncertifiedMotions,
+    OutputError, ProgressEvent, RobotStatus, SampleError, Scenario, ScenarioError,
+    UncertifiedMotions,
 };
 
 fn toppath_in(dir: &Path, args: &[&str]) -> Output {
@@ -196,6 +199,44 @@ fn the_cli_never_writes_an_uncertified_motion_under_the_certified_name() {
     assert_eq!(csv, ["panda.uncertified.csv"]);
     let text = std::fs::read_to_string(out_dir.join("panda.uncertified.csv")).unwrap();
     assert!(text.lines().count() > 100);
+}
+
+#[test]
+fn an_output_folder_that_cannot_be_created_is_an_output_error_naming_it() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("a_file"), "").unwrap();
+    std::fs::write(dir.path().join("u.toml"), uncertified_text()).unwrap();
+    let s = Scenario::from_str(&uncertified_text(), &common::repo(), "u.toml").unwrap();
+    let result = s.solve(&mut |_| {}).unwrap();
+    let out = dir.path().join("a_file").join("out");
+    let e = result
+        .write_outputs(&out, UncertifiedMotions::Omit)
+        .unwrap_err();
+    assert!(matches!(e, OutputError::CreateFolder { .. }), "{e:?}");
+    let message = e.to_string();
+    assert!(
+        message.starts_with("cannot create the output folder ")
+            && message.contains(&out.display().to_string()),
+        "{message}"
+    );
+    let source = std::error::Error::source(&e).expect("the I/O error is the source");
+    assert!(
+        source.downcast_ref::<std::io::Error>().is_some(),
+        "{source:?}"
+    );
+    assert_eq!(e.exit_code(), 1);
+    // The CLI prints it and exits with 1; nothing is written.
+    let cli = toppath_in(
+        dir.path(),
+        &["solve", "u.toml", "-o", "a_file/out", "--quiet"],
+    );
+    assert_eq!(cli.status.code(), Some(1), "{cli:?}");
+    let stderr = String::from_utf8_lossy(&cli.stderr);
+    assert!(
+        stderr.contains("error: cannot create the output folder a_file/out: "),
+        "{stderr}"
+    );
+    assert_eq!(tree(dir.path()), ["a_file", "u.toml"]);
 }
 
 #[test]

@@ -173,7 +173,10 @@ fn solve(
     };
     let written = match result.write_outputs(&out, uncertified) {
         Ok(w) => w,
-        Err(e) => return fail(&e),
+        Err(e) => {
+            err!("error: {e}");
+            return e.exit_code();
+        }
     };
     let code = result.exit_code();
     if !quiet {

@@ -52,7 +52,7 @@ use std::sync::Arc;
 
 pub use error::{ErrorClass, Location, ScenarioError};
 pub use output::{
-    motion_file_name, uncertified_motion_file_name, UncertifiedMotions, WrittenOutputs,
+    motion_file_name, uncertified_motion_file_name, OutputError, UncertifiedMotions, WrittenOutputs,
 };
 pub use result::{RobotResult, RobotStatus, SampleError, ScenarioResult};
 pub use solve::{PairIntervals, Phase, ProgressEvent, RobotCheck, ScenarioCheck};

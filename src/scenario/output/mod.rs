@@ -1,0 +1,268 @@
+//! Output files of a solved scenario: trajectory CSV, `result.json`, SVG plots
+//! ([`plots`]) and the scene picture ([`scene_picture`]); errors are [`OutputError`]s.
+
+mod error;
+mod plots;
+mod scene_picture;
+
+use std::path::{Path, PathBuf};
+
+use serde_json::json;
+
+pub use self::error::OutputError;
+use super::result::{RobotResult, ScenarioResult};
+use super::ScenarioPath;
+use crate::topp::{write_csv, MotionEvaluator};
+
+impl ScenarioResult {
+    /// The content of `result.json`: per robot the status, `T`, energy, iterations, timings,
+    /// clearances per pair, worst limit excess, the limit check, solver rounds and the grid
+    /// values. Non-finite numbers are `null`.
+    pub fn to_json(&self) -> serde_json::Value {
+        let names: Vec<&str> = self.robots.iter().map(|r| r.name.as_str()).collect();
+        json!({
+            "scenario": self.name,
+            "file": self.file,
+            "format_version": super::file::VERSION,
+            "certified": self.is_certified(),
+            "exit_code": self.exit_code(),
+            "total_seconds": self.total_seconds,
+            "eps": self.eps,
+            "solve_order": self.solve_order.iter().map(|&i| names[i]).collect::<Vec<_>>(),
+            "robots": self.robots.iter().map(robot_json).collect::<Vec<_>>(),
+        })
+    }
+
+    /// The output files and their contents, without writing anything. A robot's motion is
+    /// `ROBOT.csv` only when it is certified; an uncertified one (not certified, solver failed)
+    /// is left out, or written as `ROBOT.uncertified.csv` with
+    /// [`UncertifiedMotions::WriteMarked`]. Its plots and `result.json` (status and diagnosis)
+    /// are written either way.
+    ///
+    /// # Errors
+    /// [`OutputError`] naming the file whose motion, plot or JSON could not be made.
+    pub fn render_outputs(
+        &self,
+        uncertified: UncertifiedMotions,
+    ) -> Result<Vec<(String, Vec<u8>)>, OutputError> {
+        let o = &self.output;
+        let mut files = Vec::new();
+        for r in self.robots.iter().filter(|r| r.has_motion()) {
+            let csv_name = match (r.is_certified(), uncertified) {
+                (true, _) => Some(motion_file_name(&r.name)),
+                (false, UncertifiedMotions::WriteMarked) => {
+                    Some(uncertified_motion_file_name(&r.name))
+                }
+                (false, UncertifiedMotions::Omit) => None,
+            };
+            if let (true, Some(csv_name)) = (o.trajectory_csv, csv_name) {
+                let mut buf = Vec::new();
+                let path: &ScenarioPath = &r.path;
+                let mut evaluator = MotionEvaluator::new(&r.model, path);
+                write_csv(&mut buf, &r.timing, &mut evaluator, o.rate_hz).map_err(|source| {
+                    OutputError::Csv {
+                        file: csv_name.clone(),
+                        source,
+                    }
+                })?;
+                files.push((csv_name, buf));
+            }
+            if o.plots {
+                files.extend(robot_plots(r, o.rate_hz)?);
+            }
+        }
+        if o.scene {
+            let svg = scene_picture::scene_picture(self)?;
+            files.push((scene_picture::SCENE_FILE.to_string(), svg.into_bytes()));
+        }
+        if o.result_json {
+            let text = serde_json::to_string_pretty(&self.to_json())? + "\n";
+            files.push(("result.json".to_string(), text.into_bytes()));
+        }
+        Ok(files)
+    }
+
+    /// Writes the outputs selected by the scenario's `[output]` table into `dir` (created if
+    /// missing):
+    /// - `ROBOT.csv`: the motion at the controller rate (`t`, `s`, `ṡ`, then per joint `q`,
+    ///   `q̇`, `q̈`, `τ`, units in the header; [`crate::topp::write_csv`]), for a certified robot
+    ///   only; an uncertified motion only as `ROBOT.uncertified.csv`, and only with
+    ///   [`UncertifiedMotions::WriteMarked`];
+    /// - `ROBOT_sdot.svg` (`ṡ(s)` with the free-space one), `ROBOT_torques.svg` (per joint
+    ///   `τ(s)` with its limits), `ROBOT_clearance.svg` (per pair distance vs `s` with `ε`);
+    /// - `scene.svg`: bodies and obstacles in a top and a side view at several instants;
+    /// - `result.json` ([`ScenarioResult::to_json`]).
+    ///
+    /// Robots without a motion (cannot be avoided, skipped) get no CSV and no plots. A
+    /// `ROBOT.csv` left in `dir` by an earlier run for a robot whose motion is not certified
+    /// now is removed, so that the folder never offers a motion under the certified name that
+    /// this result does not certify. Every file is rendered first and written under a
+    /// temporary name, then renamed: on an error nothing new is left in `dir`. Every name is
+    /// one plain file name inside `dir` (robot names are validated when the scenario is read).
+    ///
+    /// # Errors
+    /// [`OutputError`] naming the file or folder.
+    pub fn write_outputs(
+        &self,
+        dir: &Path,
+        uncertified: UncertifiedMotions,
+    ) -> Result<WrittenOutputs, OutputError> {
+        let files = self.render_outputs(uncertified)?;
+        if let Some((name, _)) = files.iter().find(|(name, _)| !is_plain_file_name(name)) {
+            return Err(OutputError::InvalidFileName {
+                path: dir.join(name),
+            });
+        }
+        std::fs::create_dir_all(dir).map_err(|source| OutputError::CreateFolder {
+            path: dir.to_path_buf(),
+            source,
+        })?;
+        let pid = std::process::id();
+        let mut staged: Vec<(PathBuf, PathBuf)> = Vec::new();
+        let cleanup = |staged: &[(PathBuf, PathBuf)]| {
+            for (tmp, _) in staged {
+                let _ = std::fs::remove_file(tmp);
+            }
+        };
+        for (name, bytes) in &files {
+            let tmp = dir.join(format!(".{name}.tmp-{pid}"));
+            if let Err(source) = std::fs::write(&tmp, bytes) {
+                cleanup(&staged);
+                let _ = std::fs::remove_file(&tmp);
+                return Err(OutputError::Write { path: tmp, source });
+            }
+            staged.push((tmp, dir.join(name)));
+        }
+        let mut out = WrittenOutputs::default();
+        for (k, (tmp, target)) in staged.iter().enumerate() {
+            if let Err(source) = std::fs::rename(tmp, target) {
+                cleanup(&staged[k..]);
+                return Err(OutputError::Rename {
+                    from: tmp.clone(),
+                    path: target.clone(),
+                    source,
+                });
+            }
+            out.written.push(target.clone());
+        }
+        for r in self.robots.iter().filter(|r| !r.is_certified()) {
+            let stale = dir.join(motion_file_name(&r.name));
+            match std::fs::symlink_metadata(&stale) {
+                Ok(meta) if meta.is_file() || meta.file_type().is_symlink() => {
+                    if let Err(source) = std::fs::remove_file(&stale) {
+                        return Err(OutputError::RemoveStale {
+                            path: stale,
+                            source,
+                        });
+                    }
+                    out.removed.push(stale);
+                }
+                _ => {}
+            }
+        }
+        Ok(out)
+    }
+}
+
+/// Whether [`ScenarioResult::write_outputs`] writes uncertified motions.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum UncertifiedMotions {
+    /// Not at all (the default): only certified motions are written, as `ROBOT.csv`.
+    #[default]
+    Omit,
+    /// As `ROBOT.uncertified.csv` (the CLI's `--keep-uncertified`), to inspect a motion that
+    /// failed its certification; never under the certified name.
+    WriteMarked,
+}
+
+/// What [`ScenarioResult::write_outputs`] did in the output folder.
+#[derive(Debug, Clone, Default, PartialEq, Eq)]
+pub struct WrittenOutputs {
+    /// The files written, in order.
+    pub written: Vec<PathBuf>,
+    /// Motions `ROBOT.csv` of an earlier run that were removed because this run does not
+    /// certify that robot's motion.
+    pub removed: Vec<PathBuf>,
+}
+
+/// The file of a certified motion: `ROBOT.csv`.
+pub fn motion_file_name(robot: &str) -> String {
+    format!("{robot}.csv")
+}
+
+/// The file of an uncertified motion kept on request: `ROBOT.uncertified.csv`.
+pub fn uncertified_motion_file_name(robot: &str) -> String {
+    format!("{robot}.uncertified.csv")
+}
+
+/// `true` for a name that is one normal path component (no separator, not `.`/`..`, no NUL).
+fn is_plain_file_name(name: &str) -> bool {
+    let mut parts = Path::new(name).components();
+    matches!(parts.next(), Some(std::path::Component::Normal(_)))
+        && parts.next().is_none()
+        && !name.contains(['/', '\\', '\0'])
+}
+
+fn robot_json(r: &RobotResult) -> serde_json::Value {
+    let c = &r.check;
+    json!({
+        "name": r.name,
+        "status": format!("{:?}", r.status),
+        "certified": r.is_certified(),
+        "exit_code": r.status.exit_code(),
+        "message": r.message,
+        "collision_problem": r.collision_problem,
+        "dof": r.model.dof(),
+        "joints": r.model.joint_names(),
+        "T": r.duration,
+        "energy": r.energy,
+        "iterations": r.iterations,
+        "free_space": {
+            "T": r.free_space_duration,
+            "iterations": r.free_space_iterations,
+        },
+        "timings": {
+            "solve_seconds": r.solve_seconds,
+            "total_seconds": r.total_seconds,
+        },
+        "min_clearance": if r.clearances.is_empty() { serde_json::Value::Null } else { json!(r.min_clearance()) },
+        "clearances": r.clearances,
+        "worst_limit_excess": r.worst_limit_excess(),
+        "limit_violation": c.max_violation(),
+        "limits": {
+            "samples": c.samples,
+            "torque": c.torque,
+            "velocity": c.velocity,
+            "acceleration": c.acceleration,
+            "cartesian_speed": c.cartesian_speed,
+        },
+        "solver": {
+            "rounds": r.rounds,
+        },
+        "grid": {
+            "s": r.timing.s,
+            "b": r.timing.b,
+            "t": r.timing.t,
+        },
+    })
+}
+
+/// The plots of one robot with a motion: `ROBOT_sdot.svg`, `ROBOT_torques.svg` and, when it
+/// has pairs to keep apart, `ROBOT_clearance.svg`.
+fn robot_plots(r: &RobotResult, rate_hz: f64) -> Result<Vec<(String, Vec<u8>)>, OutputError> {
+    let sdot = format!("{}_sdot.svg", r.name);
+    let torques = format!("{}_torques.svg", r.name);
+    let mut files = vec![
+        (sdot.clone(), plots::sdot_plot(r, &sdot)?.into_bytes()),
+        (
+            torques.clone(),
+            plots::torque_plots(r, rate_hz, &torques)?.into_bytes(),
+        ),
+    ];
+    if !r.scene.pairs.is_empty() {
+        let clearance = format!("{}_clearance.svg", r.name);
+        let svg = plots::clearance_plot(r, rate_hz, &clearance)?;
+        files.push((clearance, svg.into_bytes()));
+    }
+    Ok(files)
+}
