@@ -60,7 +60,7 @@ use std::sync::Arc;
 pub use check::{PairIntervals, RobotCheck, ScenarioCheck};
 pub use error::{ErrorClass, Location, ScenarioError};
 pub use output::{
-    motion_file_name, uncertified_motion_file_name, UncertifiedMotions, WrittenOutputs,
+    motion_file_name, uncertified_motion_file_name, OutputError, UncertifiedMotions, WrittenOutputs,
 };
 pub use progress::{Phase, ProgressEvent};
 pub use result::{RobotResult, RobotStatus, SampleError, ScenarioResult};

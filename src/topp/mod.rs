@@ -60,5 +60,7 @@ pub use sampling::sample_path;
 pub use settings::{FreeSpaceBackend, FreeSpaceSettings, GridSpec};
 pub use socp::build_free_space_socp;
 pub use solution::FreeSpaceSolution;
-pub use trajectory::{controller_times, write_csv, JointState, MotionEvaluator, PathState, Timing};
+pub use trajectory::{
+    controller_times, write_csv, CsvWriteError, JointState, MotionEvaluator, PathState, Timing,
+};
 pub use transcription::{add_limit_rows, build_free_space_nlp, FreeSpaceNlp};
