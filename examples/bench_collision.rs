@@ -7,7 +7,7 @@
 //! `cargo run --release --example bench_collision [-- --repeats R]`
 
 use toppath::collision::{solve_collision, CollisionSettings, CollisionSolution};
-use toppath::scenarios::{box_conveyor, two_robots};
+use toppath::experiments::{box_conveyor, two_robots};
 
 use std::process::ExitCode;
 

@@ -3,7 +3,7 @@
 //!
 //! `cargo run --release --example bench_free_space [-- --repeats R]`
 
-use toppath::scenarios::box_conveyor;
+use toppath::experiments::box_conveyor;
 use toppath::topp::{solve_free_space, FreeSpaceSettings};
 
 #[path = "support/mod.rs"]

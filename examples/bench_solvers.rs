@@ -15,7 +15,7 @@
 use std::time::Instant;
 
 use toppath::collision::{solve_collision, CollisionBackend, CollisionSettings, CollisionSolution};
-use toppath::scenarios::box_conveyor;
+use toppath::experiments::box_conveyor;
 use toppath::solvers::clarabel::ClarabelOptions;
 use toppath::solvers::ipopt::IpoptPreset;
 use toppath::topp::{

@@ -12,7 +12,7 @@ use std::process::ExitCode;
 use std::time::Instant;
 
 use toppath::collision::{solve_collision, CollisionSettings, WorkEstimate, WorkLimit};
-use toppath::scenarios::box_conveyor;
+use toppath::experiments::box_conveyor;
 
 #[path = "support/mod.rs"]
 mod support;

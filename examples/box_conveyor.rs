@@ -21,10 +21,10 @@ use std::process::ExitCode;
 use toppath::collision::{
     solve_collision, ClearanceEvaluator, CollisionScene, CollisionSettings, CollisionSolution,
 };
+use toppath::experiments::box_conveyor;
 use toppath::path::JointLine;
 use toppath::plot::{grid_of_plots, LinePlot, Series};
 use toppath::robot::RobotModel;
-use toppath::scenarios::box_conveyor;
 use toppath::topp::{
     check_times, solve_free_space, CheckSettings, FreeSpaceSettings, MotionEvaluator, Timing,
 };

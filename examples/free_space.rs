@@ -9,7 +9,7 @@
 
 use std::process::ExitCode;
 
-use toppath::scenarios::box_conveyor;
+use toppath::experiments::box_conveyor;
 use toppath::topp::{solve_free_space, write_csv, FreeSpaceSettings, MotionEvaluator};
 
 #[path = "support/mod.rs"]

@@ -16,7 +16,7 @@
 //! multipliers to Ipopt, so the warm-start presets cannot run there; the table says so.
 
 use toppath::collision::{solve_collision, CollisionBackend, CollisionSettings, CollisionSolution};
-use toppath::scenarios::box_conveyor;
+use toppath::experiments::box_conveyor;
 use toppath::solvers::clarabel::ClarabelOptions;
 use toppath::solvers::ipopt::IpoptPreset;
 use toppath::topp::{

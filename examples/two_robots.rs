@@ -1,5 +1,5 @@
 //! The paper's second experiment (Debrouwere et al. 2013, section V-B), made concrete in
-//! [`toppath::scenarios::two_robots`]: two Pandas face each other and follow intersecting
+//! [`toppath::experiments::two_robots`]: two Pandas face each other and follow intersecting
 //! joint lines; the robot with priority moves time-optimally in free space, the other avoids
 //! its known motion with Algorithm I.
 //!
@@ -25,12 +25,12 @@ use std::fmt::Write as _;
 use std::process::ExitCode;
 
 use toppath::algorithm::{frame_pose, RobotData};
-use toppath::path::GeometricPath;
-use toppath::plot::{LinePlot, Series};
-use toppath::scenarios::two_robots::{
+use toppath::experiments::two_robots::{
     self, clearance_curves, collision_settings, solve_variant, ClearanceSample, Robot, Variant,
     VariantOutcome,
 };
+use toppath::path::GeometricPath;
+use toppath::plot::{LinePlot, Series};
 use toppath::topp::{controller_times, Timing};
 
 /// Short names of the 4 pairs, in the scene's order (follower body – leader body).

@@ -38,7 +38,7 @@
 //! use nalgebra::Vector3;
 //! use toppath::collision::{solve_collision, CollisionScene, CollisionSettings};
 //! use toppath::geometry::{ConvexPolyhedron, Motion, Obstacle, RobotBody};
-//! use toppath::scenarios::box_conveyor;
+//! use toppath::experiments::box_conveyor;
 //! use toppath::spatial::Pose;
 //!
 //! let model = box_conveyor::robot().unwrap();
@@ -75,13 +75,17 @@
 //!   the scalar, on a model and a separate workspace;
 //! - [`geometry`]: convex polyhedra in H-form, robot bodies and moving obstacles, GJK
 //!   distances (parry) and the dual separation certificates of eq. (12);
-//! - [`collision`]: collision avoidance with moving obstacles (problem 13) and Algorithm I;
+//! - [`collision`]: collision avoidance with moving obstacles (problem 13) and Algorithm I, one
+//!   step per file;
 //! - [`path`]: geometric paths `q(s)`, `s ∈ [0, 1]`, in joint space and in Cartesian space;
 //! - [`path_dynamics`]: the projected dynamics `m(s)`, `c(s)`, `g(s)` of a robot on a path;
-//! - [`topp`]: free-space time-optimal path following (problem 5): transcription, solve,
-//!   trajectories and the independent checker;
-//! - [`plot`]: SVG line plots for reports;
-//! - [`scenarios`]: the paper's reference scenarios, shared by examples, tests and benchmarks;
+//! - [`topp`]: free-space time-optimal path following (problem 5): the problem prepared once
+//!   ([`topp::FreeSpaceProblem`]), its backends, trajectories and the independent checker;
+//! - [`collision`] (above) builds on it: Algorithm I takes the prepared problem and its
+//!   free-space solution;
+//! - [`plot`]: SVG line plots and scene pictures for reports (plotters);
+//! - [`experiments`]: the paper's experiments (box on a conveyor, two robots), shared by examples,
+//!   tests and benchmarks;
 //! - [`scenario`]: scenario files (TOML): a whole problem validated with located errors, solved
 //!   in priority order, with CSV, JSON and SVG outputs (the `toppath` command-line tool);
 //! - [`capi`]: the C API over scenarios (`include/toppath.h`), for C and C++ programs that link
@@ -90,6 +94,7 @@
 pub mod algorithm;
 pub mod capi;
 pub mod collision;
+pub mod experiments;
 pub mod geometry;
 pub mod nlp;
 pub mod path;
@@ -98,7 +103,6 @@ pub mod plot;
 pub mod robot;
 pub mod scalar;
 pub mod scenario;
-pub mod scenarios;
 pub mod solvers;
 pub mod spatial;
 pub mod topp;

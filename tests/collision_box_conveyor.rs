@@ -9,10 +9,10 @@ use nalgebra::Vector3;
 use toppath::collision::{
     solve_collision, CollisionScene, CollisionSettings, CollisionSolution, CollisionStatus,
 };
+use toppath::experiments::box_conveyor;
 use toppath::geometry::{distance, ConvexPolyhedron, Motion, Obstacle};
 use toppath::path::{GeometricPath, PathPoint};
 use toppath::robot::RobotModel;
-use toppath::scenarios::box_conveyor;
 use toppath::spatial::Pose;
 use toppath::topp::{solve_free_space, FreeSpaceSettings, Timing};
 

@@ -3,10 +3,10 @@
 
 use std::sync::OnceLock;
 
+use toppath::experiments::box_conveyor;
 use toppath::nlp::SolveStatus;
 use toppath::path::JointLine;
 use toppath::robot::RobotModel;
-use toppath::scenarios::box_conveyor;
 use toppath::topp::{
     check_trajectory, solve_free_space, FreeSpaceSettings, FreeSpaceSolution, Grid, GridSpec,
     Limits, Timing, ToppError,

@@ -4,9 +4,9 @@
 
 use std::sync::OnceLock;
 
+use toppath::experiments::box_conveyor;
 use toppath::nlp::{SolveError, SolveStatus};
 use toppath::robot::RobotModel;
-use toppath::scenarios::box_conveyor;
 use toppath::solvers::clarabel::ClarabelOptions;
 use toppath::solvers::ipopt::IpoptPreset;
 use toppath::topp::{

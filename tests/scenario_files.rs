@@ -1,5 +1,5 @@
 //! The shipped scenario files load; `toppath solve` on scenarios/box_conveyor.toml gives the
-//! same T, status and clearance as the Rust API on src/scenarios/box_conveyor.rs; the outputs
+//! same T, status and clearance as the Rust API on src/experiments/box_conveyor.rs; the outputs
 //! exist and parse (JSON, CSV, well-formed SVG); the free-space scenarios and a two-robot
 //! priority file solve and certify.
 
@@ -10,9 +10,9 @@ use std::process::{Command, Output};
 use std::sync::OnceLock;
 
 use toppath::collision::{solve_collision, CollisionSettings, CollisionSolution};
+use toppath::experiments::box_conveyor;
 use toppath::geometry::distance;
 use toppath::scenario::{RobotStatus, Scenario, UncertifiedMotions};
-use toppath::scenarios::box_conveyor;
 
 fn scenario(name: &str) -> PathBuf {
     common::repo_path(&format!("scenarios/{name}"))
@@ -111,7 +111,7 @@ fn the_shipped_scenarios_load() {
 
 #[test]
 fn box_conveyor_file_matches_the_rust_scenario() {
-    // Same model, path, limits, bodies and obstacles as src/scenarios/box_conveyor.rs.
+    // Same model, path, limits, bodies and obstacles as src/experiments/box_conveyor.rs.
     let s = Scenario::from_path(&scenario("box_conveyor.toml")).unwrap();
     let model = box_conveyor::robot().unwrap();
     let r = &s.robots()[0];
@@ -494,7 +494,7 @@ fn a_robot_behind_an_uncertified_priority_robot_is_skipped() {
 
 #[test]
 fn two_robots_file_gives_the_example_result() {
-    use toppath::scenarios::two_robots;
+    use toppath::experiments::two_robots;
     let s = Scenario::from_path(&scenario("two_robots.toml")).unwrap();
     assert_eq!(s.solve_order(), &[0, 1]);
     let result = s.solve(&mut |_| {}).unwrap();

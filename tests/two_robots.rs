@@ -1,4 +1,4 @@
-//! The two-robot scenario of section V-B ([`toppath::scenarios::two_robots`]): the free-space
+//! The two-robot scenario of section V-B ([`toppath::experiments::two_robots`]): the free-space
 //! motions collide, and the avoiding robot's motion from Algorithm I is certified on the fine
 //! grid and no faster than its free-space one; collision intervals save iterations and lose no
 //! time; swapping the priority gives the same times (the scene is symmetric).
@@ -8,7 +8,7 @@
 //! `cargo run --release --example two_robots` and are documented in the scenario module; the
 //! tests assert the properties, not the figures, except the symmetric swap.
 
-use toppath::scenarios::two_robots::{
+use toppath::experiments::two_robots::{
     self, collision_settings, solve_variant, Robot, Variant, VariantOutcome,
 };
 

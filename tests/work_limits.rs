@@ -10,8 +10,8 @@ use std::time::Instant;
 use toppath::collision::{
     solve_collision, CollisionError, CollisionSettings, WorkEstimate, WorkLimit,
 };
+use toppath::experiments::box_conveyor;
 use toppath::scenario::{Scenario, ScenarioError};
-use toppath::scenarios::box_conveyor;
 
 fn box_conveyor_text() -> String {
     std::fs::read_to_string(common::repo_path("scenarios/box_conveyor.toml")).unwrap()

@@ -462,9 +462,9 @@ fn add_separation(
 mod tests {
     use super::*;
     use crate::algorithm::RobotData;
+    use crate::experiments::box_conveyor;
     use crate::nlp::check_derivatives;
     use crate::path::{GeometricPath, PathPoint};
-    use crate::scenarios::box_conveyor;
     use crate::topp::{lower_limits, sample_path};
 
     /// AD gradient, Jacobian and Hessian of the whole problem (13) (time, speed-root, limit,

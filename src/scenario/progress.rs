@@ -15,7 +15,7 @@ pub enum Phase {
     /// The free-space problem (5): the reference timing.
     FreeSpace,
     /// Algorithm I's collision-free start and interval search from the free-space timing: the
-    /// critical pairs and `s`-intervals ([`Scenario::check`]; `solve` reports them with the
+    /// critical pairs and `s`-intervals ([`super::Scenario::check`]; `solve` reports them with the
     /// collision solve, which runs the same search).
     Intervals,
     /// The collision problem (13), all solve–certify rounds (iteration events come from here).
@@ -35,7 +35,7 @@ impl std::fmt::Display for Phase {
     }
 }
 
-/// Progress of [`Scenario::solve`] and [`Scenario::check`].
+/// Progress of [`super::Scenario::solve`] and [`super::Scenario::check`].
 #[derive(Debug, Clone, PartialEq)]
 pub enum ProgressEvent {
     /// A phase of a robot starts.

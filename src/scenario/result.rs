@@ -40,7 +40,7 @@ impl RobotStatus {
 }
 
 /// The result of one robot. Times in s, distances in m, `T` in s, energies in s (torques
-/// normalised by their limits, see [`crate::collision::energy_of`]).
+/// normalised by their limits, see [`crate::topp::FreeSpaceProblem::energy_of`]).
 #[derive(Debug, Clone, serde::Serialize)]
 pub struct RobotResult {
     /// The robot's name.

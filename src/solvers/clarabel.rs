@@ -8,7 +8,7 @@
 //! Clarabel is an interior-point method on the homogeneous embedding: infeasibility is detected
 //! and reported as a status, never as an error. Its types stay in this module: problem code
 //! describes a [`ConicProblem`] with triplets and [`Cone`]s and reads a [`ConicSolution`]; the
-//! free-space SOCP of problem (5) is [`crate::topp::solve_free_space_socp`].
+//! free-space SOCP of problem (5) is [`crate::topp::build_free_space_socp`], solved by [`crate::topp::FreeSpaceBackend::Clarabel`].
 //!
 //! # Example
 //! ```

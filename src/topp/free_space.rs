@@ -26,7 +26,7 @@ use crate::solvers::ipopt::IpoptSolver;
 ///
 /// # Example
 /// ```
-/// use toppath::scenarios::box_conveyor;
+/// use toppath::experiments::box_conveyor;
 /// use toppath::topp::{solve_free_space, FreeSpaceBackend, FreeSpaceSettings};
 ///
 /// let model = box_conveyor::robot().unwrap();

@@ -44,7 +44,7 @@
 //! (slope 0), or at a row whose `y`-bound grows with `x` (`c_lo c_hi ≤ 0`, true for torque and
 //! acceleration rows whenever `|β| Δs` is small against `|α|`, i.e. on fine grids). The forward
 //! pass checks this at every node and reports it in [`ReachabilityProfile::optimality`];
-//! [`solve_free_space_reachability`] returns [`SolveStatus::Optimal`] only when it holds at every
+//! the backend ([`super::FreeSpaceBackend::Reachability`]) returns [`SolveStatus::Optimal`] only when it holds at every
 //! node and [`SolveStatus::Acceptable`] otherwise (the profile is then feasible and checked, but
 //! a slower speed at the reported node might allow a faster next one; midpoint speed rows
 //! `(b_k + b_{k+1})/2 ≤ b_max` of curved paths are the typical cause). On box_conveyor the
