@@ -36,6 +36,7 @@
 mod callbacks;
 mod ffi;
 mod options;
+mod presets;
 mod status;
 
 use std::ffi::CString;
@@ -43,9 +44,10 @@ use std::sync::Mutex;
 use std::time::Instant;
 
 pub use options::{
-    HessianMode, IpoptOptions, IpoptPreset, LinearSolver, MuStrategy, MumpsOptions, MumpsOrdering,
-    NlpScaling, OptionValue,
+    HessianMode, IpoptOptions, LinearSolver, MuStrategy, MumpsOptions, MumpsOrdering, NlpScaling,
+    OptionValue,
 };
+pub use presets::IpoptPreset;
 pub use status::IpoptStatus;
 
 use crate::nlp::{
