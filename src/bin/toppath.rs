@@ -7,8 +7,8 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 use toppath::scenario::{
-    motion_file_name, uncertified_motion_file_name, ProgressEvent, Scenario, ScenarioError,
-    UncertifiedMotions,
+    format_ranges, motion_file_name, uncertified_motion_file_name, ProgressEvent, Scenario,
+    ScenarioError, UncertifiedMotions,
 };
 
 const EXIT_CODES: &str = "\
@@ -341,11 +341,7 @@ fn check(file: &Path, quiet: bool) -> i32 {
                 let ranges = if p.ranges.is_empty() {
                     "never within eps + margin".to_string()
                 } else {
-                    p.ranges
-                        .iter()
-                        .map(|(a, b)| format!("s in [{a:.2}, {b:.2}]"))
-                        .collect::<Vec<_>>()
-                        .join(", ")
+                    format_ranges(&p.ranges)
                 };
                 out!(
                     "    {}: {ranges} (eps {} m; min distance {:+.4} m at the free-space timing)",

@@ -6,12 +6,13 @@
 
 use crate::path::GeometricPath;
 use crate::robot::RobotModel;
-use crate::topp::{CheckSettings, Grid};
+use crate::topp::{CheckSettings, FreeSpaceProblem, Grid};
 
 use super::clearance::ClearanceEvaluator;
 use super::error::CollisionError;
 use super::intervals::CriticalRanges;
 use super::scene::CollisionScene;
+use super::settings::CollisionSettings;
 
 /// The smallest distance of a pair whose obstacle is at rest, over the whole path.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
@@ -152,22 +153,22 @@ impl AtRestSplit {
     }
 }
 
-/// Splits `scene` for Algorithm I on `grid`: measures the pairs at rest at
-/// [`rest_check_points`] of `check` ([`rest_clearances`]), finds an unavoidable one
-/// ([`unavoidable_pair`] with `tolerance`, the certification tolerance) and keeps the moving
-/// pairs for the NLP.
+/// Splits `scene` for Algorithm I on `problem`'s grid: measures the pairs at rest at
+/// [`rest_check_points`] of the check settings ([`rest_clearances`]), finds an unavoidable one
+/// ([`unavoidable_pair`] with the certification tolerance) and keeps the moving pairs for the
+/// NLP.
 ///
 /// # Errors
 /// As [`rest_clearances`].
 pub fn split_at_rest(
-    model: &RobotModel,
-    path: &dyn GeometricPath,
+    problem: &FreeSpaceProblem,
     scene: &CollisionScene,
-    grid: &Grid,
-    check: &CheckSettings,
-    tolerance: f64,
+    settings: &CollisionSettings,
 ) -> Result<AtRestSplit, CollisionError> {
-    let rest = rest_clearances(model, path, scene, &rest_check_points(grid, check))?;
+    let (model, path) = (problem.model(), problem.path());
+    let points = rest_check_points(problem.grid(), &settings.free_space.check);
+    let tolerance = settings.clearance_tolerance;
+    let rest = rest_clearances(model, path, scene, &points)?;
     let unavoidable = unavoidable_pair(scene, &rest, tolerance);
     let moving: Vec<usize> = (0..scene.pairs().len())
         .filter(|&i| rest[i].is_none())

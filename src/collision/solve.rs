@@ -111,15 +111,7 @@ fn algorithm_one(
     // Step 2: pairs whose obstacle is at rest, decided on a fine grid in s, once; they never
     // enter the NLP.
     let (model, path) = (problem.model(), problem.path());
-    let check = &settings.free_space.check;
-    let split = split_at_rest(
-        model,
-        path,
-        scene,
-        problem.grid(),
-        check,
-        settings.clearance_tolerance,
-    )?;
+    let split = split_at_rest(problem, scene, settings)?;
     if let Some((i, c)) = split.unavoidable {
         let p = &scene.pairs()[i];
         return Ok(cannot_be_avoided(

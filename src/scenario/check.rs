@@ -121,14 +121,7 @@ impl Scenario {
         let path = problem.path();
         let settings = &self.collision;
         let check = &settings.free_space.check;
-        let split = split_at_rest(
-            &robot.model,
-            path,
-            scene,
-            problem.grid(),
-            check,
-            settings.clearance_tolerance,
-        )?;
+        let split = split_at_rest(problem, scene, settings)?;
         let moving = &split.moving_scene;
         let (ranges, slowdown) = if moving.pairs().is_empty() {
             (split.full_ranges(Vec::new()), 1.0)

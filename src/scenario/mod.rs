@@ -62,7 +62,7 @@ pub use error::{ErrorClass, Location, ScenarioError};
 pub use output::{
     motion_file_name, uncertified_motion_file_name, OutputError, UncertifiedMotions, WrittenOutputs,
 };
-pub use progress::{Phase, ProgressEvent};
+pub use progress::{format_ranges, Phase, ProgressEvent};
 pub use result::{RobotResult, RobotStatus, SampleError, ScenarioResult};
 pub use settings::ScenarioSetting;
 

@@ -163,11 +163,7 @@ pub(super) fn ranges_summary<'a>(pairs: impl Iterator<Item = PairRanges<'a>>) ->
             } else if p.ranges.is_empty() {
                 "never critical".to_string()
             } else {
-                p.ranges
-                    .iter()
-                    .map(|(a, b)| format!("s in [{a:.2}, {b:.2}]"))
-                    .collect::<Vec<_>>()
-                    .join(", ")
+                format_ranges(p.ranges)
             };
             format!("{}: {ranges}", p.name)
         })
@@ -195,4 +191,13 @@ pub(super) fn certification_summary(r: &RobotResult) -> String {
         s.push_str(&format!(" — {}", r.message));
     }
     s
+}
+
+/// `s in [a, b], s in [c, d]`: ranges of the path parameter, two decimals.
+pub fn format_ranges(ranges: &[(f64, f64)]) -> String {
+    ranges
+        .iter()
+        .map(|(a, b)| format!("s in [{a:.2}, {b:.2}]"))
+        .collect::<Vec<_>>()
+        .join(", ")
 }

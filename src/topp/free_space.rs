@@ -15,8 +15,8 @@ use super::reachability::{reachability_profile, solve_by_reachability};
 use super::settings::{FreeSpaceBackend, FreeSpaceSettings};
 use super::socp::solve_by_socp;
 use super::solution::{BackendOutcome, FreeSpaceSolution};
-use super::transcription::build_free_space_nlp;
-use crate::nlp::{NlpSolver, NoMonitor, SolveMonitor, StartPoint};
+use super::transcription::{build_free_space_nlp, FreeSpaceNlp};
+use crate::nlp::{NlpSolution, NlpSolver, NoMonitor, SolveMonitor, StartPoint};
 use crate::path::GeometricPath;
 use crate::robot::RobotModel;
 use crate::solvers::ipopt::IpoptSolver;
@@ -102,14 +102,7 @@ impl FreeSpaceProblem<'_> {
         let b_start = start_profile(grid, lowered, start_speed, end_speed);
         let problem = build_free_space_nlp(grid, lowered, start_speed, end_speed, &b_start)?;
         let solution = solver.solve_monitored(&problem.nlp, &StartPoint::default(), monitor)?;
-        let b: Vec<f64> = problem.b.indices().map(|i| solution.x[i]).collect();
-        let outcome = BackendOutcome {
-            backend: solver.name(),
-            status: solution.status,
-            iterations: solution.iterations,
-            timing: solution.timing,
-            multipliers: solution.multipliers,
-        };
+        let (b, outcome) = node_values(solver, &problem, solution);
         FreeSpaceSolution::from_node_values(self, &b, outcome, started)
     }
 }
@@ -170,7 +163,17 @@ pub fn solve_free_space_warm(
         multipliers: options.warm_start.then(|| previous.multipliers.clone()),
     };
     let solution = solver.solve_monitored(&nlp.nlp, &start, &mut NoMonitor)?;
-    let b: Vec<f64> = nlp.b.indices().map(|i| solution.x[i]).collect();
+    let (b, outcome) = node_values(&solver, &nlp, solution);
+    FreeSpaceSolution::from_node_values(&problem, &b, outcome, started)
+}
+
+/// The node values `b` of an NLP solution of problem (5) and what the solver reports.
+fn node_values(
+    solver: &dyn NlpSolver,
+    nlp: &FreeSpaceNlp,
+    solution: NlpSolution,
+) -> (Vec<f64>, BackendOutcome) {
+    let b = nlp.b.indices().map(|i| solution.x[i]).collect();
     let outcome = BackendOutcome {
         backend: solver.name(),
         status: solution.status,
@@ -178,5 +181,5 @@ pub fn solve_free_space_warm(
         timing: solution.timing,
         multipliers: solution.multipliers,
     };
-    FreeSpaceSolution::from_node_values(&problem, &b, outcome, started)
+    (b, outcome)
 }
