@@ -18,7 +18,7 @@ use std::process::{Command, ExitCode};
 use std::time::Instant;
 
 use support::{loadavg, machine, median, parse_value};
-use toppath::scenario::{Scenario, UncertifiedMotions};
+use toppath::scenario::{Phase, ProgressEvent, Scenario, UncertifiedMotions};
 
 const USAGE: &str = "bench_pipeline [--runs N] [--scenario FILE] [--cli BIN]";
 
@@ -26,13 +26,36 @@ fn main() -> ExitCode {
     support::main_with(run)
 }
 
-/// One in-process run: (parse, solve, outputs, collision solves) in seconds.
-fn in_process(file: &Path, out: &Path) -> Result<[f64; 4], String> {
+/// One in-process run: (parse, solve, outputs, collision solves, prepare and free space,
+/// collision phase) in seconds.
+fn in_process(file: &Path, out: &Path) -> Result<[f64; 6], String> {
     let started = Instant::now();
     let scenario = Scenario::from_path(file).map_err(|e| e.to_string())?;
     let parsed = Instant::now();
-    let result = scenario.solve(&mut |_| {}).map_err(|e| e.to_string())?;
+    // Phase boundaries from the progress events (the last robot's, for one-robot scenarios).
+    let (mut free_space_done, mut collision_started, mut collision_done) = (parsed, None, None);
+    let result = scenario
+        .solve(&mut |event| match event {
+            ProgressEvent::Finished {
+                phase: Phase::FreeSpace,
+                ..
+            } => free_space_done = Instant::now(),
+            ProgressEvent::Started {
+                phase: Phase::CollisionSolve,
+                ..
+            } => collision_started = Some(Instant::now()),
+            ProgressEvent::Finished {
+                phase: Phase::CollisionSolve,
+                ..
+            } => collision_done = Some(Instant::now()),
+            _ => {}
+        })
+        .map_err(|e| e.to_string())?;
     let solved = Instant::now();
+    let collision_phase = match (collision_started, collision_done) {
+        (Some(a), Some(b)) => (b - a).as_secs_f64(),
+        _ => 0.0,
+    };
     result
         .write_outputs(out, UncertifiedMotions::Omit)
         .map_err(|e| e.to_string())?;
@@ -48,6 +71,8 @@ fn in_process(file: &Path, out: &Path) -> Result<[f64; 4], String> {
         (solved - parsed).as_secs_f64(),
         (written - solved).as_secs_f64(),
         collision,
+        (free_space_done - parsed).as_secs_f64(),
+        collision_phase,
     ])
 }
 
@@ -104,22 +129,27 @@ fn run() -> Result<ExitCode, String> {
         file.display()
     );
     in_process(&file, out.path())?; // warm-up (page cache, lazy statics)
-    let samples: Vec<[f64; 4]> = (0..runs)
+    let samples: Vec<[f64; 6]> = (0..runs)
         .map(|_| in_process(&file, out.path()))
         .collect::<Result<_, _>>()?;
     let col = |i: usize| median(samples.iter().map(|s| s[i]).collect());
     let pipeline = median(samples.iter().map(|s| s[0] + s[1] + s[2] - s[3]).collect());
+    // Inside the collision phase, besides the NLP solves: the at-rest split, the start, the
+    // intervals, each round's NLP assembly and fine scan, certification.
+    let algorithm = median(samples.iter().map(|s| s[5] - s[3]).collect());
     println!(
-        "{:<28} {:>9} {:>9} {:>9} {:>9} {:>9}",
-        "in process", "parse", "solve", "outputs", "NLP", "pipeline"
+        "{:<12} {:>9} {:>9} {:>9} {:>9} {:>9} {:>11} {:>9}",
+        "in process", "parse", "prep+free", "solve", "NLP", "outputs", "Alg.I-NLP", "pipeline"
     );
     println!(
-        "{:<28} {} {} {} {} {}",
+        "{:<12} {} {} {} {} {} {:>11.2} {}",
         "",
         ms(col(0)),
+        ms(col(4)),
         ms(col(1)),
-        ms(col(2)),
         ms(col(3)),
+        ms(col(2)),
+        1e3 * algorithm,
         ms(pipeline)
     );
     if !clis.is_empty() {
