@@ -61,6 +61,7 @@ pub use settings::{FreeSpaceBackend, FreeSpaceSettings, GridSpec};
 pub use socp::build_free_space_socp;
 pub use solution::FreeSpaceSolution;
 pub use trajectory::{
-    controller_times, write_csv, CsvWriteError, JointState, MotionEvaluator, PathState, Timing,
+    controller_times, write_csv, write_csv_states, CsvWriteError, JointState, MotionEvaluator,
+    PathState, Timing,
 };
 pub use transcription::{add_limit_rows, build_free_space_nlp, FreeSpaceNlp};

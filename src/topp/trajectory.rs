@@ -238,15 +238,33 @@ pub fn write_csv(
     evaluator: &mut MotionEvaluator<'_>,
     rate_hz: f64,
 ) -> Result<(), CsvWriteError> {
+    let states = controller_times(timing.duration(), rate_hz)
+        .into_iter()
+        .map(|t| {
+            evaluator
+                .joint_state(timing.state_at(t))
+                .map_err(|source| CsvWriteError::Motion { t, source })
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    write_csv_states(out, evaluator.model, &states)
+}
+
+/// [`write_csv`] of motion samples already taken (e.g. by
+/// [`crate::scenario::RobotResult::sample`]), one row per sample of `model`'s joints.
+///
+/// # Errors
+/// [`CsvWriteError::Write`] when `out` fails.
+pub fn write_csv_states(
+    out: &mut dyn Write,
+    model: &RobotModel,
+    states: &[JointState],
+) -> Result<(), CsvWriteError> {
     let mut writer = csv::WriterBuilder::new()
         .terminator(csv::Terminator::Any(b'\n'))
         .from_writer(out);
-    writer.write_record(csv_header(evaluator.model))?;
+    writer.write_record(csv_header(model))?;
     let mut record: Vec<String> = Vec::new();
-    for t in controller_times(timing.duration(), rate_hz) {
-        let js = evaluator
-            .joint_state(timing.state_at(t))
-            .map_err(|source| CsvWriteError::Motion { t, source })?;
+    for js in states {
         record.clear();
         record.push(format!("{:.6}", js.path.t));
         record.push(format!("{:.9}", js.path.s));

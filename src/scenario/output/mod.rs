@@ -11,8 +11,7 @@ use serde_json::json;
 
 pub use self::error::OutputError;
 use super::result::{RobotResult, ScenarioResult};
-use super::ScenarioPath;
-use crate::topp::{write_csv, MotionEvaluator};
+use crate::topp::{write_csv_states, JointState};
 
 impl ScenarioResult {
     /// The content of `result.json`: per robot the status, `T`, energy, iterations, timings,
@@ -55,11 +54,22 @@ impl ScenarioResult {
                 }
                 (false, UncertifiedMotions::Omit) => None,
             };
-            if let (true, Some(csv_name)) = (o.trajectory_csv, csv_name) {
+            let csv_name = csv_name.filter(|_| o.trajectory_csv);
+            if csv_name.is_none() && !o.plots {
+                continue;
+            }
+            // The motion at the controller rate, sampled once for the CSV and the torque plot.
+            let states = r
+                .sample_uncertified(o.rate_hz)
+                .map_err(|source| OutputError::Sample {
+                    file: csv_name
+                        .clone()
+                        .unwrap_or(format!("{}_torques.svg", r.name)),
+                    source,
+                })?;
+            if let Some(csv_name) = csv_name {
                 let mut buf = Vec::new();
-                let path: &ScenarioPath = &r.path;
-                let mut evaluator = MotionEvaluator::new(&r.model, path);
-                write_csv(&mut buf, &r.timing, &mut evaluator, o.rate_hz).map_err(|source| {
+                write_csv_states(&mut buf, &r.model, &states).map_err(|source| {
                     OutputError::Csv {
                         file: csv_name.clone(),
                         source,
@@ -68,7 +78,7 @@ impl ScenarioResult {
                 files.push((csv_name, buf));
             }
             if o.plots {
-                files.extend(robot_plots(r, o.rate_hz)?);
+                files.extend(robot_plots(r, &states, o.rate_hz)?);
             }
         }
         if o.scene {
@@ -249,14 +259,18 @@ fn robot_json(r: &RobotResult) -> serde_json::Value {
 
 /// The plots of one robot with a motion: `ROBOT_sdot.svg`, `ROBOT_torques.svg` and, when it
 /// has pairs to keep apart, `ROBOT_clearance.svg`.
-fn robot_plots(r: &RobotResult, rate_hz: f64) -> Result<Vec<(String, Vec<u8>)>, OutputError> {
+fn robot_plots(
+    r: &RobotResult,
+    states: &[JointState],
+    rate_hz: f64,
+) -> Result<Vec<(String, Vec<u8>)>, OutputError> {
     let sdot = format!("{}_sdot.svg", r.name);
     let torques = format!("{}_torques.svg", r.name);
     let mut files = vec![
         (sdot.clone(), plots::sdot_plot(r, &sdot)?.into_bytes()),
         (
             torques.clone(),
-            plots::torque_plots(r, rate_hz, &torques)?.into_bytes(),
+            plots::torque_plots(r, states, &torques)?.into_bytes(),
         ),
     ];
     if !r.scene.pairs().is_empty() {

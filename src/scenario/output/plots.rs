@@ -8,7 +8,7 @@ use crate::collision::ClearanceEvaluator;
 use crate::plot::{grid_of_plots, LinePlot, Series};
 use crate::scenario::result::RobotResult;
 use crate::scenario::ScenarioPath;
-use crate::topp::controller_times;
+use crate::topp::{controller_times, JointState};
 
 /// `ROBOT_sdot.svg`: `ṡ(s)` of the solution and of the free-space solution.
 pub(super) fn sdot_plot(r: &RobotResult, file: &str) -> Result<String, OutputError> {
@@ -29,18 +29,13 @@ pub(super) fn sdot_plot(r: &RobotResult, file: &str) -> Result<String, OutputErr
     .map_err(|source| plot_error(file, source))
 }
 
-/// `ROBOT_torques.svg`: per joint `τ(s)` at `rate_hz` with its limits, two plots a row.
+/// `ROBOT_torques.svg`: per joint `τ(s)` of the motion samples `states` with its limits, two
+/// plots a row.
 pub(super) fn torque_plots(
     r: &RobotResult,
-    rate_hz: f64,
+    states: &[JointState],
     file: &str,
 ) -> Result<String, OutputError> {
-    let states = r
-        .sample_uncertified(rate_hz)
-        .map_err(|source| OutputError::Sample {
-            file: file.to_string(),
-            source,
-        })?;
     let plots: Vec<LinePlot> = r
         .model
         .joints()
