@@ -6,8 +6,9 @@ use crate::geometry::distance;
 use crate::path::{GeometricPath, PathPoint};
 use crate::robot::RobotModel;
 use crate::spatial::Pose;
-use crate::topp::Timing;
+use crate::topp::{PathState, Timing};
 
+use super::displacement::DisplacementBound;
 use super::error::CollisionError;
 use super::scene::CollisionScene;
 
@@ -29,17 +30,24 @@ pub struct PairClearance {
 }
 
 /// A scan of every pair at every given time.
+///
+/// A sample that provably keeps a pair's clearance (see [`scan_clearance`]) is not measured:
+/// the smallest distance of every pair, where it is, and every per-interval value below the
+/// pair's `ε` are those of measuring every sample.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ClearanceScan {
     /// Per pair: the smallest distance and where.
     pub pairs: Vec<PairClearance>,
-    /// Per pair and grid interval: the smallest distance seen in that interval (m), `+∞` where
-    /// no sample fell.
+    /// Per pair and grid interval: the smallest distance measured in that interval (m), `+∞`
+    /// where no sample was measured. Exact where it is below the pair's `ε`; every sample not
+    /// measured is at least `ε` away.
     pub per_interval: Vec<Vec<f64>>,
     /// Per pair and grid interval: the path parameter of that smallest distance.
     pub per_interval_s: Vec<Vec<f64>>,
     /// Number of time samples.
     pub samples: usize,
+    /// Number of pair distances measured (GJK calls), at most `samples` times the pairs.
+    pub measured: usize,
 }
 
 impl ClearanceScan {
@@ -89,9 +97,23 @@ impl<'a> ClearanceEvaluator<'a> {
     /// # Errors
     /// [`CollisionError::Path`] or [`CollisionError::Kinematics`].
     pub fn place_at(&mut self, s: f64) -> Result<&[Pose<f64>], CollisionError> {
+        self.move_to(s)?;
+        self.place()
+    }
+
+    /// The configuration at path parameter `s` (size dof), without placing the bodies.
+    ///
+    /// # Errors
+    /// [`CollisionError::Path`].
+    fn move_to(&mut self, s: f64) -> Result<&[f64], CollisionError> {
         self.path
             .evaluate_into(s, &mut self.point)
             .map_err(|source| CollisionError::Path { s, source })?;
+        Ok(self.point.q.as_slice())
+    }
+
+    /// Places the bodies at the configuration of the last [`ClearanceEvaluator::move_to`].
+    fn place(&mut self) -> Result<&[Pose<f64>], CollisionError> {
         self.poses = self
             .scene
             .body_poses(self.model, &mut self.data, self.point.q.as_slice())?;
@@ -129,7 +151,7 @@ impl<'a> ClearanceEvaluator<'a> {
         timing: &Timing,
         t: f64,
         out: &mut Vec<f64>,
-    ) -> Result<crate::topp::PathState, CollisionError> {
+    ) -> Result<PathState, CollisionError> {
         let state = timing.state_at(t);
         self.place_at(state.s)?;
         out.clear();
@@ -147,11 +169,29 @@ pub fn pair_distances_at(
     scene: &CollisionScene,
     t: f64,
     out: &mut Vec<f64>,
-) -> Result<crate::topp::PathState, CollisionError> {
+) -> Result<PathState, CollisionError> {
     ClearanceEvaluator::new(model, path, scene).distances_at(timing, t, out)
 }
 
-/// Distances of every pair at every time of `times` along `timing`.
+/// Every this many samples first: a first smallest distance per pair, against which the
+/// other samples are bounded.
+const COARSE_STRIDE: usize = 16;
+
+/// Bounds are compared with this much to spare (m): far above the rounding of a GJK distance
+/// and of the bound, far below any clearance that matters.
+const BOUND_SLACK: f64 = 1e-9;
+
+/// Distances of every pair at every time of `times` along `timing` (sorted, ascending).
+///
+/// Every [`COARSE_STRIDE`]-th sample is measured first; then each other sample is measured
+/// only for the pairs it could matter to: a pair measured `d` apart at a neighbouring sample
+/// (the last one measured before, or the next coarse one) is at least `d − δ` apart, where `δ`
+/// bounds how far its parts moved in between (robot from the two configurations, obstacle from
+/// its two poses; see [`super::displacement`]). A sample whose bound stays above both the
+/// pair's smallest distance so far and its `ε` cannot change the scan's answer and is skipped.
+///
+/// # Errors
+/// As [`ClearanceEvaluator::place_at`].
 pub fn scan_clearance(
     model: &RobotModel,
     path: &dyn GeometricPath,
@@ -159,42 +199,215 @@ pub fn scan_clearance(
     scene: &CollisionScene,
     times: &[f64],
 ) -> Result<ClearanceScan, CollisionError> {
-    let n = timing.intervals();
-    let mut pairs: Vec<PairClearance> = scene
-        .pairs()
-        .iter()
-        .enumerate()
-        .map(|(i, p)| PairClearance {
-            pair: i,
-            name: p.name.clone(),
-            eps: p.eps,
-            min_distance: f64::INFINITY,
-            t: 0.0,
-            s: 0.0,
-        })
-        .collect();
-    let mut per_interval = vec![vec![f64::INFINITY; n]; scene.pairs().len()];
-    let mut per_interval_s = vec![vec![f64::NAN; n]; scene.pairs().len()];
-    let mut evaluator = ClearanceEvaluator::new(model, path, scene);
-    let mut distances = Vec::with_capacity(scene.pairs().len());
-    for &t in times {
-        let state = evaluator.distances_at(timing, t, &mut distances)?;
-        for (i, &d) in distances.iter().enumerate() {
-            if d < per_interval[i][state.interval] {
-                per_interval[i][state.interval] = d;
-                per_interval_s[i][state.interval] = state.s;
-            }
-            if d < pairs[i].min_distance {
-                pairs[i].min_distance = d;
-                pairs[i].t = state.t;
-                pairs[i].s = state.s;
-            }
+    let mut scanner = Scanner::new(model, path, timing, scene, times, Goal::Minimum);
+    scanner.run()?;
+    Ok(scanner.scan)
+}
+
+/// Whether every pair keeps its `ε` at every time of `times` along `timing` (the criterion
+/// of `scan_clearance(..).worst_margin() >= 0`), stopping at the first shortfall; samples that
+/// provably keep `ε` are skipped as in [`scan_clearance`].
+///
+/// # Errors
+/// As [`ClearanceEvaluator::place_at`].
+pub(crate) fn keeps_clear(
+    model: &RobotModel,
+    path: &dyn GeometricPath,
+    timing: &Timing,
+    scene: &CollisionScene,
+    times: &[f64],
+) -> Result<bool, CollisionError> {
+    let mut scanner = Scanner::new(model, path, timing, scene, times, Goal::FirstShortfall);
+    Ok(scanner.run()? == Outcome::Complete)
+}
+
+/// What a scan is for.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Goal {
+    /// Every pair's smallest distance (and the per-interval values below `ε`).
+    Minimum,
+    /// Only whether every pair keeps its `ε`: the scan stops at the first shortfall.
+    FirstShortfall,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Outcome {
+    Complete,
+    ShortfallFound,
+}
+
+/// A pair measured at one sample: the start of its bounds at other samples.
+#[derive(Debug, Clone)]
+struct Measured {
+    distance: f64,
+    q: Vec<f64>,
+    obstacle: Pose<f64>,
+}
+
+/// The state of one scan.
+struct Scanner<'a> {
+    evaluator: ClearanceEvaluator<'a>,
+    bound: DisplacementBound,
+    timing: &'a Timing,
+    scene: &'a CollisionScene,
+    times: &'a [f64],
+    goal: Goal,
+    scan: ClearanceScan,
+}
+
+impl<'a> Scanner<'a> {
+    fn new(
+        model: &'a RobotModel,
+        path: &'a dyn GeometricPath,
+        timing: &'a Timing,
+        scene: &'a CollisionScene,
+        times: &'a [f64],
+        goal: Goal,
+    ) -> Self {
+        let pairs = scene.pairs();
+        let n = timing.intervals();
+        let scan = ClearanceScan {
+            pairs: pairs
+                .iter()
+                .enumerate()
+                .map(|(i, p)| PairClearance {
+                    pair: i,
+                    name: p.name.clone(),
+                    eps: p.eps,
+                    min_distance: f64::INFINITY,
+                    t: 0.0,
+                    s: 0.0,
+                })
+                .collect(),
+            per_interval: vec![vec![f64::INFINITY; n]; pairs.len()],
+            per_interval_s: vec![vec![f64::NAN; n]; pairs.len()],
+            samples: times.len(),
+            measured: 0,
+        };
+        Self {
+            evaluator: ClearanceEvaluator::new(model, path, scene),
+            bound: DisplacementBound::new(model, scene),
+            timing,
+            scene,
+            times,
+            goal,
+            scan,
         }
     }
-    Ok(ClearanceScan {
-        pairs,
-        per_interval,
-        per_interval_s,
-        samples: times.len(),
-    })
+
+    /// The coarse pass, then the others in time order.
+    fn run(&mut self) -> Result<Outcome, CollisionError> {
+        let every_pair: Vec<usize> = (0..self.scene.pairs().len()).collect();
+        let mut coarse: Vec<Vec<Measured>> = Vec::new();
+        for j in (0..self.times.len()).step_by(COARSE_STRIDE) {
+            match self.measure(j, &every_pair)? {
+                Some(measured) => coarse.push(measured),
+                None => return Ok(Outcome::ShortfallFound),
+            }
+        }
+        let mut last: Vec<Measured> = Vec::new();
+        let mut pending = Vec::with_capacity(every_pair.len());
+        for j in 0..self.times.len() {
+            if j % COARSE_STRIDE == 0 {
+                last.clone_from(&coarse[j / COARSE_STRIDE]);
+                continue;
+            }
+            let next = coarse.get(j / COARSE_STRIDE + 1);
+            self.unproven(j, &last, next, &mut pending)?;
+            if pending.is_empty() {
+                continue;
+            }
+            let Some(measured) = self.measure(j, &pending)? else {
+                return Ok(Outcome::ShortfallFound);
+            };
+            for (&i, m) in pending.iter().zip(measured) {
+                last[i] = m;
+            }
+        }
+        Ok(Outcome::Complete)
+    }
+
+    /// Into `pending`: the pairs that sample `j` could matter to, given their last measurement
+    /// `last` and the next coarse one `next`.
+    fn unproven(
+        &mut self,
+        j: usize,
+        last: &[Measured],
+        next: Option<&Vec<Measured>>,
+        pending: &mut Vec<usize>,
+    ) -> Result<(), CollisionError> {
+        pending.clear();
+        let state = self.timing.state_at(self.times[j]);
+        let q = self.evaluator.move_to(state.s)?;
+        for (i, p) in self.scene.pairs().iter().enumerate() {
+            let obstacle = self.scene.obstacles()[p.obstacle].pose_at(state.t);
+            let lower = |m: &Measured| {
+                m.distance
+                    - self.bound.robot(i, &m.q, q)
+                    - self.bound.obstacle(i, &m.obstacle, &obstacle)
+            };
+            let mut bound = lower(&last[i]);
+            if let Some(next) = next {
+                bound = bound.max(lower(&next[i]));
+            }
+            let threshold = match self.goal {
+                Goal::Minimum => self.scan.pairs[i].min_distance.max(p.eps),
+                Goal::FirstShortfall => p.eps,
+            };
+            // A NaN bound (an unbounded joint radius) proves nothing: measured.
+            let proven = bound > threshold + BOUND_SLACK;
+            if !proven {
+                pending.push(i);
+            }
+        }
+        Ok(())
+    }
+
+    /// Measures the pairs `which` at sample `j` and records them; `None` when the goal is the
+    /// first shortfall and one falls short.
+    fn measure(
+        &mut self,
+        j: usize,
+        which: &[usize],
+    ) -> Result<Option<Vec<Measured>>, CollisionError> {
+        let state = self.timing.state_at(self.times[j]);
+        self.evaluator.place_at(state.s)?;
+        self.scan.measured += which.len();
+        let mut measured = Vec::with_capacity(which.len());
+        for &i in which {
+            let p = &self.scene.pairs()[i];
+            let obstacle = self.scene.obstacles()[p.obstacle].pose_at(state.t);
+            let d = self.evaluator.pair_distance_to(i, &obstacle);
+            if self.goal == Goal::FirstShortfall && d < p.eps {
+                return Ok(None);
+            }
+            self.record(i, d, &state);
+            measured.push(Measured {
+                distance: d,
+                q: self.evaluator.point.q.as_slice().to_vec(),
+                obstacle,
+            });
+        }
+        Ok(Some(measured))
+    }
+
+    /// Records pair `i` at distance `d` at `state`; of equal distances the earliest is kept
+    /// (what a scan in time order would keep).
+    fn record(&mut self, i: usize, d: f64, state: &PathState) {
+        let k = state.interval;
+        let (best, best_s) = (
+            &mut self.scan.per_interval[i][k],
+            &mut self.scan.per_interval_s[i][k],
+        );
+        if d < *best || (d == *best && state.s < *best_s) {
+            *best = d;
+            *best_s = state.s;
+        }
+        let pair = &mut self.scan.pairs[i];
+        if d < pair.min_distance || (d == pair.min_distance && state.t < pair.t) {
+            pair.min_distance = d;
+            pair.t = state.t;
+            pair.s = state.s;
+        }
+    }
 }

@@ -33,6 +33,7 @@
 mod at_rest;
 mod certify;
 mod clearance;
+mod displacement;
 mod error;
 mod intervals;
 mod rounds;

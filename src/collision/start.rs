@@ -4,7 +4,7 @@ use crate::path::GeometricPath;
 use crate::robot::RobotModel;
 use crate::topp::{check_times, CheckSettings, FreeSpaceProblem, Grid, Timing};
 
-use super::clearance::ClearanceEvaluator;
+use super::clearance::keeps_clear;
 use super::error::CollisionError;
 use super::scene::CollisionScene;
 use super::settings::{CollisionSettings, CollisionStart};
@@ -105,36 +105,4 @@ pub fn collision_free_start(
         return Ok(Some((start, above)));
     }
     Ok(None)
-}
-
-/// Every this many samples first: where a timing collides, the collision usually lasts many
-/// samples, and a coarse pass finds it at a fraction of the cost of the full scan.
-const CLEAR_STRIDE: usize = 8;
-
-/// Whether every pair keeps its `ε` at every time of `times` along `timing` (the criterion of
-/// `scan_clearance(..).worst_margin() >= 0`), stopping at the first shortfall: every
-/// [`CLEAR_STRIDE`]-th time first, then the others. The collision-free start's search tries
-/// slowdowns that mostly collide; the full scan is only needed for the ones that do not.
-fn keeps_clear(
-    model: &RobotModel,
-    path: &dyn GeometricPath,
-    timing: &Timing,
-    scene: &CollisionScene,
-    times: &[f64],
-) -> Result<bool, CollisionError> {
-    let mut evaluator = ClearanceEvaluator::new(model, path, scene);
-    let mut distances = Vec::with_capacity(scene.pairs().len());
-    let coarse = times.iter().step_by(CLEAR_STRIDE);
-    let rest = times
-        .iter()
-        .enumerate()
-        .filter(|(j, _)| j % CLEAR_STRIDE != 0)
-        .map(|(_, t)| t);
-    for &t in coarse.chain(rest) {
-        evaluator.distances_at(timing, t, &mut distances)?;
-        if distances.iter().zip(scene.pairs()).any(|(&d, p)| d < p.eps) {
-            return Ok(false);
-        }
-    }
-    Ok(true)
 }
