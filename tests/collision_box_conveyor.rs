@@ -273,7 +273,7 @@ fn cold_starts_converge_from_a_clear_timing_and_never_certify_from_a_colliding_o
     );
     assert!((clear.duration - reference.duration).abs() < 1e-4 * reference.duration);
     // The paper's b = 0.78 (sdot = 0.883 /s) drives the tube through the box: Ipopt ends in a
-    // local infeasibility, which must be reported as such.
+    // local infeasibility, which proves nothing about the obstacle: not certified, saying so.
     let colliding = solve(
         &scene,
         &CollisionSettings {
@@ -281,14 +281,12 @@ fn cold_starts_converge_from_a_clear_timing_and_never_certify_from_a_colliding_o
             ..settings(0.0, 0.0)
         },
     );
-    assert!(!colliding.is_certified());
+    assert_eq!(colliding.status, CollisionStatus::NotCertified);
     assert!(
-        matches!(colliding.status, CollisionStatus::SolverFailed(_)),
-        "{:?}",
-        colliding.status
-    );
-    assert!(
-        colliding.message.contains("Ipopt ended with"),
+        colliding
+            .message
+            .contains("no certified motion found from the starts tried")
+            && colliding.message.contains("Ipopt ended with Infeasible"),
         "{}",
         colliding.message
     );

@@ -141,10 +141,20 @@ fn the_default_name_of_a_file_is_a_plain_folder_name() {
     }
 }
 
-/// box_conveyor with 3 Ipopt iterations: the collision solve stops at the iteration limit,
-/// status `SolverFailed`, with a motion that is not certified.
+/// box_conveyor with the box crawling (2 cm/s) where the free-space motion passes, so that no
+/// slowed or delayed free-space motion keeps clear of it, and 3 Ipopt iterations: the
+/// collision solve stops at the iteration limit, status `SolverFailed`, with a motion that is
+/// not certified.
 fn uncertified_text() -> String {
-    box_conveyor_named(r#"name = "uncertified""#) + "\n[solver]\nmax_iterations = 3\n"
+    let text = box_conveyor_named(r#"name = "uncertified""#).replace(
+        "start = { xyz = [0.2, 0.15, 0.3] }, linear = [0.5, 0.0, 0.0]",
+        "start = { xyz = [0.5, 0.15, 0.3] }, linear = [0.02, 0.0, 0.0]",
+    );
+    assert!(
+        text.contains("linear = [0.02, 0.0, 0.0]"),
+        "box_conveyor.toml changed"
+    );
+    text + "\n[solver]\nmax_iterations = 3\n"
 }
 
 #[test]

@@ -26,6 +26,8 @@ pub(crate) struct Certifier<'a> {
     pub settings: &'a CollisionSettings,
     pub free: &'a FreeSpaceSolution,
     pub start_slowdown: f64,
+    /// The start's wait at rest at `s = 0` (s).
+    pub start_delay: f64,
     /// Per pair of the full scene.
     pub intervals: Vec<CriticalRanges>,
     pub started: Instant,
@@ -71,6 +73,8 @@ impl Certifier<'_> {
             clearances,
             check,
             start_slowdown: self.start_slowdown,
+            start_delay: self.start_delay,
+            strategies: Vec::new(),
             intervals: self.intervals.clone(),
         })
     }

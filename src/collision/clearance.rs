@@ -183,12 +183,13 @@ const BOUND_SLACK: f64 = 1e-9;
 
 /// Distances of every pair at every time of `times` along `timing` (sorted, ascending).
 ///
-/// Every [`COARSE_STRIDE`]-th sample is measured first; then each other sample is measured
-/// only for the pairs it could matter to: a pair measured `d` apart at a neighbouring sample
-/// (the last one measured before, or the next coarse one) is at least `d − δ` apart, where `δ`
-/// bounds how far its parts moved in between (robot from the two configurations, obstacle from
-/// its two poses; see [`super::displacement`]). A sample whose bound stays above both the
-/// pair's smallest distance so far and its `ε` cannot change the scan's answer and is skipped.
+/// Every 16th sample is measured first; then each other sample is measured only for the pairs
+/// it could matter to: a pair measured `d` apart at a neighbouring sample (the last one
+/// measured before, or the next coarse one) is at least `d − δ` apart, where `δ` bounds how far
+/// its parts moved in between (robot from the two configurations, obstacle from its two poses:
+/// the displacement bound of `collision/displacement.rs`). A sample whose bound stays above
+/// both the pair's smallest distance so far and its `ε` cannot change the scan's answer and is
+/// skipped.
 ///
 /// # Errors
 /// As [`ClearanceEvaluator::place_at`].

@@ -33,6 +33,12 @@ pub(crate) struct RoundsOutcome {
     pub rounds: Vec<RoundReport>,
 }
 
+/// A round improves the worst margin by more than this (m), or it makes no progress.
+const PROGRESS: f64 = 1e-6;
+
+/// After this many rounds in a row without progress, the rounds from this start end.
+const STALLED_ROUNDS: usize = 2;
+
 /// The last `(λ, μ)` of each constraint.
 type NodeDuals = HashMap<ConstraintKey, (Vec<f64>, Vec<f64>)>;
 
@@ -50,6 +56,8 @@ struct RoundState<'a> {
     /// Per node, per robot body: its world pose.
     node_poses: Vec<Vec<Pose<f64>>>,
     torque_scale: Vec<f64>,
+    /// The robot may wait at rest at `s = 0` first (`t_0` is a variable).
+    start_delay: bool,
 }
 
 /// Runs the rounds on the moving pairs of `scene` from `start`, constraining each pair at the
@@ -66,7 +74,10 @@ pub(crate) fn solve_rounds(
     intervals: &[CriticalRanges],
     monitor: &mut dyn SolveMonitor,
 ) -> Result<RoundsOutcome, CollisionError> {
-    let mut state = RoundState::new(problem, scene, settings, intervals)?;
+    let start_delay = start.start_delay() > 0.0;
+    let mut state = RoundState::new(problem, scene, settings, intervals, start_delay)?;
+    // The best worst margin so far and the rounds since it last improved.
+    let (mut best_margin, mut stalled) = (f64::NEG_INFINITY, 0);
     let mut outcome = RoundsOutcome {
         status: CollisionStatus::NotCertified,
         message: format!("not certified after {} rounds", settings.max_rounds),
@@ -97,7 +108,13 @@ pub(crate) fn solve_rounds(
             .indices()
             .map(|i| solution.x[i] * solution.x[i])
             .collect();
-        let Ok(timing) = Timing::new(problem.grid(), &b) else {
+        // With a start delay, the robot waits at rest until t_0 (a variable of the problem).
+        let delay = if start_delay {
+            solution.x[nlp.t.at(0)].max(0.0)
+        } else {
+            0.0
+        };
+        let Ok(timing) = Timing::new(problem.grid(), &b).and_then(|t| t.delayed(delay)) else {
             outcome.rounds.push(report);
             outcome.status = CollisionStatus::SolverFailed(solution.status);
             outcome.message =
@@ -122,12 +139,26 @@ pub(crate) fn solve_rounds(
             outcome.scan = Some(scan);
             return Ok(outcome);
         }
+        let margin = scan.worst_margin();
         let changed = state.tighten(&scan)?;
         outcome.scan = Some(scan);
         if !changed {
             outcome.status = CollisionStatus::Certified;
             outcome.message = String::new();
             return Ok(outcome);
+        }
+        // Rounds that make no progress end this start: the next one is tried instead.
+        if margin > best_margin + PROGRESS {
+            (best_margin, stalled) = (margin, 0);
+        } else {
+            stalled += 1;
+            if stalled >= STALLED_ROUNDS {
+                outcome.message = format!(
+                    "no progress: the worst margin stayed at {best_margin:+.2e} m for {stalled} \
+                     rounds"
+                );
+                return Ok(outcome);
+            }
         }
     }
     Ok(outcome)
@@ -139,6 +170,7 @@ impl<'a> RoundState<'a> {
         scene: &'a CollisionScene,
         settings: &'a CollisionSettings,
         intervals: &[CriticalRanges],
+        start_delay: bool,
     ) -> Result<Self, CollisionError> {
         let grid = problem.grid();
         let n = grid.intervals();
@@ -166,6 +198,7 @@ impl<'a> RoundState<'a> {
             last_duals: NodeDuals::new(),
             node_poses,
             torque_scale,
+            start_delay,
         })
     }
 
@@ -245,6 +278,7 @@ impl<'a> RoundState<'a> {
             sdot_end: problem.end_speed(),
             gamma_t: settings.gamma_t,
             gamma_e: settings.gamma_e,
+            start_delay: self.start_delay,
         };
         let obstacle_of = |pair: usize| {
             let p = &scene.pairs()[pair];

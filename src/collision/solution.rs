@@ -64,15 +64,15 @@ pub struct CollisionSolution {
     pub timing: Timing,
     /// Free-space time `T` of the same grid and limits (s).
     pub free_space_duration: f64,
-    /// Iterations over all rounds (collision solves only).
+    /// Iterations over all rounds of every start tried (collision solves only).
     pub iterations: usize,
     /// Iterations of the free-space solve (0 with the native default, which does not iterate).
     pub free_space_iterations: usize,
-    /// Wall time of the collision solves (s).
+    /// Wall time of the collision solves of every start tried (s).
     pub solve_seconds: f64,
     /// Wall time of everything (s).
     pub total_seconds: f64,
-    /// Per round.
+    /// Per round, from the start of the returned motion.
     pub rounds: Vec<RoundReport>,
     /// Smallest clearance of each pair on the fine grid, and where.
     pub clearances: Vec<PairClearance>,
@@ -82,6 +82,12 @@ pub struct CollisionSolution {
     /// when every obstacle is at rest and no collision solve ran; NaN when no solve ran for
     /// another reason, or for a cold start).
     pub start_slowdown: f64,
+    /// How long the start timing of the returned motion waits at rest at `s = 0` (s; 0 for a
+    /// start that moves at once).
+    pub start_delay: f64,
+    /// Every start the rounds were run from, in the order tried, with its outcome (empty when
+    /// no collision solve ran).
+    pub strategies: Vec<StrategyReport>,
     /// Per pair: where the interval search found it critical, i.e. where the first round
     /// constrained it ([`super::collision_ranges`]; `[(0, 1)]` for every moving pair without
     /// intervals; no range for a pair at rest, [`CriticalRanges::at_rest`]; empty when the
@@ -89,7 +95,38 @@ pub struct CollisionSolution {
     pub intervals: Vec<CriticalRanges>,
 }
 
+/// One start the rounds were run from, and how it ended.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct StrategyReport {
+    /// The start, e.g. `"free-space motion 1.50x slower"`.
+    pub start: String,
+    /// The start itself keeps every clearance on the fine grid.
+    pub start_clear: bool,
+    /// How the rounds from it ended, after certification.
+    pub status: CollisionStatus,
+    /// Why, when not certified.
+    pub message: String,
+    /// Rounds spent on it.
+    pub rounds: usize,
+    /// Iterations spent on it.
+    pub iterations: usize,
+    /// Solve wall time spent on it (s).
+    pub solve_seconds: f64,
+    /// Motion time of its final timing (s).
+    pub duration: f64,
+    /// Smallest margin `distance − ε` over the pairs of its final motion (m).
+    pub worst_margin: f64,
+}
+
 impl CollisionSolution {
+    /// The smallest margin `distance − ε` over all pairs (m; `+∞` without pairs).
+    pub fn worst_margin(&self) -> f64 {
+        self.clearances
+            .iter()
+            .map(|c| c.min_distance - c.eps)
+            .fold(f64::INFINITY, f64::min)
+    }
+
     /// `true` only when certified: the solver succeeded and every clearance and limit holds on
     /// the fine grid.
     pub fn is_certified(&self) -> bool {

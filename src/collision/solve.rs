@@ -4,7 +4,7 @@
 //!    ([`crate::topp::FreeSpaceProblem`], built once per robot);
 //! 2. the pairs whose obstacle is at rest, decided once before any NLP ([`super::at_rest`]);
 //! 3. the free-space motion as the answer when it keeps every clearance (no NLP);
-//! 4. the collision-free start ([`super::start`]);
+//! 4. the collision-free starts ([`super::start`]), tried in turn ([`super::strategies`]);
 //! 5. the collision intervals ([`super::intervals`]);
 //! 6. the solve–certify rounds with tightening ([`super::rounds`], [`super::tightening`]);
 //! 7. certification on the fine time grid ([`super::certify`]).
@@ -20,12 +20,13 @@ use crate::topp::{FreeSpaceProblem, FreeSpaceSolution, Limits};
 use super::at_rest::{split_at_rest, AtRestSplit};
 use super::certify::Certifier;
 use super::error::CollisionError;
-use super::intervals::{collision_ranges, everywhere, CriticalRanges};
-use super::rounds::{solve_rounds, RoundsOutcome};
+use super::intervals::CriticalRanges;
+use super::rounds::RoundsOutcome;
 use super::scene::CollisionScene;
 use super::settings::{CollisionBackend, CollisionSettings};
 use super::solution::{CollisionSolution, CollisionStatus};
-use super::start::start_timing;
+use super::start::StartTiming;
+use super::strategies::solve_from_starts;
 use super::work::WorkEstimate;
 
 /// Solves problem (13) by Algorithm I with the backend of `settings` (see
@@ -110,7 +111,6 @@ fn algorithm_one(
     let started = Instant::now();
     // Step 2: pairs whose obstacle is at rest, decided on a fine grid in s, once; they never
     // enter the NLP.
-    let (model, path) = (problem.model(), problem.path());
     let split = split_at_rest(problem, scene, settings)?;
     if let Some((i, c)) = split.unavoidable {
         let p = &scene.pairs()[i];
@@ -124,43 +124,37 @@ fn algorithm_one(
         ));
     }
     let moving = &split.moving_scene;
-    let certifier = |start_slowdown: f64, intervals: Vec<CriticalRanges>| Certifier {
+    let certifier = |start: &StartTiming, intervals: Vec<CriticalRanges>| Certifier {
         problem,
         scene,
         split: &split,
         settings,
         free,
-        start_slowdown,
+        start_slowdown: start.slowdown,
+        start_delay: start.delay,
         intervals: split.full_ranges(intervals),
         started,
     };
     // Step 3.
-    if let Some(answer) = free_space_answer(&certifier(1.0, unsearched(moving)), &split)? {
+    let free_start = StartTiming {
+        timing: free.timing.clone(),
+        slowdown: 1.0,
+        delay: 0.0,
+        clear: false,
+    };
+    if let Some(answer) = free_space_answer(&certifier(&free_start, unsearched(moving)), &split)? {
         return Ok(answer);
     }
-    // Steps 4–5. Collision intervals on a coarse grid in s: where a robot body at q(s) comes
-    // within ε + margin of the obstacle at any time the motion may pass s. No timing passes s
-    // earlier than the time-optimal free-space one, and the solution starts from the
-    // collision-free start timing and speeds up from there, so the times that matter lie
-    // between the two (widened a little); certification catches the rare solution that leaves
-    // the window.
-    let start = start_timing(problem, moving, &free.timing, settings)?;
-    let intervals = if settings.use_intervals {
-        collision_ranges(model, path, moving, settings, &free.timing, &start.timing)?
-    } else {
-        everywhere(moving)
-    };
-    // Steps 6–7.
-    let outcome = solve_rounds(
+    // Steps 4–7.
+    solve_from_starts(
         solver,
         problem,
         moving,
         settings,
-        start.timing,
-        &intervals,
+        &free.timing,
+        &certifier,
         monitor,
-    )?;
-    certifier(start.slowdown, intervals).certify(outcome, None)
+    )
 }
 
 /// The checks of a prepared solve, once: settings, scene against the robot, the problem built
@@ -277,6 +271,8 @@ fn cannot_be_avoided(
         clearances: Vec::new(),
         check: free.check.clone(),
         start_slowdown: f64::NAN,
+        start_delay: 0.0,
+        strategies: Vec::new(),
         intervals: Vec::new(),
     }
 }

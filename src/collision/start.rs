@@ -9,55 +9,97 @@ use super::error::CollisionError;
 use super::scene::CollisionScene;
 use super::settings::{CollisionSettings, CollisionStart};
 
-/// The first collision solve's start timing and the slowdown of the free-space timing it is
-/// (NaN for a cold start).
+/// A timing a collision solve starts from, and how it was made from the free-space timing.
+#[derive(Debug, Clone)]
 pub(crate) struct StartTiming {
     pub timing: Timing,
+    /// The free-space timing's slowdown factor (1 for a delayed start, NaN for a cold start).
     pub slowdown: f64,
+    /// How long the robot waits at rest at `s = 0` first (s).
+    pub delay: f64,
+    /// The start keeps every clearance on the fine grid.
+    pub clear: bool,
 }
 
-/// The start of `settings.start` for the moving pairs of `scene`: the cleared free-space
-/// timing (or, when even 8x slower collides, 3x slower, and the solver tries from there), or the
-/// cold constant-speed start.
-pub(crate) fn start_timing(
+impl StartTiming {
+    /// A short description for reports, e.g. `"1.50x slower"` or `"waits 0.85 s"`.
+    pub fn describe(&self) -> String {
+        match (self.delay > 0.0, self.slowdown.is_finite()) {
+            (true, _) => format!("free-space motion after waiting {:.3} s", self.delay),
+            (false, true) => format!("free-space motion {:.2}x slower", self.slowdown),
+            (false, false) => "cold constant-speed start".to_string(),
+        }
+    }
+}
+
+/// The starts of `settings.start` for the moving pairs of `scene`, in the order they are tried:
+/// every collision-free start family that clears, the uniform slowdown of
+/// [`collision_free_start`] (the paper's) first, then, from rest, the start delay of
+/// [`collision_free_delay`]; when none clears, the free-space timing 3x slower, from which the
+/// solver tries. With [`CollisionStart::ConstantSpeed`], the one cold start.
+///
+/// The slowdown goes first even when the delay is shorter: both reach the same optimum where
+/// the obstacle is passed the same way, and from the slowdown in fewer iterations (box_conveyor,
+/// Table I row 1: 66 against 77, T equal to the last digit); a delay that could still beat a
+/// certified motion is tried after it ([`super::strategies`]).
+pub(crate) fn start_timings(
     problem: &FreeSpaceProblem,
     scene: &CollisionScene,
     free: &Timing,
     settings: &CollisionSettings,
-) -> Result<StartTiming, CollisionError> {
+) -> Result<Vec<StartTiming>, CollisionError> {
     let (model, path) = (problem.model(), problem.path());
-    match settings.start {
-        CollisionStart::ClearedFreeSpace => {
-            let check = &settings.free_space.check;
-            Ok(
-                match collision_free_start(model, path, scene, free, check)? {
-                    Some((timing, slowdown)) => StartTiming { timing, slowdown },
-                    // No slowed timing clears: start from a slow one and let the solver try.
-                    None => StartTiming {
-                        timing: slowed(problem.grid(), free, 3.0)?,
-                        slowdown: 3.0,
-                    },
-                },
-            )
+    let sdot = match settings.start {
+        CollisionStart::ClearedFreeSpace => None,
+        CollisionStart::ConstantSpeed(sdot) => Some(sdot),
+    };
+    let Some(sdot) = sdot else {
+        let check = &settings.free_space.check;
+        let mut starts = Vec::new();
+        if let Some((timing, slowdown)) = collision_free_start(model, path, scene, free, check)? {
+            starts.push(StartTiming {
+                timing,
+                slowdown,
+                delay: 0.0,
+                clear: true,
+            });
         }
-        CollisionStart::ConstantSpeed(sdot) => {
-            // A cold start: constant path speed (within the speed bounds), boundary speeds kept.
-            let grid = problem.grid();
-            let n = grid.intervals();
-            let b_max = &problem.lowered().b_max;
-            let b: Vec<f64> = (0..=n)
-                .map(|k| match k {
-                    0 => problem.start_speed().powi(2),
-                    k if k == n => problem.end_speed().powi(2),
-                    k => (sdot * sdot).min(b_max[k]),
-                })
-                .collect();
-            Ok(StartTiming {
-                timing: Timing::new(grid, &b)?,
-                slowdown: f64::NAN,
-            })
+        if let Some((timing, delay)) = collision_free_delay(model, path, scene, free, check)? {
+            starts.push(StartTiming {
+                timing,
+                slowdown: 1.0,
+                delay,
+                clear: true,
+            });
         }
-    }
+        if starts.is_empty() {
+            // No family clears: start from a slow timing and let the solver try.
+            starts.push(StartTiming {
+                timing: slowed(problem.grid(), free, 3.0)?,
+                slowdown: 3.0,
+                delay: 0.0,
+                clear: false,
+            });
+        }
+        return Ok(starts);
+    };
+    // A cold start: constant path speed (within the speed bounds), boundary speeds kept.
+    let grid = problem.grid();
+    let n = grid.intervals();
+    let b_max = &problem.lowered().b_max;
+    let b: Vec<f64> = (0..=n)
+        .map(|k| match k {
+            0 => problem.start_speed().powi(2),
+            k if k == n => problem.end_speed().powi(2),
+            k => (sdot * sdot).min(b_max[k]),
+        })
+        .collect();
+    Ok(vec![StartTiming {
+        timing: Timing::new(grid, &b)?,
+        slowdown: f64::NAN,
+        delay: 0.0,
+        clear: false,
+    }])
 }
 
 /// The time-scaled copy of `timing`: `b / α²` (the same path `α` times slower).
@@ -93,6 +135,64 @@ pub fn collision_free_start(
         };
         let mut above = factor;
         while factor > 1.0 && above / below > 1.05 {
+            let mid = 0.5 * (below + above);
+            match clear(mid)? {
+                Some(candidate) => {
+                    start = candidate;
+                    above = mid;
+                }
+                None => below = mid,
+            }
+        }
+        return Ok(Some((start, above)));
+    }
+    Ok(None)
+}
+
+/// Algorithm I's second collision-free start family: the free-space timing `free` after a wait
+/// at rest at `s = 0`, by the shortest delay at which every pair of `scene` keeps its `ε` on the
+/// fine time grid `check` (an obstacle that crosses the path early is let through first): the
+/// first clear one of 1/20, 1/10, 1/5, 1/3, 1/2, 3/4, 1, 3/2, 2, 3 and 5 times the free-space
+/// duration `T`, then bisected against the last colliding one to within `T/40`. Returns the
+/// timing and its delay (s), or `None` when no delay clears or the motion does not start at
+/// rest.
+pub fn collision_free_delay(
+    model: &RobotModel,
+    path: &dyn GeometricPath,
+    scene: &CollisionScene,
+    free: &Timing,
+    check: &CheckSettings,
+) -> Result<Option<(Timing, f64)>, CollisionError> {
+    if free.b[0] > 0.0 {
+        return Ok(None);
+    }
+    let duration = free.duration();
+    let clear = |delay: f64| -> Result<Option<Timing>, CollisionError> {
+        let candidate = free.clone().delayed(delay)?;
+        let times = check_times(&candidate, check);
+        Ok(keeps_clear(model, path, &candidate, scene, &times)?.then_some(candidate))
+    };
+    let mut below = 0.0;
+    for fraction in [
+        0.05,
+        0.1,
+        0.2,
+        1.0 / 3.0,
+        0.5,
+        0.75,
+        1.0,
+        1.5,
+        2.0,
+        3.0,
+        5.0,
+    ] {
+        let delay = fraction * duration;
+        let Some(mut start) = clear(delay)? else {
+            below = delay;
+            continue;
+        };
+        let mut above = delay;
+        while above - below > duration / 40.0 {
             let mid = 0.5 * (below + above);
             match clear(mid)? {
                 Some(candidate) => {

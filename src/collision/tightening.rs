@@ -44,11 +44,18 @@ pub(crate) fn constraint_key(
 /// Interior points closer than this (as a fraction of the interval) are the same point.
 const SAME_POINT: f64 = 0.05;
 
+/// A shortfall closer than this to a node (as a fraction of the interval) is at the node
+/// itself; farther, it gets an interior point of its own even next to a node: the distance can
+/// have a corner just beside a node (an edge of a part sweeping past), where asking for more
+/// at the node changes nothing.
+const AT_NODE: f64 = 1e-3;
+
 /// Adds or tightens constraints where the fine scan falls short: an interval whose nodes are
 /// not both constrained gets them (and their neighbours); an interval constrained at both nodes
 /// but short between them gets a constraint at the closest approach (an interior point, whose
-/// time is tied to the interval's speeds), or, where it already has one, asks for the
-/// shortfall more there.
+/// time is tied to the interval's speeds; at a node itself, the node asks for the shortfall
+/// more); an interval short again although it has interior points asks for the shortfall more
+/// at every constraint it has (nodes and interior points), and gets the new point too.
 pub(crate) fn tighten(
     scan: &ClearanceScan,
     scene: &CollisionScene,
@@ -84,19 +91,31 @@ pub(crate) fn tighten(
             } else {
                 0.5
             };
-            if !(SAME_POINT..=1.0 - SAME_POINT).contains(&theta) {
+            if !(AT_NODE..=1.0 - AT_NODE).contains(&theta) {
                 // Short at the node itself (to the solver's tolerance): ask for more there.
                 let node = if theta < 0.5 { k } else { k + 1 };
                 extra_eps[i][node] += more;
                 continue;
             }
-            if let Some(existing) = interior.iter_mut().find(|c| {
+            // An interval short again although it already has interior points: the closest
+            // approach slides along it as the motion changes. Its constraints all ask for the
+            // shortfall more (eps raised locally), besides the new point.
+            let repeat = interior.iter().any(|c| c.pair == i && c.interval == k);
+            if repeat {
+                extra_eps[i][k] += more;
+                extra_eps[i][k + 1] += more;
+                interior
+                    .iter_mut()
+                    .filter(|c| c.pair == i && c.interval == k)
+                    .for_each(|c| c.extra_eps += more);
+            }
+            let same = interior.iter().any(|c| {
                 c.pair == i && c.interval == k && (c.point.theta - theta).abs() < SAME_POINT
-            }) {
-                existing.extra_eps += more;
-            } else if !new_interior
-                .iter()
-                .any(|&(pair, interval, _)| pair == i && interval == k)
+            });
+            if !same
+                && !new_interior
+                    .iter()
+                    .any(|&(pair, interval, _)| pair == i && interval == k)
             {
                 new_interior.push((i, k, InteriorPoint { theta, ds }));
             }

@@ -6,7 +6,7 @@
 //!
 //! - Time: `(t_{k+1} − t_k)(e_k + e_{k+1}) = 2Δs_k` and `e_k² = b_k`, the lifted form of the
 //!   exact interval time (banded, and not singular where the robot nearly stops; DESIGN.md §4),
-//!   `t_0 = 0`.
+//!   `t_0 = 0`, or `t_0 ≥ 0` when the robot may wait at rest at the start (a start delay).
 //! - Limits: the canonical rows of the free-space problem, linear in `b`
 //!   ([`crate::topp::add_limit_rows`]), and the velocity bounds on `b`.
 //! - Collision (eq. 12) at node `k`, with the robot part's world H-form `(A_r, b_r)` at `q(s_k)`
@@ -256,6 +256,9 @@ pub struct CollisionProblemData<'a> {
     pub gamma_t: f64,
     /// `γ_E`.
     pub gamma_e: f64,
+    /// The robot may wait at rest at `s_0` before it moves: `t_0 ≥ 0` is a variable (the start
+    /// delay) instead of `t_0 = 0`. Only for a start from rest (`sdot_start = 0`).
+    pub start_delay: bool,
 }
 
 /// The NLP of problem (13) and where its variables are.
@@ -337,8 +340,13 @@ fn add_timing(
         builder.set_initial_value(b.at(k), v * v)?;
         builder.set_initial_value(e.at(k), v)?;
     }
-    builder.set_variable_bounds(t.at(0), 0.0, 0.0)?;
-    builder.set_initial_value(t.at(0), 0.0)?;
+    let delay_cap = if data.start_delay && data.sdot_start == 0.0 {
+        inf
+    } else {
+        0.0
+    };
+    builder.set_variable_bounds(t.at(0), 0.0, delay_cap)?;
+    builder.set_initial_value(t.at(0), t_start[0].clamp(0.0, delay_cap))?;
     for k in 0..n {
         let vars = [t.at(k), t.at(k + 1), e.at(k), e.at(k + 1)];
         let block = IntervalTime { ds: grid.step(k) };
@@ -488,6 +496,7 @@ mod tests {
             sdot_start: 0.0,
             sdot_end: 0.0,
             gamma_t: 0.7,
+            start_delay: false,
             gamma_e: 0.3,
         };
         let pair = &scene.pairs()[0];

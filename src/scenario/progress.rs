@@ -108,7 +108,12 @@ pub(super) fn collision_solve_summary(
             ),
         };
     }
-    let start = if solution.start_slowdown.is_finite() {
+    let start = if solution.start_delay > 0.0 {
+        format!(
+            "start: the free-space motion after waiting {:.3} s at s = 0",
+            solution.start_delay
+        )
+    } else if solution.start_slowdown.is_finite() {
         format!(
             "start {:.2}x slower than free space",
             solution.start_slowdown

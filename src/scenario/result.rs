@@ -2,7 +2,7 @@
 
 use std::sync::Arc;
 
-use crate::collision::{CollisionScene, PairClearance, RoundReport};
+use crate::collision::{CollisionScene, PairClearance, RoundReport, StrategyReport};
 use crate::nlp::SolveStatus;
 use crate::robot::RobotModel;
 use crate::topp::{
@@ -66,8 +66,14 @@ pub struct RobotResult {
     pub solve_seconds: f64,
     /// Wall time of the whole robot (s).
     pub total_seconds: f64,
-    /// Solve–certify rounds of Algorithm I (empty for a free-space solve).
+    /// Solve–certify rounds of Algorithm I from the start of the motion (empty for a
+    /// free-space solve).
     pub rounds: Vec<RoundReport>,
+    /// Every start Algorithm I tried, in order, with its outcome (empty for a free-space
+    /// solve).
+    pub strategies: Vec<StrategyReport>,
+    /// How long the motion waits at rest at `s = 0` before it moves (s).
+    pub start_delay: f64,
     /// Smallest clearance of each pair on the fine grid, with where (empty without pairs).
     pub clearances: Vec<PairClearance>,
     /// The limits the motion was solved and checked with (after the file's overrides).

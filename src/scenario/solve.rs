@@ -189,6 +189,8 @@ impl Scenario {
             solve_seconds: free.solve_timing.total_seconds,
             total_seconds: 0.0,
             rounds: Vec::new(),
+            strategies: Vec::new(),
+            start_delay: free.timing.start_delay(),
             clearances: Vec::new(),
             limits: problem.limits().clone(),
             check: free.check.clone(),
@@ -312,6 +314,8 @@ impl Scenario {
             result.iterations = solution.iterations;
             result.solve_seconds = solution.solve_seconds;
             result.rounds = solution.rounds;
+            result.strategies = solution.strategies;
+            result.start_delay = solution.start_delay;
             result.clearances = solution.clearances;
             result.check = solution.check;
             result.timing = solution.timing;

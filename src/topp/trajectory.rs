@@ -54,7 +54,8 @@ pub struct Timing {
     pub b: Vec<f64>,
     /// Path acceleration per interval `a_k = (b_{k+1} − b_k) / (2 Δs_k)` (1/s²), `N`.
     pub a: Vec<f64>,
-    /// Time at each node (s), `N + 1`, `t_0 = 0`.
+    /// Time at each node (s), `N + 1`: `t_0` is the start delay (0 unless the motion waits at
+    /// rest at `s_0` first, [`Timing::delayed`]).
     pub t: Vec<f64>,
 }
 
@@ -94,7 +95,37 @@ impl Timing {
         })
     }
 
-    /// Total duration `T` (s).
+    /// The same motion started `delay` seconds later (s, finite, `>= 0`): the robot waits at
+    /// rest at `s_0` until then. Only a motion that starts at rest can wait.
+    ///
+    /// # Errors
+    /// [`ToppError::InvalidSetting`] for a delay that is negative or not finite, or a positive
+    /// delay of a motion that starts moving (`b_0 > 0`).
+    pub fn delayed(mut self, delay: f64) -> Result<Self, ToppError> {
+        let invalid = |reason: String| ToppError::InvalidSetting {
+            field: "delay".to_string(),
+            reason,
+        };
+        if !(delay.is_finite() && delay >= 0.0) {
+            return Err(invalid(format!("{delay} s must be a finite time >= 0")));
+        }
+        if delay > 0.0 && self.b[0] > 0.0 {
+            return Err(invalid(format!(
+                "the motion starts moving (b_0 = {}): only a motion from rest can wait",
+                self.b[0]
+            )));
+        }
+        let shift = delay - self.t[0];
+        self.t.iter_mut().for_each(|t| *t += shift);
+        Ok(self)
+    }
+
+    /// How long the robot waits at rest at `s_0` before it moves (s).
+    pub fn start_delay(&self) -> f64 {
+        self.t[0]
+    }
+
+    /// Total duration `T` (s), the start delay included.
     pub fn duration(&self) -> f64 {
         self.t[self.t.len() - 1]
     }
@@ -121,9 +152,19 @@ impl Timing {
         self.t[k] + tau.clamp(0.0, self.t[k + 1] - self.t[k])
     }
 
-    /// The path state at time `t` (clamped to `[0, T]`).
+    /// The path state at time `t` (clamped to `[0, T]`); at rest at `s_0` during the start
+    /// delay.
     pub fn state_at(&self, t: f64) -> PathState {
         let t = t.clamp(0.0, self.duration());
+        if t < self.t[0] {
+            return PathState {
+                t,
+                s: self.s[0],
+                sdot: 0.0,
+                sddot: 0.0,
+                interval: 0,
+            };
+        }
         let n = self.intervals();
         let k = match self.t.binary_search_by(|v| v.total_cmp(&t)) {
             Ok(k) => k.min(n - 1),

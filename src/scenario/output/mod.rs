@@ -248,6 +248,8 @@ fn robot_json(r: &RobotResult) -> serde_json::Value {
         },
         "solver": {
             "rounds": r.rounds,
+            "strategies": r.strategies,
+            "start_delay": r.start_delay,
         },
         "grid": {
             "s": r.timing.s,

@@ -1,0 +1,166 @@
+//! Algorithm I's steps 4–7 from each collision-free start in turn: the collision intervals of
+//! the start, the solve–certify rounds from it and certification, until a motion is certified;
+//! when no round certifies one, the shortest start that keeps every clearance is itself the
+//! answer (it keeps the limits too: a slowed free-space motion mixes the free-space torques
+//! with the holding torques, and a delayed one holds still first).
+
+use crate::nlp::{NlpSolver, SolveMonitor, SolveStatus};
+use crate::topp::{FreeSpaceProblem, Timing};
+
+use super::certify::Certifier;
+use super::error::CollisionError;
+use super::intervals::{collision_ranges, everywhere, CriticalRanges};
+use super::rounds::{solve_rounds, RoundsOutcome};
+use super::scene::CollisionScene;
+use super::settings::CollisionSettings;
+use super::solution::{CollisionSolution, CollisionStatus, StrategyReport};
+use super::start::{start_timings, StartTiming};
+
+/// Solves from every start of [`start_timings`] in turn, after a certified motion only from
+/// starts shorter than it, keeps the best ending ([`better`]), then takes the shortest clear
+/// start as it is instead when it is shorter or nothing was certified.
+/// The iterations and solve time are the totals over the starts tried; `strategies` lists
+/// them.
+///
+/// # Errors
+/// As [`super::solve_collision_with`].
+pub(crate) fn solve_from_starts<'a>(
+    solver: &dyn NlpSolver,
+    problem: &FreeSpaceProblem,
+    moving: &CollisionScene,
+    settings: &CollisionSettings,
+    free: &Timing,
+    certifier: &dyn Fn(&StartTiming, Vec<CriticalRanges>) -> Certifier<'a>,
+    monitor: &mut dyn SolveMonitor,
+) -> Result<CollisionSolution, CollisionError> {
+    let (model, path) = (problem.model(), problem.path());
+    let starts = start_timings(problem, moving, free, settings)?;
+    // Collision intervals on a coarse grid in s: where a robot body at q(s) comes within
+    // ε + margin of the obstacle at any time the motion may pass s. No timing passes s earlier
+    // than the time-optimal free-space one, and the solution starts from the start timing and
+    // speeds up from there, so the times that matter lie between the two (widened a little);
+    // certification catches the rare solution that leaves the window.
+    let intervals_of = |start: &StartTiming| {
+        if settings.use_intervals {
+            collision_ranges(model, path, moving, settings, free, &start.timing)
+        } else {
+            Ok(everywhere(moving))
+        }
+    };
+    let mut best: Option<CollisionSolution> = None;
+    let mut strategies = Vec::new();
+    for start in &starts {
+        // After a certified motion, only a start that is shorter still can improve on it.
+        if let Some(b) = best.as_ref().filter(|b| b.is_certified()) {
+            if start.timing.duration() >= b.duration {
+                continue;
+            }
+        }
+        let intervals = intervals_of(start)?;
+        let outcome = solve_rounds(
+            solver,
+            problem,
+            moving,
+            settings,
+            start.timing.clone(),
+            &intervals,
+            monitor,
+        )?;
+        let solution = certifier(start, intervals).certify(outcome, None)?;
+        strategies.push(report(start.describe(), start, &solution));
+        if best.as_ref().is_none_or(|b| better(&solution, b)) {
+            best = Some(solution);
+        }
+    }
+    let mut best = best.expect("start_timings gives at least one start");
+    let shortest_clear = starts
+        .iter()
+        .filter(|s| s.clear)
+        .min_by(|a, b| a.timing.duration().total_cmp(&b.timing.duration()));
+    if let Some(start) = shortest_clear {
+        if !best.is_certified() || start.timing.duration() < best.duration {
+            let as_it_is = certifier(start, intervals_of(start)?).certify(unsolved(start), None)?;
+            strategies.push(report(
+                format!("{}, as it is (no solve)", start.describe()),
+                start,
+                &as_it_is,
+            ));
+            if as_it_is.is_certified() {
+                best = keep_totals(as_it_is, &best);
+            }
+        }
+    }
+    let (iterations, solve_seconds) = strategies.iter().fold((0, 0.0), |(i, t), s| {
+        (i + s.iterations, t + s.solve_seconds)
+    });
+    best.iterations = iterations;
+    best.solve_seconds = solve_seconds;
+    best.strategies = strategies;
+    Ok(without_unproven_infeasibility(best))
+}
+
+/// The start's own timing as the rounds' outcome (certification judges it).
+fn unsolved(start: &StartTiming) -> RoundsOutcome {
+    RoundsOutcome {
+        status: CollisionStatus::Certified,
+        message: String::new(),
+        timing: start.timing.clone(),
+        scan: None,
+        iterations: 0,
+        solve_seconds: 0.0,
+        rounds: Vec::new(),
+    }
+}
+
+/// `solution` with the rounds of `solved` (what was tried before it).
+fn keep_totals(mut solution: CollisionSolution, solved: &CollisionSolution) -> CollisionSolution {
+    solution.rounds.clone_from(&solved.rounds);
+    solution
+}
+
+fn report(start: String, timing: &StartTiming, solution: &CollisionSolution) -> StrategyReport {
+    StrategyReport {
+        start,
+        start_clear: timing.clear,
+        status: solution.status.clone(),
+        message: solution.message.clone(),
+        rounds: solution.rounds.len(),
+        iterations: solution.iterations,
+        solve_seconds: solution.solve_seconds,
+        duration: solution.duration,
+        worst_margin: solution.worst_margin(),
+    }
+}
+
+/// Of two endings, `a` is better than `b`: certified, and then shorter; or else closer to
+/// keeping every clearance.
+fn better(a: &CollisionSolution, b: &CollisionSolution) -> bool {
+    match (a.is_certified(), b.is_certified()) {
+        (true, false) => true,
+        (false, true) => false,
+        (true, true) => a.duration < b.duration,
+        (false, false) => a.worst_margin() > b.worst_margin(),
+    }
+}
+
+/// A solver's (local) infeasibility is no proof that the obstacle cannot be avoided: the
+/// answer says that no certified motion was found from the starts tried, and what came
+/// closest. Only [`CollisionStatus::CannotBeAvoided`] claims that none exists, with its proof.
+fn without_unproven_infeasibility(mut solution: CollisionSolution) -> CollisionSolution {
+    if solution.status != CollisionStatus::SolverFailed(SolveStatus::Infeasible) {
+        return solution;
+    }
+    let starts: Vec<&str> = solution
+        .strategies
+        .iter()
+        .map(|s| s.start.as_str())
+        .collect();
+    solution.status = CollisionStatus::NotCertified;
+    solution.message = format!(
+        "no certified motion found from the starts tried ({}); the solver reported the last \
+         problem locally infeasible, which does not prove that no motion exists: {}",
+        starts.join(", "),
+        solution.message
+    );
+    solution
+}

@@ -1,0 +1,160 @@
+//! Algorithm I certifies avoidable motions that the paper's single start (the uniformly slowed
+//! free-space motion) missed: the box_conveyor scene with only the box changed, two cases found
+//! by trying boxes of other sizes, speeds and positions (issue "Algorithm I certifies every
+//! avoidable motion"). Before, the first ended `SolverFailed(Infeasible)` (shown as
+//! "infeasible") and the second `NotCertified` after 8 rounds that re-solved the same problem.
+//! Both have a simple collision-free motion: the free-space motion after a wait at `s = 0`.
+//!
+//! Every certified motion is checked here independently: the tube–box distance by parry's
+//! GJK on a 1 kHz grid from the robot's configuration at each time (no bound, no skipping).
+
+use nalgebra::Vector3;
+use toppath::algorithm::RobotData;
+use toppath::collision::{
+    collision_free_delay, solve_collision, CollisionScene, CollisionSettings, CollisionSolution,
+    CollisionStatus,
+};
+use toppath::experiments::box_conveyor;
+use toppath::geometry::{distance, ConvexPolyhedron, Motion, Obstacle};
+use toppath::path::{GeometricPath, PathPoint};
+use toppath::spatial::Pose;
+use toppath::topp::{solve_free_space, CheckSettings, Grid, Timing};
+
+/// The box_conveyor scene (Table I row 1: `γ_t = 1`, `γ_E = 0`, N = 50, ε = 1 cm) with a
+/// cube of half-size `half` (m) whose centre moves as `start + velocity t`.
+fn scene(half: f64, start: [f64; 3], velocity: [f64; 3]) -> (CollisionScene, CollisionSettings) {
+    let model = box_conveyor::robot().unwrap();
+    let cube = ConvexPolyhedron::cuboid(Vector3::repeat(half)).unwrap();
+    let motion = Motion::constant_velocity(
+        Pose::from_translation(Vector3::from(start)),
+        Vector3::from(velocity),
+        Vector3::zeros(),
+    )
+    .unwrap();
+    let obstacle = Obstacle::new("box", vec![cube], motion).unwrap();
+    let body = box_conveyor::end_effector(&model).unwrap();
+    let scene = CollisionScene::all_pairs(vec![body], vec![obstacle], box_conveyor::EPS).unwrap();
+    let settings = CollisionSettings {
+        gamma_t: 1.0,
+        gamma_e: 0.0,
+        ..Default::default()
+    };
+    (scene, settings)
+}
+
+fn solve(scene: &CollisionScene, settings: &CollisionSettings) -> CollisionSolution {
+    let model = box_conveyor::robot().unwrap();
+    let path = box_conveyor::path();
+    let limits = box_conveyor::limits(&model);
+    solve_collision(&model, &path, &limits, scene, settings).unwrap()
+}
+
+/// The smallest tube–box distance along `timing` on a 1 kHz grid, measured directly.
+fn min_distance_1khz(scene: &CollisionScene, timing: &Timing) -> f64 {
+    let model = box_conveyor::robot().unwrap();
+    let path = box_conveyor::path();
+    let mut data = RobotData::new(&model);
+    let mut point = PathPoint::zeros(model.dof());
+    let body = &scene.bodies()[0];
+    let obstacle = &scene.obstacles()[0];
+    let samples = (timing.duration() * 1000.0).ceil() as usize;
+    (0..=samples)
+        .map(|j| {
+            let state = timing.state_at(j as f64 / 1000.0);
+            path.evaluate_into(state.s, &mut point).unwrap();
+            let pose = body.pose(&model, &mut data, point.q.as_slice()).unwrap();
+            distance(
+                &body.parts()[0],
+                &pose,
+                &obstacle.parts()[0],
+                &obstacle.pose_at(state.t),
+            )
+            .distance
+        })
+        .fold(f64::INFINITY, f64::min)
+}
+
+/// The duration of the shortest clear delayed start (the free-space motion after a wait).
+fn delayed_start_duration(scene: &CollisionScene, free: &Timing) -> f64 {
+    let model = box_conveyor::robot().unwrap();
+    let path = box_conveyor::path();
+    let (timing, _) = collision_free_delay(&model, &path, scene, free, &CheckSettings::default())
+        .unwrap()
+        .expect("a delay clears the box");
+    timing.duration()
+}
+
+fn assert_certified_and_clear(case: &str, half: f64, start: [f64; 3], velocity: [f64; 3]) {
+    let (scene, settings) = scene(half, start, velocity);
+    let solution = solve(&scene, &settings);
+    assert_eq!(
+        solution.status,
+        CollisionStatus::Certified,
+        "{case}: {}",
+        solution.message
+    );
+    let model = box_conveyor::robot().unwrap();
+    let limits = box_conveyor::limits(&model);
+    let free = solve_free_space(&model, &box_conveyor::path(), &limits, &settings.free_space)
+        .unwrap()
+        .timing;
+    let delayed = delayed_start_duration(&scene, &free);
+    assert!(
+        solution.duration <= delayed + 1e-9,
+        "{case}: T = {} s is longer than the clear delayed start's {delayed} s",
+        solution.duration
+    );
+    let clearance = min_distance_1khz(&scene, &solution.timing);
+    assert!(
+        clearance >= box_conveyor::EPS - 1e-4,
+        "{case}: the certified motion comes to {clearance} m of the box"
+    );
+    assert!(solution.check.holds(settings.free_space.tolerance));
+    assert!(!solution.strategies.is_empty());
+}
+
+/// Was `SolverFailed(Infeasible)`: the rounds from the delayed start end locally infeasible,
+/// and the delayed start itself is the certified answer (no faster motion was certified).
+#[test]
+#[allow(clippy::approx_constant)] // 0.3180 m is the case's x, not 1/π
+fn a_box_that_crosses_early_is_let_through_first() {
+    assert_certified_and_clear(
+        "half 0.0977, start (0.3180, -0.2983, 0.2618), velocity 0.3069",
+        0.0977,
+        [0.3180, -0.2983, 0.2618],
+        [0.3069, 0.0, 0.0],
+    );
+}
+
+/// Was `NotCertified` after 8 rounds with the same worst margin: the shortfall sat just beside
+/// a node, where asking the node for more changed nothing; it now gets an interior point.
+#[test]
+fn a_shortfall_beside_a_node_is_tightened_where_it_is() {
+    assert_certified_and_clear(
+        "half 0.1282, start (0.1867, 0.0553, 0.2555), velocity 0.5780",
+        0.1282,
+        [0.1867, 0.0553, 0.2555],
+        [0.5780, 0.0, 0.0],
+    );
+}
+
+/// A delayed timing waits at rest at `s = 0`, then moves as before: same shape, shifted.
+#[test]
+fn a_delayed_timing_waits_then_moves_as_before() {
+    let grid = Grid::uniform(4).unwrap();
+    let timing = Timing::new(&grid, &[0.0, 1.0, 2.0, 1.0, 0.0]).unwrap();
+    let delayed = timing.clone().delayed(0.5).unwrap();
+    assert!((delayed.duration() - timing.duration() - 0.5).abs() < 1e-12);
+    assert_eq!(delayed.start_delay(), 0.5);
+    let waiting = delayed.state_at(0.3);
+    assert_eq!((waiting.s, waiting.sdot, waiting.sddot), (0.0, 0.0, 0.0));
+    assert_eq!(waiting.t, 0.3);
+    for t in [0.1, 0.4, 0.9, 1.3] {
+        let (a, b) = (timing.state_at(t), delayed.state_at(t + 0.5));
+        assert!((a.s - b.s).abs() < 1e-12 && (a.sdot - b.sdot).abs() < 1e-12);
+    }
+    // Only a motion from rest can wait.
+    let moving = Timing::new(&grid, &[1.0, 1.0, 2.0, 1.0, 0.0]).unwrap();
+    assert!(moving.delayed(0.5).is_err());
+    assert!(timing.delayed(-1.0).is_err());
+}

@@ -1,0 +1,308 @@
+//! A seeded suite of collision-avoidance cases around the box_conveyor robot and path, shared by
+//! the test (tests/collision_suite.rs, a few dozen cases) and the bench
+//! (examples/bench_avoidance.rs, hundreds): boxes of varied sizes moving along x, y or z at
+//! varied speeds, crossing the end effector's free-space path at varied times; two boxes at
+//! once; a box at rest beside the path with a moving one. Each case is solved by Algorithm I
+//! and judged independently:
+//! - a certified motion keeps every clearance on a 1 kHz grid (GJK at every tick, no bound, no
+//!   skipping), `ε − 1e-4 m`, and its limits;
+//! - a case with a clear start (a slowed or delayed free-space motion that keeps every
+//!   clearance) must end certified;
+//! - `CannotBeAvoided` only for a pair at rest too close to the path, and never a solver's
+//!   infeasibility as the answer.
+
+#![allow(dead_code)]
+
+use std::time::Instant;
+
+use nalgebra::Vector3;
+use toppath::algorithm::{attached_frame_pose, AttachedFrame, RobotData};
+use toppath::collision::{
+    collision_free_delay, collision_free_start, solve_collision, CollisionScene, CollisionSettings,
+    CollisionStatus,
+};
+use toppath::experiments::box_conveyor;
+use toppath::geometry::{distance, ConvexPolyhedron, Motion, Obstacle};
+use toppath::nlp::SolveStatus;
+use toppath::path::{GeometricPath, PathPoint};
+use toppath::robot::RobotModel;
+use toppath::spatial::Pose;
+use toppath::topp::{solve_free_space, CheckSettings, Timing};
+
+/// The kinds of case.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Kind {
+    /// One box crossing the path.
+    OneBox,
+    /// Two boxes crossing the path.
+    TwoBoxes,
+    /// A box at rest beside the path and a moving one.
+    RestingAndMoving,
+}
+
+/// One generated case.
+#[derive(Debug, Clone)]
+pub struct Case {
+    pub index: usize,
+    pub kind: Kind,
+    /// Per box: half size (m), start centre (m), velocity (m/s).
+    pub boxes: Vec<(f64, [f64; 3], [f64; 3])>,
+}
+
+/// The judged outcome of one case.
+#[derive(Debug, Clone)]
+pub struct Outcome {
+    pub case: Case,
+    pub status: CollisionStatus,
+    pub message: String,
+    pub duration: f64,
+    pub iterations: usize,
+    pub seconds: f64,
+    /// A slowed or delayed free-space motion keeps every clearance.
+    pub clear_start: bool,
+    /// The smallest distance of the motion on the 1 kHz grid (m), for a certified one.
+    pub clearance_1khz: f64,
+    /// What the case violates of the suite's criteria (empty: none).
+    pub violations: Vec<String>,
+}
+
+/// xorshift64*: a small seeded generator (the suite must be reproducible, not random-grade).
+pub struct Rng(u64);
+
+impl Rng {
+    pub fn new(seed: u64) -> Self {
+        Self(seed.max(1))
+    }
+    fn next(&mut self) -> u64 {
+        self.0 ^= self.0 >> 12;
+        self.0 ^= self.0 << 25;
+        self.0 ^= self.0 >> 27;
+        self.0.wrapping_mul(0x2545_f491_4f6c_dd1d)
+    }
+    /// Uniform in `[lo, hi)`.
+    pub fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
+        lo + (hi - lo) * (self.next() >> 11) as f64 / (1u64 << 53) as f64
+    }
+    fn pick(&mut self, n: usize) -> usize {
+        (self.next() % n as u64) as usize
+    }
+}
+
+/// The robot, its path and what the suite measures on them, built once.
+pub struct Suite {
+    pub model: RobotModel,
+    pub path: toppath::path::JointLine,
+    pub settings: CollisionSettings,
+    free: Timing,
+    /// The tube centre along the free-space motion: (time, position).
+    tube_track: Vec<(f64, Vector3<f64>)>,
+}
+
+impl Suite {
+    pub fn new() -> Self {
+        let model = box_conveyor::robot().unwrap();
+        let path = box_conveyor::path();
+        let limits = box_conveyor::limits(&model);
+        let settings = CollisionSettings {
+            gamma_t: 1.0,
+            gamma_e: 0.0,
+            ..Default::default()
+        };
+        let free = solve_free_space(&model, &path, &limits, &settings.free_space)
+            .unwrap()
+            .timing;
+        let frame = AttachedFrame::with_offset(
+            model.frame_id("panda_link7").unwrap(),
+            Pose::from_translation(Vector3::new(0.0, 0.0, 0.5 * box_conveyor::TUBE_LENGTH)),
+        );
+        let mut data = RobotData::new(&model);
+        let mut point = PathPoint::zeros(model.dof());
+        let tube_track = (0..=40)
+            .map(|j| {
+                let t = free.duration() * j as f64 / 40.0;
+                let state = free.state_at(t);
+                path.evaluate_into(state.s, &mut point).unwrap();
+                let pose =
+                    attached_frame_pose(&model, &mut data, point.q.as_slice(), &frame).unwrap();
+                (t, pose.translation)
+            })
+            .collect();
+        Self {
+            model,
+            path,
+            settings,
+            free,
+            tube_track,
+        }
+    }
+
+    /// Case `index` of the suite of `seed`: its kind cycles through the kinds.
+    pub fn case(&self, seed: u64, index: usize) -> Case {
+        let mut rng = Rng::new(seed ^ (index as u64).wrapping_mul(0x9e37_79b9_7f4a_7c15));
+        let kind = [Kind::OneBox, Kind::TwoBoxes, Kind::RestingAndMoving][index % 3];
+        let mut boxes = Vec::new();
+        let moving = if kind == Kind::TwoBoxes { 2 } else { 1 };
+        for _ in 0..moving {
+            boxes.push(self.crossing_box(&mut rng));
+        }
+        if kind == Kind::RestingAndMoving {
+            boxes.push(self.resting_box(&mut rng));
+        }
+        Case { index, kind, boxes }
+    }
+
+    /// A box that is near the tube's free-space track at a random time of it, moving along x,
+    /// y or z at 0.1–0.8 m/s, crossing at 0–1.5 times the free-space duration.
+    fn crossing_box(&self, rng: &mut Rng) -> (f64, [f64; 3], [f64; 3]) {
+        let half = rng.uniform(0.05, 0.15);
+        let (_, at) = self.tube_track[rng.pick(self.tube_track.len())];
+        let offset = Vector3::new(
+            rng.uniform(-0.12, 0.12),
+            rng.uniform(-0.12, 0.12),
+            rng.uniform(-0.12, 0.12),
+        );
+        let mut velocity = Vector3::zeros();
+        velocity[rng.pick(3)] = rng.uniform(0.1, 0.8) * if rng.pick(2) == 0 { 1.0 } else { -1.0 };
+        let crossing = rng.uniform(0.0, 1.5) * self.free.duration();
+        let start = at + offset - velocity * crossing;
+        (half, start.into(), velocity.into())
+    }
+
+    /// A box at rest 6–20 cm (surface to tube axis, roughly) beside the tube's track.
+    fn resting_box(&self, rng: &mut Rng) -> (f64, [f64; 3], [f64; 3]) {
+        let half = rng.uniform(0.03, 0.08);
+        let (_, at) = self.tube_track[rng.pick(self.tube_track.len())];
+        let direction =
+            Vector3::new(rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0), 1.0).normalize();
+        let gap = box_conveyor::TUBE_RADIUS + half * 3.0_f64.sqrt() + rng.uniform(0.06, 0.2);
+        (half, (at + direction * gap).into(), [0.0; 3])
+    }
+
+    /// The scene of `case`: the tube against every box at `ε` = 1 cm.
+    pub fn scene(&self, case: &Case) -> CollisionScene {
+        let obstacles = case
+            .boxes
+            .iter()
+            .enumerate()
+            .map(|(i, &(half, start, velocity))| {
+                let cube = ConvexPolyhedron::cuboid(Vector3::repeat(half)).unwrap();
+                let start = Pose::from_translation(Vector3::from(start));
+                let motion = if velocity == [0.0; 3] {
+                    Motion::Static(start)
+                } else {
+                    Motion::constant_velocity(start, Vector3::from(velocity), Vector3::zeros())
+                        .unwrap()
+                };
+                Obstacle::new(&format!("box{i}"), vec![cube], motion).unwrap()
+            })
+            .collect();
+        let body = box_conveyor::end_effector(&self.model).unwrap();
+        CollisionScene::all_pairs(vec![body], obstacles, box_conveyor::EPS).unwrap()
+    }
+
+    /// Solves `case` and judges it.
+    pub fn run(&self, case: Case) -> Outcome {
+        let scene = self.scene(&case);
+        let limits = box_conveyor::limits(&self.model);
+        let started = Instant::now();
+        let solved = solve_collision(&self.model, &self.path, &limits, &scene, &self.settings);
+        let seconds = started.elapsed().as_secs_f64();
+        let clear_start = self.has_clear_start(&scene);
+        let solution = match solved {
+            Ok(solution) => solution,
+            Err(e) => {
+                return Outcome {
+                    case,
+                    status: CollisionStatus::NotCertified,
+                    message: e.to_string(),
+                    duration: f64::NAN,
+                    iterations: 0,
+                    seconds,
+                    clear_start,
+                    clearance_1khz: f64::NAN,
+                    violations: vec![format!("error: {e}")],
+                };
+            }
+        };
+        let mut violations = Vec::new();
+        let mut clearance_1khz = f64::NAN;
+        if solution.is_certified() {
+            clearance_1khz = self.clearance_1khz(&scene, &solution.timing);
+            if clearance_1khz < box_conveyor::EPS - 1e-4 {
+                violations.push(format!("certified but {clearance_1khz:.6} m at 1 kHz"));
+            }
+            if !solution.check.holds(self.settings.free_space.tolerance) {
+                violations.push("certified but a limit is exceeded".to_string());
+            }
+        } else if clear_start && solution.status != CollisionStatus::CannotBeAvoided {
+            violations.push("a clear start exists but the case is not certified".to_string());
+        }
+        if solution.status == CollisionStatus::SolverFailed(SolveStatus::Infeasible) {
+            violations.push("a solver's infeasibility given as the answer".to_string());
+        }
+        if solution.status == CollisionStatus::CannotBeAvoided
+            && case.kind != Kind::RestingAndMoving
+        {
+            violations.push("cannot be avoided without a box at rest".to_string());
+        }
+        Outcome {
+            case,
+            status: solution.status.clone(),
+            message: solution.message.clone(),
+            duration: solution.duration,
+            iterations: solution.iterations,
+            seconds,
+            clear_start,
+            clearance_1khz,
+            violations,
+        }
+    }
+
+    /// A slowed or delayed free-space motion keeps every pair of `scene` clear.
+    fn has_clear_start(&self, scene: &CollisionScene) -> bool {
+        let check = CheckSettings::default();
+        let (model, path) = (&self.model, &self.path);
+        collision_free_start(model, path, scene, &self.free, &check)
+            .unwrap()
+            .is_some()
+            || collision_free_delay(model, path, scene, &self.free, &check)
+                .unwrap()
+                .is_some()
+    }
+
+    /// The smallest distance of every pair along `timing` on a 1 kHz grid, by GJK at every tick.
+    pub fn clearance_1khz(&self, scene: &CollisionScene, timing: &Timing) -> f64 {
+        let mut data = RobotData::new(&self.model);
+        let mut point = PathPoint::zeros(self.model.dof());
+        let ticks = (timing.duration() * 1000.0).ceil() as usize;
+        let mut smallest = f64::INFINITY;
+        for j in 0..=ticks {
+            let state = timing.state_at(j as f64 / 1000.0);
+            self.path.evaluate_into(state.s, &mut point).unwrap();
+            for p in scene.pairs() {
+                let body = &scene.bodies()[p.body];
+                let pose = body
+                    .pose(&self.model, &mut data, point.q.as_slice())
+                    .unwrap();
+                let obstacle = &scene.obstacles()[p.obstacle];
+                let d = distance(
+                    &body.parts()[p.body_part],
+                    &pose,
+                    &obstacle.parts()[p.obstacle_part],
+                    &obstacle.pose_at(state.t),
+                )
+                .distance;
+                smallest = smallest.min(d);
+            }
+        }
+        smallest
+    }
+}
+
+/// A one-line name of an outcome's status.
+pub fn status_name(status: &CollisionStatus) -> String {
+    match status {
+        CollisionStatus::SolverFailed(s) => format!("SolverFailed({s:?})"),
+        other => format!("{other:?}"),
+    }
+}
