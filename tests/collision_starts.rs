@@ -78,9 +78,16 @@ fn min_distance_1khz(scene: &CollisionScene, timing: &Timing) -> f64 {
 fn delayed_start_duration(scene: &CollisionScene, free: &Timing) -> f64 {
     let model = box_conveyor::robot().unwrap();
     let path = box_conveyor::path();
-    let (timing, _) = collision_free_delay(&model, &path, scene, free, &CheckSettings::default())
-        .unwrap()
-        .expect("a delay clears the box");
+    let (timing, _) = collision_free_delay(
+        &model,
+        &path,
+        scene,
+        free,
+        &CheckSettings::default(),
+        f64::INFINITY,
+    )
+    .unwrap()
+    .expect("a delay clears the box");
     timing.duration()
 }
 

@@ -32,58 +32,80 @@ impl StartTiming {
     }
 }
 
-/// The starts of `settings.start` for the moving pairs of `scene`, in the order they are tried:
-/// every collision-free start family that clears, the uniform slowdown of
-/// [`collision_free_start`] (the paper's) first, then, from rest, the start delay of
-/// [`collision_free_delay`]; when none clears, the free-space timing 3x slower, from which the
-/// solver tries. With [`CollisionStart::ConstantSpeed`], the one cold start.
-///
-/// The slowdown goes first even when the delay is shorter: both reach the same optimum where
-/// the obstacle is passed the same way, and from the slowdown in fewer iterations (box_conveyor,
-/// Table I row 1: 66 against 77, T equal to the last digit); a delay that could still beat a
-/// certified motion is tried after it ([`super::strategies`]).
-pub(crate) fn start_timings(
-    problem: &FreeSpaceProblem,
-    scene: &CollisionScene,
-    free: &Timing,
-    settings: &CollisionSettings,
-) -> Result<Vec<StartTiming>, CollisionError> {
-    let (model, path) = (problem.model(), problem.path());
-    let sdot = match settings.start {
-        CollisionStart::ClearedFreeSpace => None,
-        CollisionStart::ConstantSpeed(sdot) => Some(sdot),
-    };
-    let Some(sdot) = sdot else {
+/// A way to make a start from the free-space timing.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) enum StartFamily {
+    /// The free-space timing slowed uniformly until it clears ([`collision_free_start`]).
+    Slowdown,
+    /// The free-space timing after a wait at `s = 0` long enough to clear
+    /// ([`collision_free_delay`]).
+    Delay,
+    /// The free-space timing 3x slower, clear or not (when no family clears).
+    Slowed,
+    /// A constant path speed (1/s), clear or not.
+    Cold(f64),
+}
+
+impl StartFamily {
+    /// The families of `settings.start` in the order they are tried: with
+    /// [`CollisionStart::ClearedFreeSpace`], the slowdown (the paper's) first, then the delay.
+    /// The slowdown goes first even when the delay is shorter: both reach the same optimum
+    /// where the obstacle is passed the same way, and from the slowdown in fewer iterations
+    /// (box_conveyor, Table I row 1: 66 against 77, T equal to the last digit). With
+    /// [`CollisionStart::ConstantSpeed`], the one cold start.
+    pub fn of(settings: &CollisionSettings) -> Vec<StartFamily> {
+        match settings.start {
+            CollisionStart::ClearedFreeSpace => vec![StartFamily::Slowdown, StartFamily::Delay],
+            CollisionStart::ConstantSpeed(sdot) => vec![StartFamily::Cold(sdot)],
+        }
+    }
+
+    /// The start of this family for the moving pairs of `scene`, when it has one shorter than
+    /// `max_duration` (s): `None` when the family does not clear (or only later).
+    pub fn start(
+        self,
+        problem: &FreeSpaceProblem,
+        scene: &CollisionScene,
+        free: &Timing,
+        settings: &CollisionSettings,
+        max_duration: f64,
+    ) -> Result<Option<StartTiming>, CollisionError> {
+        let (model, path) = (problem.model(), problem.path());
         let check = &settings.free_space.check;
-        let mut starts = Vec::new();
-        if let Some((timing, slowdown)) = collision_free_start(model, path, scene, free, check)? {
-            starts.push(StartTiming {
-                timing,
-                slowdown,
-                delay: 0.0,
-                clear: true,
-            });
-        }
-        if let Some((timing, delay)) = collision_free_delay(model, path, scene, free, check)? {
-            starts.push(StartTiming {
-                timing,
-                slowdown: 1.0,
-                delay,
-                clear: true,
-            });
-        }
-        if starts.is_empty() {
-            // No family clears: start from a slow timing and let the solver try.
-            starts.push(StartTiming {
-                timing: slowed(problem.grid(), free, 3.0)?,
-                slowdown: 3.0,
-                delay: 0.0,
-                clear: false,
-            });
-        }
-        return Ok(starts);
-    };
-    // A cold start: constant path speed (within the speed bounds), boundary speeds kept.
+        let start =
+            match self {
+                StartFamily::Slowdown => collision_free_start(model, path, scene, free, check)?
+                    .map(|(timing, slowdown)| StartTiming {
+                        timing,
+                        slowdown,
+                        delay: 0.0,
+                        clear: true,
+                    }),
+                StartFamily::Delay => {
+                    let max_delay = max_duration - free.duration();
+                    collision_free_delay(model, path, scene, free, check, max_delay)?.map(
+                        |(timing, delay)| StartTiming {
+                            timing,
+                            slowdown: 1.0,
+                            delay,
+                            clear: true,
+                        },
+                    )
+                }
+                StartFamily::Slowed => Some(StartTiming {
+                    timing: slowed(problem.grid(), free, 3.0)?,
+                    slowdown: 3.0,
+                    delay: 0.0,
+                    clear: false,
+                }),
+                StartFamily::Cold(sdot) => Some(cold_start(problem, sdot)?),
+            };
+        Ok(start.filter(|s| s.timing.duration() < max_duration))
+    }
+}
+
+/// A cold start: constant path speed `sdot` (within the speed bounds), boundary speeds kept.
+fn cold_start(problem: &FreeSpaceProblem, sdot: f64) -> Result<StartTiming, CollisionError> {
     let grid = problem.grid();
     let n = grid.intervals();
     let b_max = &problem.lowered().b_max;
@@ -94,12 +116,12 @@ pub(crate) fn start_timings(
             k => (sdot * sdot).min(b_max[k]),
         })
         .collect();
-    Ok(vec![StartTiming {
+    Ok(StartTiming {
         timing: Timing::new(grid, &b)?,
         slowdown: f64::NAN,
         delay: 0.0,
         clear: false,
-    }])
+    })
 }
 
 /// The time-scaled copy of `timing`: `b / α²` (the same path `α` times slower).
@@ -153,15 +175,16 @@ pub fn collision_free_start(
 /// at rest at `s = 0`, by the shortest delay at which every pair of `scene` keeps its `ε` on the
 /// fine time grid `check` (an obstacle that crosses the path early is let through first): the
 /// first clear one of 1/20, 1/10, 1/5, 1/3, 1/2, 3/4, 1, 3/2, 2, 3 and 5 times the free-space
-/// duration `T`, then bisected against the last colliding one to within `T/40`. Returns the
-/// timing and its delay (s), or `None` when no delay clears or the motion does not start at
-/// rest.
+/// duration `T` below `max_delay` (s; `f64::INFINITY` for no bound), then bisected against the
+/// last colliding one to within `T/40`. Returns the timing and its delay (s), or `None` when no
+/// delay below `max_delay` clears or the motion does not start at rest.
 pub fn collision_free_delay(
     model: &RobotModel,
     path: &dyn GeometricPath,
     scene: &CollisionScene,
     free: &Timing,
     check: &CheckSettings,
+    max_delay: f64,
 ) -> Result<Option<(Timing, f64)>, CollisionError> {
     if free.b[0] > 0.0 {
         return Ok(None);
@@ -187,6 +210,10 @@ pub fn collision_free_delay(
         5.0,
     ] {
         let delay = fraction * duration;
+        // A NaN bound allows nothing.
+        if delay >= max_delay || max_delay.is_nan() {
+            break;
+        }
         let Some(mut start) = clear(delay)? else {
             below = delay;
             continue;

@@ -14,10 +14,11 @@ use super::rounds::{solve_rounds, RoundsOutcome};
 use super::scene::CollisionScene;
 use super::settings::CollisionSettings;
 use super::solution::{CollisionSolution, CollisionStatus, StrategyReport};
-use super::start::{start_timings, StartTiming};
+use super::start::{StartFamily, StartTiming};
 
-/// Solves from every start of [`start_timings`] in turn, after a certified motion only from
-/// starts shorter than it, keeps the best ending ([`better`]), then takes the shortest clear
+/// Solves from the start of every family of [`StartFamily::of`] in turn (after a certified
+/// motion, only from a start shorter than it; when no family clears, from the slow start of
+/// [`StartFamily::Slowed`]), keeps the best ending ([`better`]), then takes the shortest clear
 /// start as it is instead when it is shorter or nothing was certified.
 /// The iterations and solve time are the totals over the starts tried; `strategies` lists
 /// them.
@@ -34,7 +35,6 @@ pub(crate) fn solve_from_starts<'a>(
     monitor: &mut dyn SolveMonitor,
 ) -> Result<CollisionSolution, CollisionError> {
     let (model, path) = (problem.model(), problem.path());
-    let starts = start_timings(problem, moving, free, settings)?;
     // Collision intervals on a coarse grid in s: where a robot body at q(s) comes within
     // ε + margin of the obstacle at any time the motion may pass s. No timing passes s earlier
     // than the time-optimal free-space one, and the solution starts from the start timing and
@@ -49,14 +49,26 @@ pub(crate) fn solve_from_starts<'a>(
     };
     let mut best: Option<CollisionSolution> = None;
     let mut strategies = Vec::new();
-    for start in &starts {
+    let mut clear_starts = Vec::new();
+    let mut families = StartFamily::of(settings);
+    let mut next = 0;
+    while next < families.len() {
+        let family = families[next];
+        next += 1;
         // After a certified motion, only a start that is shorter still can improve on it.
-        if let Some(b) = best.as_ref().filter(|b| b.is_certified()) {
-            if start.timing.duration() >= b.duration {
-                continue;
+        let limit = best
+            .as_ref()
+            .filter(|b| b.is_certified())
+            .map_or(f64::INFINITY, |b| b.duration);
+        let Some(start) = family.start(problem, moving, free, settings, limit)? else {
+            // No family clears: start from a slow timing and let the solver try.
+            let tried = best.is_some() || !clear_starts.is_empty();
+            if next == families.len() && !tried && family != StartFamily::Slowed {
+                families.push(StartFamily::Slowed);
             }
-        }
-        let intervals = intervals_of(start)?;
+            continue;
+        };
+        let intervals = intervals_of(&start)?;
         let outcome = solve_rounds(
             solver,
             problem,
@@ -66,16 +78,18 @@ pub(crate) fn solve_from_starts<'a>(
             &intervals,
             monitor,
         )?;
-        let solution = certifier(start, intervals).certify(outcome, None)?;
-        strategies.push(report(start.describe(), start, &solution));
+        let solution = certifier(&start, intervals).certify(outcome, None)?;
+        strategies.push(report(start.describe(), &start, &solution));
         if best.as_ref().is_none_or(|b| better(&solution, b)) {
             best = Some(solution);
         }
+        if start.clear {
+            clear_starts.push(start);
+        }
     }
-    let mut best = best.expect("start_timings gives at least one start");
-    let shortest_clear = starts
+    let mut best = best.expect("a start is always tried: the slow one when no family clears");
+    let shortest_clear = clear_starts
         .iter()
-        .filter(|s| s.clear)
         .min_by(|a, b| a.timing.duration().total_cmp(&b.timing.duration()));
     if let Some(start) = shortest_clear {
         if !best.is_certified() || start.timing.duration() < best.duration {

@@ -265,7 +265,7 @@ impl Suite {
         collision_free_start(model, path, scene, &self.free, &check)
             .unwrap()
             .is_some()
-            || collision_free_delay(model, path, scene, &self.free, &check)
+            || collision_free_delay(model, path, scene, &self.free, &check, f64::INFINITY)
                 .unwrap()
                 .is_some()
     }
