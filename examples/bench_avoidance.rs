@@ -1,6 +1,7 @@
 //! The long run of the seeded avoidance suite (tests/support/avoidance_cases.rs, whose first
 //! cases are tests/collision_suite.rs): `--cases` boxes of varied sizes, speeds and crossing
-//! times around the box_conveyor path, two boxes at once, a box at rest beside a moving one.
+//! times around the box_conveyor path, two boxes at once, a box at rest beside a moving one,
+//! and two robots on varied paths.
 //! Prints the counts by outcome and kind, the median and worst solve times and iterations, and
 //! every case that violates a criterion (certified but short of `ε − 1e-4 m` at 1 kHz or over a
 //! limit; not certified although a clear start exists; a solver's infeasibility as the answer);
@@ -50,9 +51,9 @@ fn run() -> Result<ExitCode, String> {
         let kind = format!("{:?}", o.case.kind);
         *counts.entry((status_name(&o.status), kind)).or_default() += 1;
     }
-    println!("\n{:<28} {:<18} {:>6}", "outcome", "kind", "cases");
+    println!("\n| outcome | kind | cases |\n|---|---|---:|");
     for ((status, kind), n) in &counts {
-        println!("{status:<28} {kind:<18} {n:>6}");
+        println!("| {status} | {kind} | {n} |");
     }
     let clear = outcomes.iter().filter(|o| o.clear_start).count();
     let certified: Vec<&Outcome> = outcomes
@@ -61,7 +62,7 @@ fn run() -> Result<ExitCode, String> {
         .collect();
     println!(
         "\n{clear} cases have a clear start; {} certified, all re-checked at 1 kHz (smallest \
-         clearance {:.5} m, eps 0.01 m)",
+         margin distance - eps {:+.2e} m)",
         certified.len(),
         certified
             .iter()

@@ -1,8 +1,8 @@
 //! The quick run of the seeded avoidance suite (tests/support/avoidance_cases.rs): boxes of
 //! varied sizes, speeds and crossing times around the box_conveyor path, two boxes at once, a
-//! box at rest beside a moving one. Every certified motion keeps its clearances on a 1 kHz grid
-//! and its limits; every case with a clear start is certified; no solver infeasibility is the
-//! answer. The long run (hundreds of cases, with the counts by outcome and the solve times) is
+//! box at rest beside a moving one, two robots on varied paths. Every certified motion keeps
+//! its clearances on a 1 kHz grid and its limits; every case with a clear start is certified;
+//! no solver infeasibility is the answer. The long run (hundreds of cases, with the counts by outcome and the solve times) is
 //! `cargo run --release --example bench_avoidance`.
 
 #[path = "support/avoidance_cases.rs"]

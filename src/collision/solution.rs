@@ -9,7 +9,8 @@ use super::intervals::CriticalRanges;
 /// How a collision solve ended.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub enum CollisionStatus {
-    /// The solver converged and the fine check certifies every clearance and limit.
+    /// The fine check certifies every clearance and limit. The solver converged, or the message
+    /// says that it did not and the motion may not be time-optimal.
     Certified,
     /// The solver failed in a round (its status is attached).
     SolverFailed(SolveStatus),
@@ -54,7 +55,8 @@ impl std::fmt::Display for RoundReport {
 pub struct CollisionSolution {
     /// How it ended.
     pub status: CollisionStatus,
-    /// What is missing when not certified (pair, where, by how much), empty otherwise.
+    /// What is missing when not certified (pair, where, by how much); for a certified motion,
+    /// empty, or why it may not be time-optimal (a solve that did not converge).
     pub message: String,
     /// Motion time `T` (s).
     pub duration: f64,

@@ -78,7 +78,10 @@ pub(crate) fn solve_from_starts<'a>(
             &intervals,
             monitor,
         )?;
-        let solution = certifier(&start, intervals).certify(outcome, None)?;
+        let solution = safe_is_certified(
+            certifier(&start, intervals).certify(outcome, None)?,
+            settings,
+        );
         strategies.push(report(start.describe(), &start, &solution));
         if best.as_ref().is_none_or(|b| better(&solution, b)) {
             best = Some(solution);
@@ -155,6 +158,29 @@ fn better(a: &CollisionSolution, b: &CollisionSolution) -> bool {
         (true, true) => a.duration < b.duration,
         (false, false) => a.worst_margin() > b.worst_margin(),
     }
+}
+
+/// A motion whose solve did not converge but that keeps every clearance and limit on the fine
+/// grid is a safe answer: certified, saying that it may not be time-optimal.
+fn safe_is_certified(
+    mut solution: CollisionSolution,
+    settings: &CollisionSettings,
+) -> CollisionSolution {
+    let CollisionStatus::SolverFailed(status) = solution.status else {
+        return solution;
+    };
+    let clear = solution
+        .clearances
+        .iter()
+        .all(|c| c.min_distance >= c.eps - settings.clearance_tolerance);
+    if clear && solution.check.holds(settings.free_space.tolerance) {
+        solution.status = CollisionStatus::Certified;
+        solution.message = format!(
+            "the solver ended with {status:?}, but the motion keeps every clearance and limit \
+             on the fine grid: certified, perhaps not time-optimal"
+        );
+    }
+    solution
 }
 
 /// A solver's (local) infeasibility is no proof that the obstacle cannot be avoided: the

@@ -2,8 +2,9 @@
 //! the test (tests/collision_suite.rs, a few dozen cases) and the bench
 //! (examples/bench_avoidance.rs, hundreds): boxes of varied sizes moving along x, y or z at
 //! varied speeds, crossing the end effector's free-space path at varied times; two boxes at
-//! once; a box at rest beside the path with a moving one. Each case is solved by Algorithm I
-//! and judged independently:
+//! once; a box at rest beside the path with a moving one; and the two-robot setting of section
+//! V-B with varied joint-line paths (robot A in free space, its arm and end-effector tubes the
+//! obstacles of robot B). Each case is solved by Algorithm I and judged independently:
 //! - a certified motion keeps every clearance on a 1 kHz grid (GJK at every tick, no bound, no
 //!   skipping), `ε − 1e-4 m`, and its limits;
 //! - a case with a clear start (a slowed or delayed free-space motion that keeps every
@@ -22,12 +23,13 @@ use toppath::collision::{
     CollisionStatus,
 };
 use toppath::experiments::box_conveyor;
+use toppath::experiments::two_robots::{self, Robot};
 use toppath::geometry::{distance, ConvexPolyhedron, Motion, Obstacle};
 use toppath::nlp::SolveStatus;
-use toppath::path::{GeometricPath, PathPoint};
+use toppath::path::{GeometricPath, JointLine, PathPoint};
 use toppath::robot::RobotModel;
 use toppath::spatial::Pose;
-use toppath::topp::{solve_free_space, CheckSettings, Timing};
+use toppath::topp::{solve_free_space, CheckSettings, FreeSpaceSettings, Limits, Timing};
 
 /// The kinds of case.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -38,6 +40,8 @@ pub enum Kind {
     TwoBoxes,
     /// A box at rest beside the path and a moving one.
     RestingAndMoving,
+    /// Robot B avoiding robot A's free-space motion, both on varied joint lines.
+    TwoRobots,
 }
 
 /// One generated case.
@@ -47,6 +51,8 @@ pub struct Case {
     pub kind: Kind,
     /// Per box: half size (m), start centre (m), velocity (m/s).
     pub boxes: Vec<(f64, [f64; 3], [f64; 3])>,
+    /// [`Kind::TwoRobots`]: the joint lines (start, end) of robot A and robot B.
+    pub paths: Vec<([f64; 7], [f64; 7])>,
 }
 
 /// The judged outcome of one case.
@@ -60,7 +66,8 @@ pub struct Outcome {
     pub seconds: f64,
     /// A slowed or delayed free-space motion keeps every clearance.
     pub clear_start: bool,
-    /// The smallest distance of the motion on the 1 kHz grid (m), for a certified one.
+    /// The smallest margin `distance − ε` of the motion on the 1 kHz grid (m), for a
+    /// certified one.
     pub clearance_1khz: f64,
     /// What the case violates of the suite's criteria (empty: none).
     pub violations: Vec<String>,
@@ -139,8 +146,32 @@ impl Suite {
     /// Case `index` of the suite of `seed`: its kind cycles through the kinds.
     pub fn case(&self, seed: u64, index: usize) -> Case {
         let mut rng = Rng::new(seed ^ (index as u64).wrapping_mul(0x9e37_79b9_7f4a_7c15));
-        let kind = [Kind::OneBox, Kind::TwoBoxes, Kind::RestingAndMoving][index % 3];
+        let kind = [
+            Kind::OneBox,
+            Kind::TwoBoxes,
+            Kind::RestingAndMoving,
+            Kind::TwoRobots,
+        ][index % 4];
         let mut boxes = Vec::new();
+        if kind == Kind::TwoRobots {
+            let mut line = || {
+                let mut vary = |q: [f64; 7]| {
+                    let mut q = q;
+                    for j in [0, 1, 3] {
+                        q[j] += rng.uniform(-0.25, 0.25);
+                    }
+                    q
+                };
+                (vary(two_robots::Q_START), vary(two_robots::Q_END))
+            };
+            let paths = vec![line(), line()];
+            return Case {
+                index,
+                kind,
+                boxes,
+                paths,
+            };
+        }
         let moving = if kind == Kind::TwoBoxes { 2 } else { 1 };
         for _ in 0..moving {
             boxes.push(self.crossing_box(&mut rng));
@@ -148,7 +179,12 @@ impl Suite {
         if kind == Kind::RestingAndMoving {
             boxes.push(self.resting_box(&mut rng));
         }
-        Case { index, kind, boxes }
+        Case {
+            index,
+            kind,
+            boxes,
+            paths: Vec::new(),
+        }
     }
 
     /// A box that is near the tube's free-space track at a random time of it, moving along x,
@@ -200,14 +236,60 @@ impl Suite {
         CollisionScene::all_pairs(vec![body], obstacles, box_conveyor::EPS).unwrap()
     }
 
+    /// The follower's problem of a [`Kind::TwoRobots`] case: robot B's model, path and scene
+    /// (its bodies against robot A's, moving with A's free-space motion along its path).
+    fn two_robot_problem(&self, case: &Case) -> (RobotModel, JointLine, CollisionScene) {
+        let (a, b) = (case.paths[0], case.paths[1]);
+        let leader = two_robots::robot(Robot::A).unwrap();
+        let leader_path = JointLine::new(&a.0, &a.1).unwrap();
+        let free_settings = FreeSpaceSettings::with_intervals(two_robots::INTERVALS);
+        let limits = two_robots::limits(&leader);
+        let leader_timing = solve_free_space(&leader, &leader_path, &limits, &free_settings)
+            .unwrap()
+            .timing;
+        let obstacles = two_robots::leader_obstacles(
+            Robot::A,
+            &leader,
+            &leader_path,
+            &leader_timing,
+            two_robots::SAMPLE_RATE_HZ,
+        )
+        .unwrap();
+        let follower = two_robots::robot(Robot::B).unwrap();
+        let bodies = two_robots::bodies(Robot::B, &follower).unwrap();
+        let scene = CollisionScene::all_pairs(bodies, obstacles, two_robots::EPS).unwrap();
+        (follower, JointLine::new(&b.0, &b.1).unwrap(), scene)
+    }
+
     /// Solves `case` and judges it.
     pub fn run(&self, case: Case) -> Outcome {
-        let scene = self.scene(&case);
-        let limits = box_conveyor::limits(&self.model);
+        let (model, path, scene, settings) = if case.kind == Kind::TwoRobots {
+            let (model, path, scene) = self.two_robot_problem(&case);
+            let variant = two_robots::Variant {
+                priority: Robot::A,
+                use_intervals: true,
+            };
+            (model, path, scene, two_robots::collision_settings(&variant))
+        } else {
+            let settings = self.settings.clone();
+            (
+                self.model.clone(),
+                self.path.clone(),
+                self.scene(&case),
+                settings,
+            )
+        };
+        let limits = Limits::from_model(&model);
         let started = Instant::now();
-        let solved = solve_collision(&self.model, &self.path, &limits, &scene, &self.settings);
+        let solved = solve_collision(&model, &path, &limits, &scene, &settings);
         let seconds = started.elapsed().as_secs_f64();
-        let clear_start = self.has_clear_start(&scene);
+        let problem = Problem {
+            model: &model,
+            path: &path,
+            scene: &scene,
+            settings: &settings,
+        };
+        let clear_start = problem.has_clear_start();
         let solution = match solved {
             Ok(solution) => solution,
             Err(e) => {
@@ -227,11 +309,13 @@ impl Suite {
         let mut violations = Vec::new();
         let mut clearance_1khz = f64::NAN;
         if solution.is_certified() {
-            clearance_1khz = self.clearance_1khz(&scene, &solution.timing);
-            if clearance_1khz < box_conveyor::EPS - 1e-4 {
-                violations.push(format!("certified but {clearance_1khz:.6} m at 1 kHz"));
+            clearance_1khz = problem.worst_margin_1khz(&solution.timing);
+            if clearance_1khz < -1e-4 {
+                violations.push(format!(
+                    "certified but {clearance_1khz:.6} m short of eps at 1 kHz"
+                ));
             }
-            if !solution.check.holds(self.settings.free_space.tolerance) {
+            if !solution.check.holds(settings.free_space.tolerance) {
                 violations.push("certified but a limit is exceeded".to_string());
             }
         } else if clear_start && solution.status != CollisionStatus::CannotBeAvoided {
@@ -257,34 +341,49 @@ impl Suite {
             violations,
         }
     }
+}
 
-    /// A slowed or delayed free-space motion keeps every pair of `scene` clear.
-    fn has_clear_start(&self, scene: &CollisionScene) -> bool {
+/// One case's follower problem, for the independent judgements.
+struct Problem<'a> {
+    model: &'a RobotModel,
+    path: &'a JointLine,
+    scene: &'a CollisionScene,
+    settings: &'a CollisionSettings,
+}
+
+impl Problem<'_> {
+    /// A slowed or delayed free-space motion keeps every pair clear.
+    fn has_clear_start(&self) -> bool {
         let check = CheckSettings::default();
-        let (model, path) = (&self.model, &self.path);
-        collision_free_start(model, path, scene, &self.free, &check)
+        let (model, path, scene) = (self.model, self.path, self.scene);
+        let limits = Limits::from_model(model);
+        let free = solve_free_space(model, path, &limits, &self.settings.free_space)
+            .unwrap()
+            .timing;
+        collision_free_start(model, path, scene, &free, &check)
             .unwrap()
             .is_some()
-            || collision_free_delay(model, path, scene, &self.free, &check, f64::INFINITY)
+            || collision_free_delay(model, path, scene, &free, &check, f64::INFINITY)
                 .unwrap()
                 .is_some()
     }
 
-    /// The smallest distance of every pair along `timing` on a 1 kHz grid, by GJK at every tick.
-    pub fn clearance_1khz(&self, scene: &CollisionScene, timing: &Timing) -> f64 {
-        let mut data = RobotData::new(&self.model);
+    /// The smallest margin `distance − ε` of every pair along `timing` on a 1 kHz grid, by GJK
+    /// at every tick (m).
+    fn worst_margin_1khz(&self, timing: &Timing) -> f64 {
+        let mut data = RobotData::new(self.model);
         let mut point = PathPoint::zeros(self.model.dof());
         let ticks = (timing.duration() * 1000.0).ceil() as usize;
         let mut smallest = f64::INFINITY;
         for j in 0..=ticks {
             let state = timing.state_at(j as f64 / 1000.0);
             self.path.evaluate_into(state.s, &mut point).unwrap();
-            for p in scene.pairs() {
-                let body = &scene.bodies()[p.body];
+            for p in self.scene.pairs() {
+                let body = &self.scene.bodies()[p.body];
                 let pose = body
-                    .pose(&self.model, &mut data, point.q.as_slice())
+                    .pose(self.model, &mut data, point.q.as_slice())
                     .unwrap();
-                let obstacle = &scene.obstacles()[p.obstacle];
+                let obstacle = &self.scene.obstacles()[p.obstacle];
                 let d = distance(
                     &body.parts()[p.body_part],
                     &pose,
@@ -292,7 +391,7 @@ impl Suite {
                     &obstacle.pose_at(state.t),
                 )
                 .distance;
-                smallest = smallest.min(d);
+                smallest = smallest.min(d - p.eps);
             }
         }
         smallest
