@@ -165,3 +165,69 @@ fn a_delayed_timing_waits_then_moves_as_before() {
     assert!(moving.delayed(0.5).is_err());
     assert!(timing.delayed(-1.0).is_err());
 }
+
+/// The tube's centre (m) at the path's start (`s = 0`) or end (`s = 1`).
+fn tube_centre(s: f64) -> Vector3<f64> {
+    let model = box_conveyor::robot().unwrap();
+    let body = box_conveyor::end_effector(&model).unwrap();
+    let mut point = PathPoint::zeros(model.dof());
+    box_conveyor::path().evaluate_into(s, &mut point).unwrap();
+    let pose = body
+        .pose(&model, &mut RobotData::new(&model), point.q.as_slice())
+        .unwrap();
+    pose.transform_point(&Vector3::new(0.0, 0.0, 0.5 * box_conveyor::TUBE_LENGTH))
+}
+
+fn solve_against(motion: Motion) -> CollisionSolution {
+    let model = box_conveyor::robot().unwrap();
+    let cube = ConvexPolyhedron::cuboid(Vector3::repeat(0.05)).unwrap();
+    let obstacle = Obstacle::new("box", vec![cube], motion).unwrap();
+    let body = box_conveyor::end_effector(&model).unwrap();
+    let scene = CollisionScene::all_pairs(vec![body], vec![obstacle], box_conveyor::EPS).unwrap();
+    solve(&scene, &CollisionSettings::default())
+}
+
+/// Every motion is at q(0) at t = 0: a box there then, even one that leaves at once, cannot be
+/// avoided, and the answer says why without a solve.
+#[test]
+fn a_box_on_the_start_configuration_at_time_zero_cannot_be_avoided() {
+    let motion = Motion::constant_velocity(
+        Pose::from_translation(tube_centre(0.0)),
+        Vector3::new(0.0, 0.0, 1.0),
+        Vector3::zeros(),
+    )
+    .unwrap();
+    let solution = solve_against(motion);
+    assert_eq!(solution.status, CollisionStatus::CannotBeAvoided);
+    assert!(
+        solution.message.contains("at t = 0"),
+        "{}",
+        solution.message
+    );
+    assert_eq!(solution.iterations, 0);
+}
+
+/// Every motion ends at q(1) no earlier than the free-space T: a box that parks there before
+/// then cannot be avoided; one that parks there later can (the robot arrives first).
+#[test]
+fn a_box_parked_on_the_end_configuration_cannot_be_avoided_only_if_it_arrives_first() {
+    let end = tube_centre(1.0);
+    let away = end + Vector3::new(0.0, 0.0, 0.6);
+    let parked_at = |t: f64| {
+        Motion::waypoints(
+            vec![0.0, t],
+            vec![Pose::from_translation(away), Pose::from_translation(end)],
+        )
+        .unwrap()
+    };
+    let early = solve_against(parked_at(0.5));
+    assert_eq!(early.status, CollisionStatus::CannotBeAvoided);
+    assert!(early.message.contains("rests"), "{}", early.message);
+    let late = solve_against(parked_at(30.0));
+    assert_ne!(
+        late.status,
+        CollisionStatus::CannotBeAvoided,
+        "{}",
+        late.message
+    );
+}

@@ -45,6 +45,7 @@ mod start;
 mod strategies;
 mod tightening;
 pub mod transcription;
+mod unavoidable;
 mod work;
 
 pub use at_rest::{

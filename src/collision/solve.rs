@@ -2,7 +2,9 @@
 //!
 //! 1. the free-space solution of problem (5) on the collision grid, taken from the caller
 //!    ([`crate::topp::FreeSpaceProblem`], built once per robot);
-//! 2. the pairs whose obstacle is at rest, decided once before any NLP ([`super::at_rest`]);
+//! 2. the pairs whose obstacle is at rest, decided once before any NLP ([`super::at_rest`]),
+//!    and the moving obstacles that every motion meets at its start or end
+//!    ([`super::unavoidable`]);
 //! 3. the free-space motion as the answer when it keeps every clearance (no NLP);
 //! 4. the collision-free starts ([`super::start`]), tried in turn ([`super::strategies`]);
 //! 5. the collision intervals ([`super::intervals`]);
@@ -27,6 +29,7 @@ use super::settings::{CollisionBackend, CollisionSettings};
 use super::solution::{CollisionSolution, CollisionStatus};
 use super::start::StartTiming;
 use super::strategies::solve_from_starts;
+use super::unavoidable::unavoidable_moving_pair;
 use super::work::WorkEstimate;
 
 /// Solves problem (13) by Algorithm I with the backend of `settings` (see
@@ -114,16 +117,25 @@ fn algorithm_one(
     let split = split_at_rest(problem, scene, settings)?;
     if let Some((i, c)) = split.unavoidable {
         let p = &scene.pairs()[i];
-        return Ok(cannot_be_avoided(
-            free,
-            &p.name,
-            c.s,
-            c.min_distance,
-            p.eps,
-            started,
-        ));
+        let message = format!(
+            "pair {} cannot be avoided: the obstacle is at rest and {:.5} m from the robot at \
+             s = {:.4} (needs eps = {} m) whatever the timing; change the path, the obstacle or \
+             eps",
+            p.name, c.min_distance, c.s, p.eps
+        );
+        return Ok(cannot_be_avoided(free, message, started));
     }
     let moving = &split.moving_scene;
+    // Step 2b: a moving obstacle that every motion meets at its start or its end.
+    if let Some(proof) = unavoidable_moving_pair(problem, moving, settings, free.duration)? {
+        let i = split.moving[proof.pair];
+        let p = &scene.pairs()[i];
+        let message = format!(
+            "pair {} cannot be avoided: {}; change the path, the obstacle or eps",
+            p.name, proof.reason
+        );
+        return Ok(cannot_be_avoided(free, message, started));
+    }
     let certifier = |start: &StartTiming, intervals: Vec<CriticalRanges>| Certifier {
         problem,
         scene,
@@ -244,21 +256,15 @@ fn free_space_answer(
     Ok((all_at_rest || (clear && candidate.is_certified())).then_some(candidate))
 }
 
+/// The answer with a proof (`message`) that no motion avoids an obstacle.
 fn cannot_be_avoided(
     free: &FreeSpaceSolution,
-    pair: &str,
-    s: f64,
-    d: f64,
-    eps: f64,
+    message: String,
     started: Instant,
 ) -> CollisionSolution {
     CollisionSolution {
         status: CollisionStatus::CannotBeAvoided,
-        message: format!(
-            "pair {pair} cannot be avoided: the obstacle is at rest and {d:.5} m from the robot at \
-             s = {s:.4} (needs eps = {eps} m) whatever the timing; change the path, the \
-             obstacle or eps"
-        ),
+        message,
         duration: f64::NAN,
         energy: f64::NAN,
         timing: free.timing.clone(),

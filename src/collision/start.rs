@@ -149,26 +149,8 @@ pub fn collision_free_start(
         let times = check_times(&candidate, check);
         Ok(keeps_clear(model, path, &candidate, scene, &times)?.then_some(candidate))
     };
-    let mut below = 1.0;
-    for factor in [1.0, 1.25, 1.5, 2.0, 2.5, 3.0, 4.0, 6.0, 8.0] {
-        let Some(mut start) = clear(factor)? else {
-            below = factor;
-            continue;
-        };
-        let mut above = factor;
-        while factor > 1.0 && above / below > 1.05 {
-            let mid = 0.5 * (below + above);
-            match clear(mid)? {
-                Some(candidate) => {
-                    start = candidate;
-                    above = mid;
-                }
-                None => below = mid,
-            }
-        }
-        return Ok(Some((start, above)));
-    }
-    Ok(None)
+    let factors = [1.0, 1.25, 1.5, 2.0, 2.5, 3.0, 4.0, 6.0, 8.0];
+    smallest_clear(factors, 1.0, |below, above| above / below <= 1.05, clear)
 }
 
 /// Algorithm I's second collision-free start family: the free-space timing `free` after a wait
@@ -195,8 +177,7 @@ pub fn collision_free_delay(
         let times = check_times(&candidate, check);
         Ok(keeps_clear(model, path, &candidate, scene, &times)?.then_some(candidate))
     };
-    let mut below = 0.0;
-    for fraction in [
+    let fractions = [
         0.05,
         0.1,
         0.2,
@@ -208,22 +189,40 @@ pub fn collision_free_delay(
         2.0,
         3.0,
         5.0,
-    ] {
-        let delay = fraction * duration;
-        // A NaN bound allows nothing.
-        if delay >= max_delay || max_delay.is_nan() {
-            break;
-        }
-        let Some(mut start) = clear(delay)? else {
-            below = delay;
+    ];
+    // A NaN bound allows nothing.
+    let delays = fractions
+        .iter()
+        .map(|f| f * duration)
+        .take_while(|&d| d < max_delay && !max_delay.is_nan());
+    smallest_clear(
+        delays,
+        0.0,
+        |below, above| above - below <= duration / 40.0,
+        clear,
+    )
+}
+
+/// The search of both start families: the first of `candidates` (increasing) at which `clear`
+/// gives a timing, then bisected against the last colliding one (`below` before the first)
+/// until `close(below, above)`. Returns the timing and its parameter.
+fn smallest_clear(
+    candidates: impl IntoIterator<Item = f64>,
+    mut below: f64,
+    close: impl Fn(f64, f64) -> bool,
+    clear: impl Fn(f64) -> Result<Option<Timing>, CollisionError>,
+) -> Result<Option<(Timing, f64)>, CollisionError> {
+    for candidate in candidates {
+        let Some(mut start) = clear(candidate)? else {
+            below = candidate;
             continue;
         };
-        let mut above = delay;
-        while above - below > duration / 40.0 {
+        let mut above = candidate;
+        while !close(below, above) {
             let mid = 0.5 * (below + above);
             match clear(mid)? {
-                Some(candidate) => {
-                    start = candidate;
+                Some(timing) => {
+                    start = timing;
                     above = mid;
                 }
                 None => below = mid,

@@ -112,6 +112,30 @@ impl Motion {
         }
     }
 
+    /// When the motion comes to rest for good: the time (s) from which it stays at the pose it
+    /// returns (0 for a motion at rest from the start; the last waypoint's time for waypoints,
+    /// which hold their last pose), or `None` when it never stops.
+    pub fn final_rest(&self) -> Option<(f64, Pose<f64>)> {
+        match self {
+            Motion::Waypoints(w) => {
+                let last = w.poses.len() - 1;
+                // From the first of the trailing equal poses on.
+                let first_equal = (0..=last)
+                    .rev()
+                    .take_while(|&k| w.poses[k] == w.poses[last])
+                    .last()
+                    .unwrap_or(last);
+                let from = if first_equal == 0 {
+                    0.0
+                } else {
+                    w.times[first_equal]
+                };
+                Some((from, w.poses[last]))
+            }
+            other => other.rest_pose().map(|pose| (0.0, pose)),
+        }
+    }
+
     /// The placement of the obstacle frame in the world at time `t` (s).
     ///
     /// Generic over the scalar: with a dual number `t`, the derivative parts of the result are

@@ -324,10 +324,9 @@ impl Suite {
         if solution.status == CollisionStatus::SolverFailed(SolveStatus::Infeasible) {
             violations.push("a solver's infeasibility given as the answer".to_string());
         }
-        if solution.status == CollisionStatus::CannotBeAvoided
-            && case.kind != Kind::RestingAndMoving
-        {
-            violations.push("cannot be avoided without a box at rest".to_string());
+        if solution.status == CollisionStatus::CannotBeAvoided && !problem.proven_unavoidable() {
+            violations
+                .push("cannot be avoided, but no pair is short at the start or at rest".into());
         }
         Outcome {
             case,
@@ -366,6 +365,38 @@ impl Problem<'_> {
             || collision_free_delay(model, path, scene, &free, &check, f64::INFINITY)
                 .unwrap()
                 .is_some()
+    }
+
+    /// An independent proof that no motion avoids the scene: a pair short of its `ε` at `q(0)`
+    /// with the obstacle where it is at `t = 0`, or an obstacle at rest short of its `ε` at one
+    /// of 2001 points of the path.
+    fn proven_unavoidable(&self) -> bool {
+        let mut data = RobotData::new(self.model);
+        let mut point = PathPoint::zeros(self.model.dof());
+        let mut short_at = |s: f64, at_rest_only: bool| {
+            self.path.evaluate_into(s, &mut point).unwrap();
+            self.scene.pairs().iter().any(|p| {
+                let body = &self.scene.bodies()[p.body];
+                let obstacle = &self.scene.obstacles()[p.obstacle];
+                let rest = obstacle.motion().rest_pose();
+                if at_rest_only && rest.is_none() {
+                    return false;
+                }
+                let pose = body
+                    .pose(self.model, &mut data, point.q.as_slice())
+                    .unwrap();
+                let obstacle_pose = rest.unwrap_or_else(|| obstacle.pose_at(0.0));
+                distance(
+                    &body.parts()[p.body_part],
+                    &pose,
+                    &obstacle.parts()[p.obstacle_part],
+                    &obstacle_pose,
+                )
+                .distance
+                    < p.eps - 1e-4
+            })
+        };
+        short_at(0.0, false) || (0..=2000).any(|j| short_at(j as f64 / 2000.0, true))
     }
 
     /// The smallest margin `distance − ε` of every pair along `timing` on a 1 kHz grid, by GJK
