@@ -105,6 +105,8 @@ bench: deps
 	cargo run --release --example bench_collision
 	cargo run --release --example bench_solvers
 	cargo run --release --example bench_threads
+	cargo run --release --example bench_pipeline
+	cargo run --release --example bench_avoidance
 
 # The long run of the scenario fuzzer (tests/support/scenario_fuzz.rs; its 10 000-input quick run
 # is tests/scenario_fuzz.rs in `make test`). Failing inputs are written to target/scenario_fuzz/.

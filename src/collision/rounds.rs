@@ -8,7 +8,7 @@ use std::sync::Arc;
 use crate::geometry::separating_duals_placed;
 use crate::nlp::{NlpSolver, SolveMonitor, StartPoint};
 use crate::spatial::Pose;
-use crate::topp::{check_times, FreeSpaceProblem, Timing};
+use crate::topp::{check_times, FreeSpaceProblem, Timing, ToppError};
 
 use super::clearance::{scan_clearance, ClearanceEvaluator, ClearanceScan};
 use super::error::CollisionError;
@@ -100,21 +100,7 @@ pub(crate) fn solve_rounds(
             active_constraints: constraints.len(),
             worst_margin: f64::NEG_INFINITY,
         };
-        // The timing from e = ṡ (b = e²), the variables the node times t_k are tied to: where
-        // the robot nearly stops, t is very sensitive to b, and times recomputed from b alone
-        // would place the obstacles elsewhere than the NLP did.
-        let b: Vec<f64> = nlp
-            .e
-            .indices()
-            .map(|i| solution.x[i] * solution.x[i])
-            .collect();
-        // With a start delay, the robot waits at rest until t_0 (a variable of the problem).
-        let delay = if start_delay {
-            solution.x[nlp.t.at(0)].max(0.0)
-        } else {
-            0.0
-        };
-        let Ok(timing) = Timing::new(problem.grid(), &b).and_then(|t| t.delayed(delay)) else {
+        let Ok(timing) = state.timing_of(&nlp, &solution.x) else {
             outcome.rounds.push(report);
             outcome.status = CollisionStatus::SolverFailed(solution.status);
             outcome.message =
@@ -288,6 +274,20 @@ impl<'a> RoundState<'a> {
             )
         };
         build_collision_nlp(&data, &current.b, &current.t, constraints, &obstacle_of)
+    }
+
+    /// The timing of the solution `x` of `nlp`: from e = ṡ (b = e²), the variables the node
+    /// times t_k are tied to (where the robot nearly stops, t is very sensitive to b, and times
+    /// recomputed from b alone would place the obstacles elsewhere than the NLP did), after the
+    /// start delay t_0 when the robot may wait.
+    fn timing_of(&self, nlp: &CollisionNlp, x: &[f64]) -> Result<Timing, ToppError> {
+        let b: Vec<f64> = nlp.e.indices().map(|i| x[i] * x[i]).collect();
+        let delay = if self.start_delay {
+            x[nlp.t.at(0)].max(0.0)
+        } else {
+            0.0
+        };
+        Timing::new(self.problem.grid(), &b)?.delayed(delay)
     }
 
     /// Keeps the duals of the solution `x` for the next round's start.
