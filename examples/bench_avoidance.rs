@@ -19,6 +19,7 @@ use support::{loadavg, machine, median, parse_value};
 #[path = "../tests/support/avoidance_cases.rs"]
 mod avoidance_cases;
 use avoidance_cases::{status_name, Outcome, Suite};
+use toppath::collision::CollisionStatus;
 
 const USAGE: &str = "bench_avoidance [--cases N (240)] [--seed S (2013)]";
 
@@ -55,6 +56,31 @@ fn run() -> Result<ExitCode, String> {
     for ((status, kind), n) in &counts {
         println!("| {status} | {kind} | {n} |");
     }
+    // The proofs of CannotBeAvoided, by the sentence each states.
+    let proofs = [
+        ("an obstacle at rest too close to the path", "is at rest"),
+        (
+            "at the start configuration at t = 0",
+            "at t = 0 the obstacle",
+        ),
+        ("resting at the end before any motion arrives", "rests"),
+        ("a barrier in the plane of s and t", "enclose the start"),
+    ];
+    println!("\n| proof of CannotBeAvoided | cases | median time (s) |\n|---|---:|---:|");
+    for (proof, phrase) in proofs {
+        let times: Vec<f64> = outcomes
+            .iter()
+            .filter(|o| o.status == CollisionStatus::CannotBeAvoided && o.message.contains(phrase))
+            .map(|o| o.seconds)
+            .collect();
+        let n = times.len();
+        let time = if n > 0 {
+            format!("{:.3}", median(times))
+        } else {
+            "-".into()
+        };
+        println!("| {proof} | {n} | {time} |");
+    }
     let clear = outcomes.iter().filter(|o| o.clear_start).count();
     let certified: Vec<&Outcome> = outcomes
         .iter()
@@ -83,6 +109,15 @@ fn run() -> Result<ExitCode, String> {
         median(iterations.clone()),
         iterations.iter().cloned().fold(0.0, f64::max)
     );
+    for o in outcomes
+        .iter()
+        .filter(|o| o.status == CollisionStatus::NotCertified)
+    {
+        println!(
+            "not certified: case {} ({:?}, boxes {:?}): {}",
+            o.case.index, o.case.kind, o.case.boxes, o.message
+        );
+    }
     let violating: Vec<&Outcome> = outcomes
         .iter()
         .filter(|o| !o.violations.is_empty())

@@ -11,29 +11,40 @@
 use nalgebra::Vector3;
 use toppath::algorithm::RobotData;
 use toppath::collision::{
-    collision_free_delay, solve_collision, CollisionScene, CollisionSettings, CollisionSolution,
-    CollisionStatus,
+    collision_free_delay, collision_free_pause, collision_free_start, solve_collision,
+    ClearanceEvaluator, CollisionScene, CollisionSettings, CollisionSolution, CollisionStatus,
 };
 use toppath::experiments::box_conveyor;
 use toppath::geometry::{distance, ConvexPolyhedron, Motion, Obstacle};
 use toppath::path::{GeometricPath, PathPoint};
 use toppath::spatial::Pose;
-use toppath::topp::{solve_free_space, CheckSettings, Grid, Timing};
+use toppath::topp::{solve_free_space, CheckSettings, FreeSpaceProblem, Grid, Timing};
 
 /// The box_conveyor scene (Table I row 1: `γ_t = 1`, `γ_E = 0`, N = 50, ε = 1 cm) with a
 /// cube of half-size `half` (m) whose centre moves as `start + velocity t`.
 fn scene(half: f64, start: [f64; 3], velocity: [f64; 3]) -> (CollisionScene, CollisionSettings) {
+    scene_of(&[(half, start, velocity)])
+}
+
+/// [`scene`] with several cubes `(half, start, velocity)`.
+fn scene_of(boxes: &[(f64, [f64; 3], [f64; 3])]) -> (CollisionScene, CollisionSettings) {
     let model = box_conveyor::robot().unwrap();
-    let cube = ConvexPolyhedron::cuboid(Vector3::repeat(half)).unwrap();
-    let motion = Motion::constant_velocity(
-        Pose::from_translation(Vector3::from(start)),
-        Vector3::from(velocity),
-        Vector3::zeros(),
-    )
-    .unwrap();
-    let obstacle = Obstacle::new("box", vec![cube], motion).unwrap();
+    let obstacles = boxes
+        .iter()
+        .enumerate()
+        .map(|(i, &(half, start, velocity))| {
+            let cube = ConvexPolyhedron::cuboid(Vector3::repeat(half)).unwrap();
+            let motion = Motion::constant_velocity(
+                Pose::from_translation(Vector3::from(start)),
+                Vector3::from(velocity),
+                Vector3::zeros(),
+            )
+            .unwrap();
+            Obstacle::new(&format!("box{i}"), vec![cube], motion).unwrap()
+        })
+        .collect();
     let body = box_conveyor::end_effector(&model).unwrap();
-    let scene = CollisionScene::all_pairs(vec![body], vec![obstacle], box_conveyor::EPS).unwrap();
+    let scene = CollisionScene::all_pairs(vec![body], obstacles, box_conveyor::EPS).unwrap();
     let settings = CollisionSettings {
         gamma_t: 1.0,
         gamma_e: 0.0,
@@ -49,27 +60,33 @@ fn solve(scene: &CollisionScene, settings: &CollisionSettings) -> CollisionSolut
     solve_collision(&model, &path, &limits, scene, settings).unwrap()
 }
 
-/// The smallest tube–box distance along `timing` on a 1 kHz grid, measured directly.
+/// The smallest tube–box distance (over the boxes) along `timing` on a 1 kHz grid, measured
+/// directly.
 fn min_distance_1khz(scene: &CollisionScene, timing: &Timing) -> f64 {
     let model = box_conveyor::robot().unwrap();
     let path = box_conveyor::path();
     let mut data = RobotData::new(&model);
     let mut point = PathPoint::zeros(model.dof());
     let body = &scene.bodies()[0];
-    let obstacle = &scene.obstacles()[0];
     let samples = (timing.duration() * 1000.0).ceil() as usize;
     (0..=samples)
-        .map(|j| {
+        .flat_map(|j| {
             let state = timing.state_at(j as f64 / 1000.0);
             path.evaluate_into(state.s, &mut point).unwrap();
             let pose = body.pose(&model, &mut data, point.q.as_slice()).unwrap();
-            distance(
-                &body.parts()[0],
-                &pose,
-                &obstacle.parts()[0],
-                &obstacle.pose_at(state.t),
-            )
-            .distance
+            scene
+                .obstacles()
+                .iter()
+                .map(|obstacle| {
+                    distance(
+                        &body.parts()[0],
+                        &pose,
+                        &obstacle.parts()[0],
+                        &obstacle.pose_at(state.t),
+                    )
+                    .distance
+                })
+                .collect::<Vec<_>>()
         })
         .fold(f64::INFINITY, f64::min)
 }
@@ -143,6 +160,107 @@ fn a_shortfall_beside_a_node_is_tightened_where_it_is() {
         [0.1867, 0.0553, 0.2555],
         [0.5780, 0.0, 0.0],
     );
+}
+
+/// Two boxes, one rising through the path early and one crossing it later (case 49 of the
+/// seeded suite): neither a slower free-space motion nor a wait at the start clears both, but
+/// a pause on the way does (the robot lets the first box pass at s = 0.24, then the second
+/// passes behind it). The pause start keeps its clearance on a 1 kHz grid, and the motion solved
+/// from it is certified, clear, and no longer than it.
+#[test]
+fn a_pause_on_the_way_lets_two_boxes_pass() {
+    let boxes = [
+        (
+            0.0664877367065862,
+            [
+                0.5189887395241866,
+                -0.11294506566518409,
+                0.16669237804633263,
+            ],
+            [0.0, 0.0, 0.6247366105710348],
+        ),
+        (
+            0.09313216244173637,
+            [0.432864469956938, -0.7373991932188727, 0.3240895294045761],
+            [0.0, 0.413319830283422, 0.0],
+        ),
+    ];
+    let (scene, settings) = scene_of(&boxes);
+    let model = box_conveyor::robot().unwrap();
+    let path = box_conveyor::path();
+    let limits = box_conveyor::limits(&model);
+    let problem = FreeSpaceProblem::new(&model, &path, &limits, &settings.free_space).unwrap();
+    let free = problem.solve().unwrap().timing;
+    let check = CheckSettings::default();
+    let inf = f64::INFINITY;
+    assert!(collision_free_start(&model, &path, &scene, &free, &check)
+        .unwrap()
+        .is_none());
+    assert!(
+        collision_free_delay(&model, &path, &scene, &free, &check, inf)
+            .unwrap()
+            .is_none()
+    );
+    let (start, pause) = collision_free_pause(&problem, &scene, &free, &check, inf)
+        .unwrap()
+        .expect("a pause on the way clears both boxes");
+    assert!(pause.s > 0.0 && pause.s < 1.0 && pause.seconds > 0.0);
+    let start_clearance = min_distance_1khz(&scene, &start);
+    assert!(
+        start_clearance >= box_conveyor::EPS,
+        "the pause start comes to {start_clearance} m"
+    );
+    let solution = solve(&scene, &settings);
+    assert_eq!(
+        solution.status,
+        CollisionStatus::Certified,
+        "{}",
+        solution.message
+    );
+    assert!(solution.duration <= start.duration() + 1e-9);
+    let clearance = min_distance_1khz(&scene, &solution.timing);
+    assert!(
+        clearance >= box_conveyor::EPS - 1e-4,
+        "the certified motion comes to {clearance} m of a box"
+    );
+    assert!(solution.check.holds(settings.free_space.tolerance));
+    assert!(solution
+        .strategies
+        .iter()
+        .any(|s| s.start.contains("pause")));
+}
+
+/// A box that moves along the path towards its start (case 24 of the seeded suite): in the
+/// plane of path position and time it sweeps from s = 1 at t = 0 back to s = 0, a barrier
+/// between the start and every way to s = 1. The answer is `CannotBeAvoided` with that proof,
+/// before any NLP; the box is clear of the robot at q(0) at t = 0 and of q(1), so the proofs at
+/// the path's ends do not apply. (tests/collision_suite.rs confirms the barrier on sampled
+/// points independently.)
+#[test]
+fn a_box_that_sweeps_the_path_towards_its_start_cannot_be_avoided() {
+    let (scene, settings) = scene(
+        0.0821497854107052,
+        [0.516743673325029, 0.5121585018394674, 0.4467724735825429],
+        [0.0, -0.43220364848174486, 0.0],
+    );
+    let solution = solve(&scene, &settings);
+    assert_eq!(
+        solution.status,
+        CollisionStatus::CannotBeAvoided,
+        "{}",
+        solution.message
+    );
+    assert!(
+        solution.message.contains("enclose the start"),
+        "{}",
+        solution.message
+    );
+    assert_eq!(solution.iterations, 0, "decided before any NLP");
+    let model = box_conveyor::robot().unwrap();
+    let path = box_conveyor::path();
+    let mut evaluator = ClearanceEvaluator::new(&model, &path, &scene);
+    evaluator.place_at(0.0).unwrap();
+    assert!(evaluator.pair_distance(0, 0.0) > box_conveyor::EPS);
 }
 
 /// A delayed timing waits at rest at `s = 0`, then moves as before: same shape, shifted.

@@ -555,3 +555,52 @@ fn waypoint_pose_at_nan_time_propagates_nan() {
     let pose = at.expect("pose_at(NaN) must not panic");
     assert!(pose.translation.iter().any(|x| x.is_nan()), "{pose:?}");
 }
+
+/// `speed_bound` bounds how fast every point within the radius moves: over 1 ms steps of a
+/// constant velocity with rotation and of waypoints with a turn, no vertex of a box (radius
+/// √3 · 0.1 m) moves farther than the bound times the step.
+#[test]
+fn speed_bound_covers_every_point_of_the_part() {
+    let cube = ConvexPolyhedron::cuboid(Vector3::repeat(0.1)).unwrap();
+    let radius = 0.1 * 3.0_f64.sqrt();
+    let turn = Rotation3::from_axis_angle(&Unit::new_normalize(Vector3::new(1.0, 2.0, 0.5)), 1.2);
+    let motions = [
+        Motion::constant_velocity(
+            Pose::from_translation(Vector3::new(0.3, 0.0, 0.2)),
+            Vector3::new(0.4, -0.1, 0.2),
+            Vector3::new(0.0, 1.5, -0.7),
+        )
+        .unwrap(),
+        Motion::waypoints(
+            vec![0.0, 0.5, 1.5],
+            vec![
+                Pose::identity(),
+                Pose::new(*turn.matrix(), Vector3::new(0.2, 0.0, 0.0)),
+                Pose::new(*turn.matrix(), Vector3::new(0.2, 0.3, -0.1)),
+            ],
+        )
+        .unwrap(),
+    ];
+    for motion in &motions {
+        let mut tightest = 0.0_f64;
+        for k in 0..2000 {
+            let (t_a, t_b) = (k as f64 * 1e-3, (k + 1) as f64 * 1e-3);
+            let bound = motion.speed_bound(t_a, t_b, radius) * (t_b - t_a);
+            let (a, b) = (motion.pose_at(t_a), motion.pose_at(t_b));
+            let moved = cube
+                .vertices()
+                .iter()
+                .map(|v| (b.transform_point(v) - a.transform_point(v)).norm())
+                .fold(0.0, f64::max);
+            assert!(moved <= bound + 1e-12, "t = {t_a}: moved {moved} > {bound}");
+            if bound > 0.0 {
+                tightest = tightest.max(moved / bound);
+            }
+        }
+        assert!(tightest > 0.5, "the bound is loose everywhere ({tightest})");
+    }
+    assert_eq!(
+        Motion::Static(Pose::identity()).speed_bound(0.0, 1.0, radius),
+        0.0
+    );
+}

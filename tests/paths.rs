@@ -406,3 +406,53 @@ fn cartesian_errors_name_the_problem() {
         }
     ));
 }
+
+/// `joint_travel` bounds how far every joint moves between any two path positions of an
+/// interval (the barrier proof relies on it): checked on 400 random intervals of the line
+/// (exact there) and of the spline, against 200 samples of each interval.
+#[test]
+fn joint_travel_bounds_every_move_inside_an_interval() {
+    let line = JointLine::new(&QA, &QB).unwrap();
+    let spline = JointSpline::through(
+        &waypoints(),
+        Parametrisation::ChordLength,
+        EndCondition::Natural,
+    )
+    .unwrap();
+    let mut rng = Rng(7);
+    for path in [&line as &dyn GeometricPath, &spline] {
+        let mut tightest = 0.0_f64;
+        for _ in 0..400 {
+            let s_a = rng.uniform(0.0, 1.0);
+            let s_b = (s_a + rng.uniform(0.0, 0.2)).min(1.0);
+            let travel = path
+                .joint_travel(s_a, s_b)
+                .expect("joint paths bound their travel");
+            let samples: Vec<DVector<f64>> = (0..=200)
+                .map(|k| {
+                    path.evaluate(s_a + (s_b - s_a) * k as f64 / 200.0)
+                        .unwrap()
+                        .q
+                })
+                .collect();
+            for i in 0..path.dof() {
+                let (lo, hi) = samples
+                    .iter()
+                    .fold((f64::INFINITY, f64::NEG_INFINITY), |m, q| {
+                        (m.0.min(q[i]), m.1.max(q[i]))
+                    });
+                assert!(
+                    hi - lo <= travel[i] + 1e-12,
+                    "joint {i}: {} > {}",
+                    hi - lo,
+                    travel[i]
+                );
+                if travel[i] > 1e-9 {
+                    tightest = tightest.max((hi - lo) / travel[i]);
+                }
+            }
+        }
+        // Not vacuous: the bound is nearly reached (exact for the line).
+        assert!(tightest > 0.9, "the bound is loose everywhere ({tightest})");
+    }
+}

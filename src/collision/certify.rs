@@ -14,7 +14,7 @@ use super::intervals::CriticalRanges;
 use super::rounds::RoundsOutcome;
 use super::scene::CollisionScene;
 use super::settings::CollisionSettings;
-use super::solution::{CollisionSolution, CollisionStatus};
+use super::solution::{CollisionSolution, CollisionStatus, StartPause};
 
 /// What every ending of Algorithm I shares: the problem, the scene and its split, the
 /// free-space solution and the start.
@@ -28,6 +28,8 @@ pub(crate) struct Certifier<'a> {
     pub start_slowdown: f64,
     /// The start's wait at rest at `s = 0` (s).
     pub start_delay: f64,
+    /// The start's pause on the way.
+    pub start_pause: Option<StartPause>,
     /// Per pair of the full scene.
     pub intervals: Vec<CriticalRanges>,
     pub started: Instant,
@@ -74,6 +76,7 @@ impl Certifier<'_> {
             check,
             start_slowdown: self.start_slowdown,
             start_delay: self.start_delay,
+            start_pause: self.start_pause,
             strategies: Vec::new(),
             intervals: self.intervals.clone(),
         })

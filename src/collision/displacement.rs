@@ -65,11 +65,22 @@ impl DisplacementBound {
     /// How far (m) any point of pair `pair`'s robot part can be from where it was when the
     /// robot moves from configuration `q_a` to `q_b` (each of size dof).
     pub fn robot(&self, pair: usize, q_a: &[f64], q_b: &[f64]) -> f64 {
+        self.robot_travel(pair, q_a.iter().zip(q_b).map(|(a, b)| (b - a).abs()))
+    }
+
+    /// How far (m) any point of pair `pair`'s robot part can move while each joint `j` moves
+    /// by at most `travel_j` (rad or m, one per joint).
+    pub fn robot_travel(&self, pair: usize, travel: impl IntoIterator<Item = f64>) -> f64 {
         self.joint_radii[pair]
             .iter()
-            .zip(q_a.iter().zip(q_b))
-            .map(|(&r, (a, b))| if r == 0.0 { 0.0 } else { r * (b - a).abs() })
+            .zip(travel)
+            .map(|(&r, d)| if r == 0.0 { 0.0 } else { r * d })
             .sum()
+    }
+
+    /// The largest distance (m) of pair `pair`'s obstacle part from its frame's origin.
+    pub fn obstacle_radius(&self, pair: usize) -> f64 {
+        self.obstacle_radii[pair]
     }
 
     /// How far (m) any point of pair `pair`'s obstacle part can be from where it was when the

@@ -18,9 +18,12 @@
 //! rest decided on a fine grid in `s` before any NLP (their distance does not depend on the
 //! timing: clear, or the obstacle cannot be avoided; [`rest_clearances`]), so that only pairs
 //! with a moving obstacle enter problem (13), and a scene without one is answered by the
-//! free-space motion; a collision-free start
-//! (the free-space timing slowed until the fine check is clear, with dual values of a
-//! separating plane); the collision intervals, from distances on a coarse grid in `s` against
+//! free-space motion; a collision-free start from one of three families, each
+//! checked on the fine grid (the free-space timing slowed until it clears, the paper's; the
+//! free-space timing after a wait at `s = 0`, [`collision_free_delay`]; the time-optimal timing
+//! with a pause on the way, [`collision_free_pause`]), or, when none clears, a proof that the
+//! obstacles block every motion (a barrier in the plane of path position and time); the
+//! collision intervals, from distances on a coarse grid in `s` against
 //! the obstacles at the free-space time and over their whole motion (the solution passes each
 //! `s` at a time not known in advance: a robot that waits for an obstacle is near it at other
 //! `s` than at the free-space timing); the collision solve with constraints only there; then
@@ -31,6 +34,7 @@
 //! certified or a clear status says which pair, where and by how much.
 
 mod at_rest;
+mod barrier;
 mod certify;
 mod clearance;
 mod displacement;
@@ -58,7 +62,7 @@ pub use error::CollisionError;
 pub use intervals::{collision_ranges, CriticalRanges};
 pub use scene::{CollisionScene, PairSpec};
 pub use settings::{CollisionBackend, CollisionSettings, CollisionStart};
-pub use solution::{CollisionSolution, CollisionStatus, RoundReport, StrategyReport};
+pub use solution::{CollisionSolution, CollisionStatus, RoundReport, StartPause, StrategyReport};
 pub use solve::{solve_collision, solve_collision_prepared, solve_collision_with};
-pub use start::{collision_free_delay, collision_free_start};
+pub use start::{collision_free_delay, collision_free_pause, collision_free_start};
 pub use work::{TooMuchWork, WorkEstimate, WorkLimit};

@@ -87,6 +87,9 @@ pub struct CollisionSolution {
     /// How long the start timing of the returned motion waits at rest at `s = 0` (s; 0 for a
     /// start that moves at once).
     pub start_delay: f64,
+    /// The pause of the start timing of the returned motion on the way, when it has one
+    /// ([`super::collision_free_pause`]).
+    pub start_pause: Option<StartPause>,
     /// Every start the rounds were run from, in the order tried, with its outcome (empty when
     /// no collision solve ran).
     pub strategies: Vec<StrategyReport>,
@@ -95,6 +98,16 @@ pub struct CollisionSolution {
     /// intervals; no range for a pair at rest, [`CriticalRanges::at_rest`]; empty when the
     /// search did not run).
     pub intervals: Vec<CriticalRanges>,
+}
+
+/// A pause on the way: the motion brakes to a crawl on the grid interval that starts at `s`
+/// and takes `seconds` to cross it, then resumes ([`super::collision_free_pause`]).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct StartPause {
+    /// Path parameter where the crawl starts (the grid node), in `[0, 1)`.
+    pub s: f64,
+    /// Time the crawl across its grid interval takes (s).
+    pub seconds: f64,
 }
 
 /// One start the rounds were run from, and how it ended.

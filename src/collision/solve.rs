@@ -7,6 +7,8 @@
 //!    ([`super::unavoidable`]);
 //! 3. the free-space motion as the answer when it keeps every clearance (no NLP);
 //! 4. the collision-free starts ([`super::start`]), tried in turn ([`super::strategies`]);
+//!    when none clears, a barrier in the plane of path position and time may prove that no
+//!    motion avoids the obstacles ([`super::barrier`]);
 //! 5. the collision intervals ([`super::intervals`]);
 //! 6. the solve–certify rounds with tightening ([`super::rounds`], [`super::tightening`]);
 //! 7. certification on the fine time grid ([`super::certify`]).
@@ -17,10 +19,11 @@ use crate::nlp::{NlpSolver, NoMonitor, SolveMonitor};
 use crate::path::GeometricPath;
 use crate::robot::RobotModel;
 use crate::solvers::ipopt::IpoptSolver;
-use crate::topp::{FreeSpaceProblem, FreeSpaceSolution, Limits};
+use crate::topp::{check_times, FreeSpaceProblem, FreeSpaceSolution, Limits};
 
 use super::at_rest::{split_at_rest, AtRestSplit};
 use super::certify::Certifier;
+use super::clearance::{scan_clearance, ClearanceScan};
 use super::error::CollisionError;
 use super::intervals::CriticalRanges;
 use super::rounds::RoundsOutcome;
@@ -28,7 +31,7 @@ use super::scene::CollisionScene;
 use super::settings::{CollisionBackend, CollisionSettings};
 use super::solution::{CollisionSolution, CollisionStatus};
 use super::start::StartTiming;
-use super::strategies::solve_from_starts;
+use super::strategies::{solve_from_starts, Answers};
 use super::unavoidable::unavoidable_moving_pair;
 use super::work::WorkEstimate;
 
@@ -144,17 +147,29 @@ fn algorithm_one(
         free,
         start_slowdown: start.slowdown,
         start_delay: start.delay,
+        start_pause: start.pause,
         intervals: split.full_ranges(intervals),
         started,
     };
-    // Step 3.
+    // Step 3: the free-space motion's clearances, measured once (the answer when they hold;
+    // where they fail, the place of the pause family's start).
     let free_start = StartTiming {
         timing: free.timing.clone(),
         slowdown: 1.0,
         delay: 0.0,
+        pause: None,
         clear: false,
     };
-    if let Some(answer) = free_space_answer(&certifier(&free_start, unsearched(moving)), &split)? {
+    let times = check_times(&free.timing, &settings.free_space.check);
+    let free_scan = scan_clearance(
+        problem.model(),
+        problem.path(),
+        &free.timing,
+        moving,
+        &times,
+    )?;
+    let free_certifier = certifier(&free_start, unsearched(moving));
+    if let Some(answer) = free_space_answer(&free_certifier, &split, &free_scan)? {
         return Ok(answer);
     }
     // Steps 4–7.
@@ -163,8 +178,17 @@ fn algorithm_one(
         problem,
         moving,
         settings,
-        &free.timing,
-        &certifier,
+        (&free.timing, &free_scan),
+        Answers {
+            certifier: &certifier,
+            blocked: &|proof| {
+                let message = format!(
+                    "the moving obstacles cannot be avoided: {proof}; change the path, the \
+                     obstacles or eps"
+                );
+                cannot_be_avoided(free, message, started)
+            },
+        },
         monitor,
     )
 }
@@ -232,6 +256,7 @@ fn unsearched(scene: &CollisionScene) -> Vec<CriticalRanges> {
 fn free_space_answer(
     certifier: &Certifier,
     split: &AtRestSplit,
+    moving_scan: &ClearanceScan,
 ) -> Result<Option<CollisionSolution>, CollisionError> {
     let all_at_rest = split.moving.is_empty();
     if !(all_at_rest || certifier.settings.gamma_e == 0.0) {
@@ -242,7 +267,7 @@ fn free_space_answer(
         status: CollisionStatus::Certified,
         message: String::new(),
         timing: free.timing.clone(),
-        scan: None,
+        scan: Some(moving_scan.clone()),
         iterations: 0,
         solve_seconds: 0.0,
         rounds: Vec::new(),
@@ -278,6 +303,7 @@ fn cannot_be_avoided(
         check: free.check.clone(),
         start_slowdown: f64::NAN,
         start_delay: 0.0,
+        start_pause: None,
         strategies: Vec::new(),
         intervals: Vec::new(),
     }

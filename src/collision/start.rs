@@ -2,12 +2,15 @@
 
 use crate::path::GeometricPath;
 use crate::robot::RobotModel;
-use crate::topp::{check_times, CheckSettings, FreeSpaceProblem, Grid, Timing};
+use crate::topp::{
+    check_times, reachability_profile, CheckSettings, FreeSpaceProblem, Grid, LoweredLimits, Timing,
+};
 
-use super::clearance::keeps_clear;
+use super::clearance::{keeps_clear, scan_clearance, ClearanceScan};
 use super::error::CollisionError;
 use super::scene::CollisionScene;
 use super::settings::{CollisionSettings, CollisionStart};
+use super::solution::StartPause;
 
 /// A timing a collision solve starts from, and how it was made from the free-space timing.
 #[derive(Debug, Clone)]
@@ -17,6 +20,8 @@ pub(crate) struct StartTiming {
     pub slowdown: f64,
     /// How long the robot waits at rest at `s = 0` first (s).
     pub delay: f64,
+    /// Its pause on the way, if any.
+    pub pause: Option<StartPause>,
     /// The start keeps every clearance on the fine grid.
     pub clear: bool,
 }
@@ -24,6 +29,12 @@ pub(crate) struct StartTiming {
 impl StartTiming {
     /// A short description for reports, e.g. `"1.50x slower"` or `"waits 0.85 s"`.
     pub fn describe(&self) -> String {
+        if let Some(pause) = self.pause {
+            return format!(
+                "pause of {:.3} s at s = {:.3} on the way",
+                pause.seconds, pause.s
+            );
+        }
         match (self.delay > 0.0, self.slowdown.is_finite()) {
             (true, _) => format!("free-space motion after waiting {:.3} s", self.delay),
             (false, true) => format!("free-space motion {:.2}x slower", self.slowdown),
@@ -40,6 +51,9 @@ pub(crate) enum StartFamily {
     /// The free-space timing after a wait at `s = 0` long enough to clear
     /// ([`collision_free_delay`]).
     Delay,
+    /// The time-optimal motion with a pause on the way, before the free-space motion's first
+    /// shortfall ([`collision_free_pause`]).
+    Pause,
     /// The free-space timing 3x slower, clear or not (when no family clears).
     Slowed,
     /// A constant path speed (1/s), clear or not.
@@ -48,25 +62,31 @@ pub(crate) enum StartFamily {
 
 impl StartFamily {
     /// The families of `settings.start` in the order they are tried: with
-    /// [`CollisionStart::ClearedFreeSpace`], the slowdown (the paper's) first, then the delay.
+    /// [`CollisionStart::ClearedFreeSpace`], the slowdown (the paper's) first, then the delay,
+    /// then the pause on the way (its search costs the most).
     /// The slowdown goes first even when the delay is shorter: both reach the same optimum
     /// where the obstacle is passed the same way, and from the slowdown in fewer iterations
     /// (box_conveyor, Table I row 1: 66 against 77, T equal to the last digit). With
     /// [`CollisionStart::ConstantSpeed`], the one cold start.
     pub fn of(settings: &CollisionSettings) -> Vec<StartFamily> {
         match settings.start {
-            CollisionStart::ClearedFreeSpace => vec![StartFamily::Slowdown, StartFamily::Delay],
+            CollisionStart::ClearedFreeSpace => vec![
+                StartFamily::Slowdown,
+                StartFamily::Delay,
+                StartFamily::Pause,
+            ],
             CollisionStart::ConstantSpeed(sdot) => vec![StartFamily::Cold(sdot)],
         }
     }
 
     /// The start of this family for the moving pairs of `scene`, when it has one shorter than
-    /// `max_duration` (s): `None` when the family does not clear (or only later).
+    /// `max_duration` (s): `None` when the family does not clear (or only later). `free_scan`
+    /// is the clearance scan of `free` against `scene` on the fine grid.
     pub fn start(
         self,
         problem: &FreeSpaceProblem,
         scene: &CollisionScene,
-        free: &Timing,
+        (free, free_scan): (&Timing, &ClearanceScan),
         settings: &CollisionSettings,
         max_duration: f64,
     ) -> Result<Option<StartTiming>, CollisionError> {
@@ -79,6 +99,7 @@ impl StartFamily {
                         timing,
                         slowdown,
                         delay: 0.0,
+                        pause: None,
                         clear: true,
                     }),
                 StartFamily::Delay => {
@@ -88,6 +109,19 @@ impl StartFamily {
                             timing,
                             slowdown: 1.0,
                             delay,
+                            pause: None,
+                            clear: true,
+                        },
+                    )
+                }
+                StartFamily::Pause => {
+                    let first = first_shortfall_interval(free_scan);
+                    pause_before(problem, scene, free, check, first, max_duration)?.map(
+                        |(timing, pause)| StartTiming {
+                            timing,
+                            slowdown: f64::NAN,
+                            delay: 0.0,
+                            pause: Some(pause),
                             clear: true,
                         },
                     )
@@ -96,6 +130,7 @@ impl StartFamily {
                     timing: slowed(problem.grid(), free, 3.0)?,
                     slowdown: 3.0,
                     delay: 0.0,
+                    pause: None,
                     clear: false,
                 }),
                 StartFamily::Cold(sdot) => Some(cold_start(problem, sdot)?),
@@ -120,6 +155,7 @@ fn cold_start(problem: &FreeSpaceProblem, sdot: f64) -> Result<StartTiming, Coll
         timing: Timing::new(grid, &b)?,
         slowdown: f64::NAN,
         delay: 0.0,
+        pause: None,
         clear: false,
     })
 }
@@ -203,14 +239,122 @@ pub fn collision_free_delay(
     )
 }
 
-/// The search of both start families: the first of `candidates` (increasing) at which `clear`
+/// Algorithm I's third collision-free start family, for an obstacle that crosses the path
+/// after the robot has started: the time-optimal motion (within the limits of `problem`) that
+/// brakes to a crawl on one grid interval before the first shortfall of `free` (the
+/// free-space timing), takes a chosen time to cross it (the pause) and resumes, with the
+/// shortest pause at which every pair of `scene` keeps its `ε` on the fine time grid `check`.
+///
+/// The crawl is an exact motion of the grid's discretisation, not a stop: `b ≤ (Δs/w)²` at both
+/// ends of the interval makes crossing it take `w` seconds, and the reachability passes
+/// ([`reachability_profile`]) give the fastest braking into it and away from it. The places
+/// tried are the nodes 1, 1/4, 1/2 and 3/4 of the way back from the first interval where `free`
+/// falls short to the start; at each, the pauses 1/20 … 3 times the free-space duration `T`
+/// below `max_duration − T` (as [`collision_free_delay`]), the first clear one bisected to
+/// within `T/40`; the shortest clear motion over the places is kept. Cost: at most about 60
+/// fine-grid clearance checks, most of which stop at an early shortfall.
+///
+/// Returns the timing and its pause, or `None` when `free` keeps every clearance (no pause is
+/// needed), falls short in its first interval (the delay is the family for that) or no pause
+/// below `max_duration` (s) clears.
+///
+/// # Errors
+/// As [`scan_clearance`].
+pub fn collision_free_pause(
+    problem: &FreeSpaceProblem,
+    scene: &CollisionScene,
+    free: &Timing,
+    check: &CheckSettings,
+    max_duration: f64,
+) -> Result<Option<(Timing, StartPause)>, CollisionError> {
+    let times = check_times(free, check);
+    let scan = scan_clearance(problem.model(), problem.path(), free, scene, &times)?;
+    let first = first_shortfall_interval(&scan);
+    pause_before(problem, scene, free, check, first, max_duration)
+}
+
+/// The first grid interval in which some pair of `scan` falls short of its `ε`.
+fn first_shortfall_interval(scan: &ClearanceScan) -> Option<usize> {
+    scan.pairs
+        .iter()
+        .zip(&scan.per_interval)
+        .filter_map(|(pair, intervals)| intervals.iter().position(|&d| d < pair.eps))
+        .min()
+}
+
+/// [`collision_free_pause`] with the first shortfall interval of `free` known.
+fn pause_before(
+    problem: &FreeSpaceProblem,
+    scene: &CollisionScene,
+    free: &Timing,
+    check: &CheckSettings,
+    first_shortfall: Option<usize>,
+    max_duration: f64,
+) -> Result<Option<(Timing, StartPause)>, CollisionError> {
+    let Some(first) = first_shortfall.filter(|&k| k >= 2) else {
+        return Ok(None);
+    };
+    // The crawl interval [k, k + 1] ends at or before the first short interval.
+    let mut places: Vec<usize> = [first - 1, first * 3 / 4, first / 2, first / 4]
+        .into_iter()
+        .filter(|&k| k >= 1)
+        .collect();
+    places.dedup();
+    let (model, path) = (problem.model(), problem.path());
+    let duration = free.duration();
+    let mut lowered = problem.lowered().clone();
+    let mut best: Option<(Timing, StartPause)> = None;
+    for k in places {
+        let limit = best.as_ref().map_or(max_duration, |(t, _)| t.duration());
+        let clear = |seconds: f64| -> Result<Option<Timing>, CollisionError> {
+            let Some(candidate) = paused(problem, &mut lowered, k, seconds) else {
+                return Ok(None);
+            };
+            let times = check_times(&candidate, check);
+            let clear = candidate.duration() < limit
+                && keeps_clear(model, path, &candidate, scene, &times)?;
+            Ok(clear.then_some(candidate))
+        };
+        let pauses = [0.05, 0.1, 0.2, 1.0 / 3.0, 0.5, 0.75, 1.0, 1.5, 2.0, 3.0]
+            .iter()
+            .map(|f| f * duration)
+            .take_while(|&w| duration + w < limit);
+        let close = |below: f64, above: f64| above - below <= duration / 40.0;
+        if let Some((timing, seconds)) = smallest_clear(pauses, 0.0, close, clear)? {
+            let s = problem.grid().nodes()[k];
+            best = Some((timing, StartPause { s, seconds }));
+        }
+    }
+    Ok(best)
+}
+
+/// The time-optimal timing of `problem` that crosses grid interval `[k, k + 1]` in `seconds`
+/// (at most; its node bounds `b_max` in `lowered`, a copy of the problem's, are capped there and
+/// restored): `None` when the limits do not allow it.
+fn paused(
+    problem: &FreeSpaceProblem,
+    lowered: &mut LoweredLimits,
+    k: usize,
+    seconds: f64,
+) -> Option<Timing> {
+    let grid = problem.grid();
+    let cap = (grid.step(k) / seconds).powi(2);
+    let kept = (lowered.b_max[k], lowered.b_max[k + 1]);
+    lowered.b_max[k] = kept.0.min(cap);
+    lowered.b_max[k + 1] = kept.1.min(cap);
+    let profile = reachability_profile(grid, lowered, problem.start_speed(), problem.end_speed());
+    (lowered.b_max[k], lowered.b_max[k + 1]) = kept;
+    Timing::new(grid, &profile.ok()?.b).ok()
+}
+
+/// The search of the start families: the first of `candidates` (increasing) at which `clear`
 /// gives a timing, then bisected against the last colliding one (`below` before the first)
 /// until `close(below, above)`. Returns the timing and its parameter.
 fn smallest_clear(
     candidates: impl IntoIterator<Item = f64>,
     mut below: f64,
     close: impl Fn(f64, f64) -> bool,
-    clear: impl Fn(f64) -> Result<Option<Timing>, CollisionError>,
+    mut clear: impl FnMut(f64) -> Result<Option<Timing>, CollisionError>,
 ) -> Result<Option<(Timing, f64)>, CollisionError> {
     for candidate in candidates {
         let Some(mut start) = clear(candidate)? else {

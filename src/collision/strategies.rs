@@ -7,7 +7,9 @@
 use crate::nlp::{NlpSolver, SolveMonitor, SolveStatus};
 use crate::topp::{FreeSpaceProblem, Timing};
 
+use super::barrier::blocking_barrier;
 use super::certify::Certifier;
+use super::clearance::ClearanceScan;
 use super::error::CollisionError;
 use super::intervals::{collision_ranges, everywhere, CriticalRanges};
 use super::rounds::{solve_rounds, RoundsOutcome};
@@ -16,9 +18,19 @@ use super::settings::CollisionSettings;
 use super::solution::{CollisionSolution, CollisionStatus, StrategyReport};
 use super::start::{StartFamily, StartTiming};
 
+/// How the endings of Algorithm I's later steps become solutions.
+pub(crate) struct Answers<'c, 'a> {
+    /// The certifier of the rounds from a start, with its collision intervals.
+    pub certifier: &'c dyn Fn(&StartTiming, Vec<CriticalRanges>) -> Certifier<'a>,
+    /// The `CannotBeAvoided` answer with a proof (a sentence).
+    pub blocked: &'c dyn Fn(String) -> CollisionSolution,
+}
+
 /// Solves from the start of every family of [`StartFamily::of`] in turn (after a certified
-/// motion, only from a start shorter than it; when no family clears, from the slow start of
-/// [`StartFamily::Slowed`]), keeps the best ending ([`better`]), then takes the shortest clear
+/// motion or a clear start, only from a start shorter than it; when no family clears, the answer is
+/// `blocked(proof)` if the obstacles block every motion ([`blocking_barrier`] up to
+/// [`BARRIER_HORIZON`] times the free-space duration), else the rounds run from the slow start
+/// of [`StartFamily::Slowed`]), keeps the best ending ([`better`]), then takes the shortest clear
 /// start as it is instead when it is shorter or nothing was certified.
 /// The iterations and solve time are the totals over the starts tried; `strategies` lists
 /// them.
@@ -30,10 +42,11 @@ pub(crate) fn solve_from_starts<'a>(
     problem: &FreeSpaceProblem,
     moving: &CollisionScene,
     settings: &CollisionSettings,
-    free: &Timing,
-    certifier: &dyn Fn(&StartTiming, Vec<CriticalRanges>) -> Certifier<'a>,
+    (free, free_scan): (&Timing, &ClearanceScan),
+    answers: Answers<'_, 'a>,
     monitor: &mut dyn SolveMonitor,
 ) -> Result<CollisionSolution, CollisionError> {
+    let Answers { certifier, blocked } = answers;
     let (model, path) = (problem.model(), problem.path());
     // Collision intervals on a coarse grid in s: where a robot body at q(s) comes within
     // ε + margin of the obstacle at any time the motion may pass s. No timing passes s earlier
@@ -55,15 +68,26 @@ pub(crate) fn solve_from_starts<'a>(
     while next < families.len() {
         let family = families[next];
         next += 1;
-        // After a certified motion, only a start that is shorter still can improve on it.
+        // After a certified motion or a clear start (itself a certified answer, as it is),
+        // only a start that is shorter still can improve on it.
         let limit = best
-            .as_ref()
+            .iter()
             .filter(|b| b.is_certified())
-            .map_or(f64::INFINITY, |b| b.duration);
-        let Some(start) = family.start(problem, moving, free, settings, limit)? else {
-            // No family clears: start from a slow timing and let the solver try.
+            .map(|b| b.duration)
+            .chain(
+                clear_starts
+                    .iter()
+                    .map(|s: &StartTiming| s.timing.duration()),
+            )
+            .fold(f64::INFINITY, f64::min);
+        let Some(start) = family.start(problem, moving, (free, free_scan), settings, limit)? else {
+            // No family clears: a proof that none can, or a slow timing for the solver to try.
             let tried = best.is_some() || !clear_starts.is_empty();
             if next == families.len() && !tried && family != StartFamily::Slowed {
+                let horizon = BARRIER_HORIZON * free.duration();
+                if let Some(proof) = blocking_barrier(problem, moving, settings, horizon)? {
+                    return Ok(blocked(proof));
+                }
                 families.push(StartFamily::Slowed);
             }
             continue;
@@ -115,6 +139,10 @@ pub(crate) fn solve_from_starts<'a>(
     best.strategies = strategies;
     Ok(without_unproven_infeasibility(best))
 }
+
+/// How far in time the barrier proof looks, in free-space durations: past the longest delay the
+/// delay family tries (5).
+const BARRIER_HORIZON: f64 = 6.0;
 
 /// The start's own timing as the rounds' outcome (certification judges it).
 fn unsolved(start: &StartTiming) -> RoundsOutcome {

@@ -112,6 +112,27 @@ impl Motion {
         }
     }
 
+    /// An upper bound (m/s) on the speed of every point within `radius` (m) of the moving
+    /// frame's origin at every time in `[t_a, t_b]` (s): `|v| + |ω| radius` of a constant
+    /// velocity, the largest of `(|Δr| + angle · radius) / Δt` over the waypoint segments that
+    /// meet the interval (linear position and slerp have constant speeds per segment), 0 at
+    /// rest.
+    pub fn speed_bound(&self, t_a: f64, t_b: f64, radius: f64) -> f64 {
+        match self {
+            Motion::Static(_) => 0.0,
+            Motion::ConstantVelocity {
+                linear, angular, ..
+            } => linear.norm() + angular.norm() * radius,
+            Motion::Waypoints(w) => (0..w.segments.len())
+                .filter(|&i| w.times[i] < t_b && w.times[i + 1] > t_a)
+                .map(|i| {
+                    let moved = (w.poses[i + 1].translation - w.poses[i].translation).norm();
+                    (moved + w.segments[i].1.abs() * radius) / (w.times[i + 1] - w.times[i])
+                })
+                .fold(0.0, f64::max),
+        }
+    }
+
     /// When the motion comes to rest for good: the time (s) from which it stays at the pose it
     /// returns (0 for a motion at rest from the start; the last waypoint's time for waypoints,
     /// which hold their last pose), or `None` when it never stops.

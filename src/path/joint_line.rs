@@ -63,4 +63,9 @@ impl<S: Scalar> GeometricPath<S> for JointLine {
         }
         Ok(())
     }
+
+    /// `|q_b,i − q_a,i| (s_b − s_a)`: exact.
+    fn joint_travel(&self, s_a: f64, s_b: f64) -> Option<Vec<f64>> {
+        Some(self.delta.iter().map(|d| d.abs() * (s_b - s_a)).collect())
+    }
 }

@@ -59,6 +59,15 @@ pub trait GeometricPath<S: Scalar = f64> {
     /// [`PathError::Dimension`] if `out` has the wrong size.
     fn evaluate_into(&self, s: S, out: &mut PathPoint<S>) -> Result<(), PathError>;
 
+    /// Per joint, an upper bound on `|q_i(s) − q_i(s')|` for all `s, s'` in `[s_a, s_b]`
+    /// (`0 ≤ s_a ≤ s_b ≤ 1`; rad or m, size `n`), or `None` when the path cannot bound its
+    /// travel between samples (the default). Proofs over a continuum of path positions need it
+    /// ([`crate::collision`]'s barrier proof).
+    fn joint_travel(&self, s_a: f64, s_b: f64) -> Option<Vec<f64>> {
+        let _ = (s_a, s_b);
+        None
+    }
+
     /// `q(s)`, `q'(s)`, `q''(s)` in new storage.
     ///
     /// # Errors

@@ -296,4 +296,38 @@ impl<S: Scalar> GeometricPath<S> for JointSpline {
         }
         Ok(())
     }
+
+    /// The sum over the pieces that meet `[s_a, s_b]` of the overlap's length times the
+    /// largest `|q_i'|` on it: `q''` is linear on a piece, so `q'` is a parabola whose extremes
+    /// on the overlap lie at its ends or where `q''` vanishes.
+    fn joint_travel(&self, s_a: f64, s_b: f64) -> Option<Vec<f64>> {
+        let n = self.values.nrows();
+        let mut travel = vec![0.0; n];
+        let mut point = PathPoint::<f64>::zeros(n);
+        for i in 0..self.knots.len() - 1 {
+            let (t0, t1) = (self.knots[i], self.knots[i + 1]);
+            let (lo, hi) = (s_a.max(t0), s_b.min(t1));
+            if hi <= lo {
+                continue;
+            }
+            for (r, travel) in travel.iter_mut().enumerate() {
+                let (m0, m1) = (self.second[(r, i)], self.second[(r, i + 1)]);
+                let mut at = vec![lo, hi];
+                // q'' = (m0 (t1 − s) + m1 (s − t0)) / h vanishes at s = (m0 t1 − m1 t0)/(m0 − m1).
+                if m0 != m1 {
+                    let s = (m0 * t1 - m1 * t0) / (m0 - m1);
+                    if s > lo && s < hi {
+                        at.push(s);
+                    }
+                }
+                let mut largest = 0.0_f64;
+                for s in at {
+                    self.evaluate_into(s, &mut point).ok()?;
+                    largest = largest.max(point.dq[r].abs());
+                }
+                *travel += (hi - lo) * largest;
+            }
+        }
+        Some(travel)
+    }
 }

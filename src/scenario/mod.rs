@@ -127,6 +127,14 @@ impl GeometricPath<f64> for ScenarioPath {
             ScenarioPath::Cartesian(p) => p.evaluate_into(s, out),
         }
     }
+
+    fn joint_travel(&self, s_a: f64, s_b: f64) -> Option<Vec<f64>> {
+        match self {
+            ScenarioPath::JointLine(p) => GeometricPath::<f64>::joint_travel(p, s_a, s_b),
+            ScenarioPath::JointSpline(p) => GeometricPath::<f64>::joint_travel(p, s_a, s_b),
+            ScenarioPath::Cartesian(p) => GeometricPath::<f64>::joint_travel(p, s_a, s_b),
+        }
+    }
 }
 
 /// One robot of a validated scenario.

@@ -108,7 +108,12 @@ pub(super) fn collision_solve_summary(
             ),
         };
     }
-    let start = if solution.start_delay > 0.0 {
+    let start = if let Some(pause) = solution.start_pause {
+        format!(
+            "start: the time-optimal motion with a pause of {:.3} s at s = {:.3}",
+            pause.seconds, pause.s
+        )
+    } else if solution.start_delay > 0.0 {
         format!(
             "start: the free-space motion after waiting {:.3} s at s = 0",
             solution.start_delay

@@ -315,7 +315,7 @@ impl Scenario {
             result.solve_seconds = solution.solve_seconds;
             result.rounds = solution.rounds;
             result.strategies = solution.strategies;
-            result.start_delay = solution.start_delay;
+            result.start_delay = solution.timing.start_delay();
             result.clearances = solution.clearances;
             result.check = solution.check;
             result.timing = solution.timing;

@@ -19,8 +19,8 @@ use std::time::Instant;
 use nalgebra::Vector3;
 use toppath::algorithm::{attached_frame_pose, AttachedFrame, RobotData};
 use toppath::collision::{
-    collision_free_delay, collision_free_start, solve_collision, CollisionScene, CollisionSettings,
-    CollisionStatus,
+    collision_free_delay, collision_free_pause, collision_free_start, solve_collision,
+    CollisionScene, CollisionSettings, CollisionStatus,
 };
 use toppath::experiments::box_conveyor;
 use toppath::experiments::two_robots::{self, Robot};
@@ -29,7 +29,9 @@ use toppath::nlp::SolveStatus;
 use toppath::path::{GeometricPath, JointLine, PathPoint};
 use toppath::robot::RobotModel;
 use toppath::spatial::Pose;
-use toppath::topp::{solve_free_space, CheckSettings, FreeSpaceSettings, Limits, Timing};
+use toppath::topp::{
+    solve_free_space, CheckSettings, FreeSpaceProblem, FreeSpaceSettings, Limits, Timing,
+};
 
 /// The kinds of case.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -351,25 +353,30 @@ struct Problem<'a> {
 }
 
 impl Problem<'_> {
-    /// A slowed or delayed free-space motion keeps every pair clear.
+    /// A slowed, delayed or paused free-space motion keeps every pair clear.
     fn has_clear_start(&self) -> bool {
         let check = CheckSettings::default();
         let (model, path, scene) = (self.model, self.path, self.scene);
         let limits = Limits::from_model(model);
-        let free = solve_free_space(model, path, &limits, &self.settings.free_space)
-            .unwrap()
-            .timing;
+        let problem =
+            FreeSpaceProblem::new(model, path, &limits, &self.settings.free_space).unwrap();
+        let free = problem.solve().unwrap().timing;
+        let inf = f64::INFINITY;
         collision_free_start(model, path, scene, &free, &check)
             .unwrap()
             .is_some()
-            || collision_free_delay(model, path, scene, &free, &check, f64::INFINITY)
+            || collision_free_delay(model, path, scene, &free, &check, inf)
+                .unwrap()
+                .is_some()
+            || collision_free_pause(&problem, scene, &free, &check, inf)
                 .unwrap()
                 .is_some()
     }
 
-    /// An independent proof that no motion avoids the scene: a pair short of its `ε` at `q(0)`
-    /// with the obstacle where it is at `t = 0`, or an obstacle at rest short of its `ε` at one
-    /// of 2001 points of the path.
+    /// An independent confirmation that no motion avoids the scene: a pair short of its `ε` at
+    /// `q(0)` with the obstacle where it is at `t = 0`, an obstacle at rest short of its `ε` at
+    /// one of 2001 points of the path, or a barrier in the sampled plane of path position and
+    /// time ([`Problem::sampled_barrier`]).
     fn proven_unavoidable(&self) -> bool {
         let mut data = RobotData::new(self.model);
         let mut point = PathPoint::zeros(self.model.dof());
@@ -396,7 +403,70 @@ impl Problem<'_> {
                     < p.eps - 1e-4
             })
         };
-        short_at(0.0, false) || (0..=2000).any(|j| short_at(j as f64 / 2000.0, true))
+        short_at(0.0, false)
+            || (0..=2000).any(|j| short_at(j as f64 / 2000.0, true))
+            || self.sampled_barrier()
+    }
+
+    /// Independent evidence of a barrier in the plane of path position and time (the proof of
+    /// the library's collision/barrier.rs): on 301 × 901 sample points of `[0, 1] × [0, 6 T]`
+    /// (`T` the free-space duration), no chain of clear points not before the free-space
+    /// motion's arrival, each right of, above or diagonally above-right of the one before,
+    /// leads from `(0, 0)` to `s = 1` or to the top.
+    fn sampled_barrier(&self) -> bool {
+        let (columns, rows) = (300, 900);
+        let limits = Limits::from_model(self.model);
+        let free = solve_free_space(self.model, self.path, &limits, &self.settings.free_space)
+            .unwrap()
+            .timing;
+        let horizon = 6.0 * free.duration();
+        let mut data = RobotData::new(self.model);
+        let mut point = PathPoint::zeros(self.model.dof());
+        let mut previous = vec![false; rows + 1];
+        for j in 0..=columns {
+            self.path
+                .evaluate_into(j as f64 / columns as f64, &mut point)
+                .unwrap();
+            let poses: Vec<Pose<f64>> = self
+                .scene
+                .bodies()
+                .iter()
+                .map(|b| b.pose(self.model, &mut data, point.q.as_slice()).unwrap())
+                .collect();
+            let mut current = vec![false; rows + 1];
+            for i in 0..=rows {
+                let reached = (j == 0 && i == 0)
+                    || previous[i]
+                    || (i > 0 && (current[i - 1] || previous[i - 1]));
+                if !reached {
+                    continue;
+                }
+                let t = horizon * i as f64 / rows as f64;
+                // No motion is at s before the time-optimal free-space motion.
+                let arrived = t >= free.time_at_s(j as f64 / columns as f64);
+                let clear = arrived
+                    && self.scene.pairs().iter().all(|p| {
+                        let obstacle = &self.scene.obstacles()[p.obstacle];
+                        distance(
+                            &self.scene.bodies()[p.body].parts()[p.body_part],
+                            &poses[p.body],
+                            &obstacle.parts()[p.obstacle_part],
+                            &obstacle.pose_at(t),
+                        )
+                        .distance
+                            >= p.eps - 1e-4
+                    });
+                if clear && (i == rows || j == columns) {
+                    return false;
+                }
+                current[i] = clear;
+            }
+            if current.iter().all(|&c| !c) {
+                return true;
+            }
+            previous = current;
+        }
+        false
     }
 
     /// The smallest margin `distance − ε` of every pair along `timing` on a 1 kHz grid, by GJK
