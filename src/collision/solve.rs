@@ -153,13 +153,7 @@ fn algorithm_one(
     };
     // Step 3: the free-space motion's clearances, measured once (the answer when they hold;
     // where they fail, the place of the pause family's start).
-    let free_start = StartTiming {
-        timing: free.timing.clone(),
-        slowdown: 1.0,
-        delay: 0.0,
-        pause: None,
-        clear: false,
-    };
+    let free_start = StartTiming::free_space(&free.timing);
     let times = check_times(&free.timing, &settings.free_space.check);
     let free_scan = scan_clearance(
         problem.model(),

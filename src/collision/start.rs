@@ -27,6 +27,17 @@ pub(crate) struct StartTiming {
 }
 
 impl StartTiming {
+    /// The free-space timing itself (clear or not: the caller knows).
+    pub fn free_space(free: &Timing) -> Self {
+        StartTiming {
+            timing: free.clone(),
+            slowdown: 1.0,
+            delay: 0.0,
+            pause: None,
+            clear: false,
+        }
+    }
+
     /// A short description for reports, e.g. `"1.50x slower"` or `"waits 0.85 s"`.
     pub fn describe(&self) -> String {
         if let Some(pause) = self.pause {
@@ -37,6 +48,7 @@ impl StartTiming {
         }
         match (self.delay > 0.0, self.slowdown.is_finite()) {
             (true, _) => format!("free-space motion after waiting {:.3} s", self.delay),
+            (false, true) if self.slowdown == 1.0 => "free-space motion itself".to_string(),
             (false, true) => format!("free-space motion {:.2}x slower", self.slowdown),
             (false, false) => "cold constant-speed start".to_string(),
         }

@@ -2,14 +2,17 @@
 //! the start, the solve–certify rounds from it and certification, until a motion is certified;
 //! when no round certifies one, the shortest start that keeps every clearance is itself the
 //! answer (it keeps the limits too: a slowed free-space motion mixes the free-space torques
-//! with the holding torques, and a delayed one holds still first).
+//! with the holding torques, a delayed one holds still first, and a paused one is a
+//! time-optimal profile within the limits). When no start clears, the barrier proof of
+//! [`super::barrier`] is decided before any NLP; when no solve certifies, the free-space motion
+//! itself is one more start where it passes the obstacle first.
 
 use crate::nlp::{NlpSolver, SolveMonitor, SolveStatus};
 use crate::topp::{FreeSpaceProblem, Timing};
 
 use super::barrier::blocking_barrier;
 use super::certify::Certifier;
-use super::clearance::ClearanceScan;
+use super::clearance::{ClearanceEvaluator, ClearanceScan};
 use super::error::CollisionError;
 use super::intervals::{collision_ranges, everywhere, CriticalRanges};
 use super::rounds::{solve_rounds, RoundsOutcome};
@@ -27,13 +30,18 @@ pub(crate) struct Answers<'c, 'a> {
 }
 
 /// Solves from the start of every family of [`StartFamily::of`] in turn (after a certified
-/// motion or a clear start, only from a start shorter than it; when no family clears, the answer is
-/// `blocked(proof)` if the obstacles block every motion ([`blocking_barrier`] up to
+/// motion or a clear start, only from a start shorter than it). When no family clears, the
+/// answer is `blocked(proof)` if the obstacles block every motion ([`blocking_barrier`] up to
 /// [`BARRIER_HORIZON`] times the free-space duration), else the rounds run from the slow start
-/// of [`StartFamily::Slowed`]), keeps the best ending ([`better`]), then takes the shortest clear
-/// start as it is instead when it is shorter or nothing was certified.
-/// The iterations and solve time are the totals over the starts tried; `strategies` lists
-/// them.
+/// of [`StartFamily::Slowed`]. While no solve has certified a motion, the free-space motion
+/// itself is the start to solve from where it passes the obstacle before the obstacle's closest
+/// approach ([`passes_first`]). (Rounds with every node constrained from the shortest clear
+/// start, tried as a further strategy on the seeded suite of BENCHMARKS.md §9, certified no
+/// shorter motion in the 5 cases that reached it and tripled their solve time: not kept.) The
+/// best ending is kept
+/// ([`better`]); the shortest clear start as it is replaces it when it is shorter or nothing
+/// was certified. The iterations and solve time are the totals over the strategies;
+/// `strategies` lists them.
 ///
 /// # Errors
 /// As [`super::solve_collision_with`].
@@ -46,98 +54,184 @@ pub(crate) fn solve_from_starts<'a>(
     answers: Answers<'_, 'a>,
     monitor: &mut dyn SolveMonitor,
 ) -> Result<CollisionSolution, CollisionError> {
-    let Answers { certifier, blocked } = answers;
-    let (model, path) = (problem.model(), problem.path());
-    // Collision intervals on a coarse grid in s: where a robot body at q(s) comes within
-    // ε + margin of the obstacle at any time the motion may pass s. No timing passes s earlier
-    // than the time-optimal free-space one, and the solution starts from the start timing and
-    // speeds up from there, so the times that matter lie between the two (widened a little);
-    // certification catches the rare solution that leaves the window.
-    let intervals_of = |start: &StartTiming| {
-        if settings.use_intervals {
-            collision_ranges(model, path, moving, settings, free, &start.timing)
-        } else {
-            Ok(everywhere(moving))
-        }
+    let mut attempts = Attempts {
+        solver,
+        problem,
+        moving,
+        settings,
+        free,
+        certifier: answers.certifier,
+        monitor,
+        best: None,
+        strategies: Vec::new(),
+        starts: Vec::new(),
     };
-    let mut best: Option<CollisionSolution> = None;
-    let mut strategies = Vec::new();
-    let mut clear_starts = Vec::new();
-    let mut families = StartFamily::of(settings);
-    let mut next = 0;
-    while next < families.len() {
-        let family = families[next];
-        next += 1;
-        // After a certified motion or a clear start (itself a certified answer, as it is),
-        // only a start that is shorter still can improve on it.
-        let limit = best
+    for family in StartFamily::of(settings) {
+        let limit = attempts.limit();
+        if let Some(start) = family.start(problem, moving, (free, free_scan), settings, limit)? {
+            attempts.run(start)?;
+        }
+    }
+    if attempts.starts.is_empty() {
+        // No family clears: a proof that none can, or a slow timing for the solver to try.
+        let horizon = BARRIER_HORIZON * free.duration();
+        if let Some(proof) = blocking_barrier(problem, moving, settings, horizon)? {
+            return Ok((answers.blocked)(proof));
+        }
+        let slowed = StartFamily::Slowed.start(
+            problem,
+            moving,
+            (free, free_scan),
+            settings,
+            f64::INFINITY,
+        )?;
+        attempts.run(slowed.expect("the slow start has no duration limit"))?;
+    }
+    if !attempts.solve_certified() && passes_first(problem, moving, free, free_scan)? {
+        attempts.run(StartTiming::free_space(free))?;
+    }
+    attempts.finish()
+}
+
+/// The strategies tried so far and what they need.
+struct Attempts<'r, 'a> {
+    solver: &'r dyn NlpSolver,
+    problem: &'r FreeSpaceProblem<'r>,
+    moving: &'r CollisionScene,
+    settings: &'r CollisionSettings,
+    free: &'r Timing,
+    certifier: &'r dyn Fn(&StartTiming, Vec<CriticalRanges>) -> Certifier<'a>,
+    monitor: &'r mut dyn SolveMonitor,
+    /// The best ending so far.
+    best: Option<CollisionSolution>,
+    strategies: Vec<StrategyReport>,
+    /// Every start the rounds ran from.
+    starts: Vec<StartTiming>,
+}
+
+impl Attempts<'_, '_> {
+    /// After a certified motion or a clear start (itself a certified answer, as it is), only a
+    /// start that is shorter still can improve on it: the shortest of them (s).
+    fn limit(&self) -> f64 {
+        self.best
             .iter()
             .filter(|b| b.is_certified())
             .map(|b| b.duration)
-            .chain(
-                clear_starts
-                    .iter()
-                    .map(|s: &StartTiming| s.timing.duration()),
+            .chain(self.clear_starts().map(|s| s.timing.duration()))
+            .fold(f64::INFINITY, f64::min)
+    }
+
+    fn clear_starts(&self) -> impl Iterator<Item = &StartTiming> {
+        self.starts.iter().filter(|s| s.clear)
+    }
+
+    /// A solve (not a start as it is) certified a motion.
+    fn solve_certified(&self) -> bool {
+        self.best.as_ref().is_some_and(|b| b.is_certified())
+    }
+
+    /// The collision intervals of `start` (every node without `settings.use_intervals`).
+    ///
+    /// Where a robot body at q(s) comes within ε + margin of the obstacle at any time the
+    /// motion may pass s: no timing passes s earlier than the time-optimal free-space one, and
+    /// the solution starts from the start timing and speeds up from there, so the times that
+    /// matter lie between the two (widened a little); certification catches the rare solution
+    /// that leaves the window.
+    fn intervals(&self, start: &StartTiming) -> Result<Vec<CriticalRanges>, CollisionError> {
+        let (model, path) = (self.problem.model(), self.problem.path());
+        if self.settings.use_intervals {
+            collision_ranges(
+                model,
+                path,
+                self.moving,
+                self.settings,
+                self.free,
+                &start.timing,
             )
-            .fold(f64::INFINITY, f64::min);
-        let Some(start) = family.start(problem, moving, (free, free_scan), settings, limit)? else {
-            // No family clears: a proof that none can, or a slow timing for the solver to try.
-            let tried = best.is_some() || !clear_starts.is_empty();
-            if next == families.len() && !tried && family != StartFamily::Slowed {
-                let horizon = BARRIER_HORIZON * free.duration();
-                if let Some(proof) = blocking_barrier(problem, moving, settings, horizon)? {
-                    return Ok(blocked(proof));
-                }
-                families.push(StartFamily::Slowed);
-            }
-            continue;
-        };
-        let intervals = intervals_of(&start)?;
+        } else {
+            Ok(everywhere(self.moving))
+        }
+    }
+
+    /// The rounds from `start`, certified.
+    fn run(&mut self, start: StartTiming) -> Result<(), CollisionError> {
+        let intervals = self.intervals(&start)?;
         let outcome = solve_rounds(
-            solver,
-            problem,
-            moving,
-            settings,
+            self.solver,
+            self.problem,
+            self.moving,
+            self.settings,
             start.timing.clone(),
             &intervals,
-            monitor,
+            self.monitor,
         )?;
         let solution = safe_is_certified(
-            certifier(&start, intervals).certify(outcome, None)?,
-            settings,
+            (self.certifier)(&start, intervals).certify(outcome, None)?,
+            self.settings,
         );
-        strategies.push(report(start.describe(), &start, &solution));
-        if best.as_ref().is_none_or(|b| better(&solution, b)) {
-            best = Some(solution);
+        self.strategies
+            .push(report(start.describe(), &start, &solution));
+        if self.best.as_ref().is_none_or(|b| better(&solution, b)) {
+            self.best = Some(solution);
         }
-        if start.clear {
-            clear_starts.push(start);
-        }
+        self.starts.push(start);
+        Ok(())
     }
-    let mut best = best.expect("a start is always tried: the slow one when no family clears");
-    let shortest_clear = clear_starts
-        .iter()
-        .min_by(|a, b| a.timing.duration().total_cmp(&b.timing.duration()));
-    if let Some(start) = shortest_clear {
-        if !best.is_certified() || start.timing.duration() < best.duration {
-            let as_it_is = certifier(start, intervals_of(start)?).certify(unsolved(start), None)?;
-            strategies.push(report(
-                format!("{}, as it is (no solve)", start.describe()),
-                start,
-                &as_it_is,
-            ));
-            if as_it_is.is_certified() {
-                best = keep_totals(as_it_is, &best);
+
+    /// The best ending, or the shortest clear start as it is when it is shorter or nothing was
+    /// certified; with the totals and the strategies.
+    fn finish(self) -> Result<CollisionSolution, CollisionError> {
+        let mut best = self.best.clone().expect("a start was tried");
+        let mut strategies = self.strategies.clone();
+        let shortest_clear = self
+            .clear_starts()
+            .min_by(|a, b| a.timing.duration().total_cmp(&b.timing.duration()));
+        if let Some(start) = shortest_clear {
+            if !best.is_certified() || start.timing.duration() < best.duration {
+                let intervals = self.intervals(start)?;
+                let as_it_is = (self.certifier)(start, intervals).certify(unsolved(start), None)?;
+                strategies.push(report(
+                    format!("{}, as it is (no solve)", start.describe()),
+                    start,
+                    &as_it_is,
+                ));
+                if as_it_is.is_certified() {
+                    best = keep_totals(as_it_is, &best);
+                }
             }
         }
+        let (iterations, solve_seconds) = strategies.iter().fold((0, 0.0), |(i, t), s| {
+            (i + s.iterations, t + s.solve_seconds)
+        });
+        best.iterations = iterations;
+        best.solve_seconds = solve_seconds;
+        best.strategies = strategies;
+        Ok(without_unproven_infeasibility(best))
     }
-    let (iterations, solve_seconds) = strategies.iter().fold((0, 0.0), |(i, t), s| {
-        (i + s.iterations, t + s.solve_seconds)
-    });
-    best.iterations = iterations;
-    best.solve_seconds = solve_seconds;
-    best.strategies = strategies;
-    Ok(without_unproven_infeasibility(best))
+}
+
+/// Whether the free-space motion passes the place where it falls short before the obstacle's
+/// closest approach there: at the worst pair's smallest distance (at `t*`, `s*`), a robot that
+/// stayed at `s*` would have the obstacle closer still 10 ms later. Then no slower start helps
+/// that pair, and the free-space motion itself is the start to solve from.
+fn passes_first(
+    problem: &FreeSpaceProblem,
+    moving: &CollisionScene,
+    free: &Timing,
+    free_scan: &ClearanceScan,
+) -> Result<bool, CollisionError> {
+    let worst = free_scan
+        .pairs
+        .iter()
+        .filter(|p| p.min_distance < p.eps)
+        .min_by(|a, b| (a.min_distance - a.eps).total_cmp(&(b.min_distance - b.eps)));
+    let Some(worst) = worst else {
+        return Ok(false);
+    };
+    let mut evaluator = ClearanceEvaluator::new(problem.model(), problem.path(), moving);
+    evaluator.place_at(worst.s)?;
+    let later = (worst.t + 0.01).min(free.duration() + 1.0);
+    Ok(evaluator.pair_distance(worst.pair, later) < worst.min_distance)
 }
 
 /// How far in time the barrier proof looks, in free-space durations: past the longest delay the
