@@ -5,7 +5,7 @@ SHELL := /bin/bash
 APT_PACKAGES := coinor-libipopt-dev libclang-dev pkg-config g++ valgrind
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
-.PHONY: deps demo test bench doc capi capi-threads capi-helgrind header fuzz
+.PHONY: deps demo test bench doc capi capi-threads capi-helgrind header fuzz python-deps python-test
 
 # The C API (src/capi/, include/toppath.h) from C++: examples/cpp/main.cpp is compiled against
 # the committed header and linked with the libraries of cargo's test profile (the profile
@@ -48,6 +48,27 @@ test: deps
 	cargo test --doc
 	RUSTDOCFLAGS="-D warnings" cargo doc --no-deps
 	$(MAKE) --no-print-directory capi
+	$(MAKE) --no-print-directory python-test
+
+# The Python package (python/, PyO3 + maturin): pip builds it into the project's virtual
+# environment .venv (maturin and the test packages come from PyPI) with its own target folder;
+# its tests compare with the CLI that `cargo test` built, and run the README's Python quick
+# start and the Python examples (pictures into target/python-examples).
+VENV := .venv
+PYTHON_TARGET := $(CURDIR)/target/python
+python-deps: deps
+	@test -x $(VENV)/bin/python || python3 -m venv $(VENV)
+	$(VENV)/bin/pip install -q numpy pytest toppra matplotlib
+
+python-test: python-deps
+	cargo fmt --manifest-path python/Cargo.toml -- --check
+	CARGO_TARGET_DIR=$(PYTHON_TARGET) cargo clippy --manifest-path python/Cargo.toml -- -D warnings
+	CARGO_TARGET_DIR=$(PYTHON_TARGET) $(VENV)/bin/pip install -q ./python
+	cargo build --profile test --bin toppath
+	TOPPATH_BIN=$(CURDIR)/target/debug/toppath $(VENV)/bin/python -m pytest -q python/tests
+	@mkdir -p target/python-examples
+	$(VENV)/bin/python examples/python/quick_start.py --out target/python-examples/quick_start.png
+	$(VENV)/bin/python examples/python/box_conveyor.py --out target/python-examples/box_conveyor_tau1.png
 
 # The C API end to end: the header is valid C99; the C++ example, built against the shared and
 # the static library, runs on box_conveyor.toml (tests/capi_cpp.rs compares its T with the Rust
