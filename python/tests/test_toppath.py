@@ -309,3 +309,22 @@ def test_a_cartesian_line_stays_on_its_line():
         toppath.JointPath.cartesian_line(panda, "hand", start, end, QA)
     with pytest.raises(toppath.InvalidInput, match="4x4"):
         toppath.JointPath.cartesian_line(panda, "panda_link7", start[:3], end, QA)
+
+
+def test_samples_follow_the_rust_timing_to_round_off(tmp_path, box_conveyor):
+    """The sampled s, sdot and q against the CLI's timing at full precision (result.json's grid:
+    nodes s_k, b_k = sdot_k^2, times t_k; constant path acceleration per interval) and the joint
+    line q(s) = qa + s (qb - qa): equal to round-off."""
+    grid = cli_solve(SCENARIOS / "box_conveyor.toml", tmp_path)["robots"][0]["grid"]
+    s_k, b_k, t_k = (np.array(grid[key], float) for key in ("s", "b", "t"))
+    motion = box_conveyor.robots[0].sample(1000.0)
+    k = np.clip(np.searchsorted(t_k, motion["t"], side="right") - 1, 0, len(s_k) - 2)
+    a = (b_k[k + 1] - b_k[k]) / (2.0 * (s_k[k + 1] - s_k[k]))
+    tau = motion["t"] - t_k[k]
+    sdot0 = np.sqrt(b_k[k])
+    s = np.minimum(s_k[k] + sdot0 * tau + 0.5 * a * tau**2, 1.0)
+    np.testing.assert_allclose(motion["s"], s, rtol=0, atol=1e-12)
+    sdot = np.maximum(sdot0 + a * tau, 0.0)
+    np.testing.assert_allclose(motion["sdot"], sdot, rtol=0, atol=1e-12)
+    q = QA[None, :] + motion["s"][:, None] * (QB - QA)[None, :]
+    np.testing.assert_allclose(motion["q"], q, rtol=0, atol=1e-12)
