@@ -604,3 +604,41 @@ fn speed_bound_covers_every_point_of_the_part() {
         0.0
     );
 }
+
+/// The segments that `speed_bound` looks at are the ones that meet the interval: on a dense
+/// recorded motion (200 segments of varied speed) it equals the largest segment speed over the
+/// segments that overlap, for intervals inside, across and outside the recorded times.
+#[test]
+fn speed_bound_of_dense_waypoints_takes_the_overlapping_segments() {
+    let mut rng = Rng(11);
+    let times: Vec<f64> = (0..=200).map(|k| 0.01 * k as f64).collect();
+    let poses: Vec<Pose<f64>> = times
+        .iter()
+        .map(|_| {
+            Pose::from_translation(Vector3::new(
+                rng.uniform(-0.1, 0.1),
+                rng.uniform(-0.1, 0.1),
+                0.0,
+            ))
+        })
+        .collect();
+    let motion = Motion::waypoints(times.clone(), poses.clone()).unwrap();
+    for (t_a, t_b) in [
+        (0.0, 0.05),
+        (0.333, 0.337),
+        (1.234, 1.9),
+        (-1.0, 0.015),
+        (1.995, 3.0),
+        (2.5, 3.0),
+    ] {
+        let expected = (0..200)
+            .filter(|&i| times[i] < t_b && times[i + 1] > t_a)
+            .map(|i| (poses[i + 1].translation - poses[i].translation).norm() / 0.01)
+            .fold(0.0, f64::max);
+        let bound = motion.speed_bound(t_a, t_b, 0.0);
+        assert!(
+            (bound - expected).abs() <= 1e-12 * expected.max(1.0),
+            "[{t_a}, {t_b}]: {bound} vs {expected}"
+        );
+    }
+}

@@ -123,13 +123,20 @@ impl Motion {
             Motion::ConstantVelocity {
                 linear, angular, ..
             } => linear.norm() + angular.norm() * radius,
-            Motion::Waypoints(w) => (0..w.segments.len())
-                .filter(|&i| w.times[i] < t_b && w.times[i + 1] > t_a)
-                .map(|i| {
-                    let moved = (w.poses[i + 1].translation - w.poses[i].translation).norm();
-                    (moved + w.segments[i].1.abs() * radius) / (w.times[i + 1] - w.times[i])
-                })
-                .fold(0.0, f64::max),
+            Motion::Waypoints(w) => {
+                // The segments that meet [t_a, t_b]: from the last one starting at or before
+                // t_a to the last one starting before t_b (binary search: dense recorded
+                // motions have thousands).
+                let first = w.times.partition_point(|&t| t <= t_a).saturating_sub(1);
+                let end = w.times.partition_point(|&t| t < t_b).min(w.segments.len());
+                (first..end)
+                    .filter(|&i| w.times[i] < t_b && w.times[i + 1] > t_a)
+                    .map(|i| {
+                        let moved = (w.poses[i + 1].translation - w.poses[i].translation).norm();
+                        (moved + w.segments[i].1.abs() * radius) / (w.times[i + 1] - w.times[i])
+                    })
+                    .fold(0.0, f64::max)
+            }
         }
     }
 
