@@ -88,12 +88,9 @@ fn joint_names_with_a_comma_and_a_quote_are_quoted_and_read_back() {
     let last = &rows[10];
     assert_eq!((last[0], last[1], last[2]), (1.0, 1.0, 1.0));
     assert_eq!((last[3], last[4]), (0.5, 1.2));
-    // Numbers keep their format: t with 6 decimals, the rest with 9.
+    // Numbers are the shortest decimals that read back as the same f64.
     let second_line = text.lines().nth(2).unwrap();
-    assert!(
-        second_line.starts_with("0.100000,0.100000000,1.000000000,"),
-        "{second_line}"
-    );
+    assert!(second_line.starts_with("0.1,0.1,1.0,"), "{second_line}");
 }
 
 /// A destination that accepts `capacity` bytes, then fails like a full disk.

@@ -54,8 +54,8 @@ def box_conveyor():
 
 @pytest.mark.parametrize("name", ["box_conveyor", "two_robots", "ur5_free_space"])
 def test_results_equal_the_rust_api(tmp_path, name):
-    """Status, T (1e-12 relative), iterations and the sampled motion (to the CSV's rounding)
-    equal the CLI's result.json and motion CSV."""
+    """Status, T (1e-12 relative), iterations and the sampled motion (to round-off) equal the
+    CLI's result.json and motion CSV."""
     reference = cli_solve(SCENARIOS / f"{name}.toml", tmp_path)
     result = toppath.Scenario.from_file(SCENARIOS / f"{name}.toml").solve()
     assert len(result.robots) == len(reference["robots"])
@@ -78,13 +78,13 @@ def test_results_equal_the_rust_api(tmp_path, name):
         motion = robot.sample(round(rate))
         dof = len(ref["joints"])
         assert motion["q"].shape == (table.shape[0], dof)
-        # The CSV prints t with 6 decimals and every other value with 9: equal to its rounding.
-        np.testing.assert_allclose(motion["t"], table[:, 0], rtol=0, atol=0.5e-6 + 1e-12)
-        for key, column in {"s": 1, "sdot": 2}.items():
-            np.testing.assert_allclose(motion[key], table[:, column], rtol=0, atol=0.5e-9 + 1e-12)
+        # The CSV's numbers read back as the f64 written: equal to round-off (Ipopt's MUMPS
+        # ordering varies in the last bits from run to run).
+        for key, column in {"t": 0, "s": 1, "sdot": 2}.items():
+            np.testing.assert_allclose(motion[key], table[:, column], rtol=1e-12, atol=1e-12)
         for k, key in enumerate(["q", "qdot", "qddot", "tau"]):
             block = table[:, 3 + k * dof : 3 + (k + 1) * dof]
-            np.testing.assert_allclose(motion[key], block, rtol=0, atol=0.5e-9 + 1e-11)
+            np.testing.assert_allclose(motion[key], block, rtol=1e-12, atol=1e-12)
         assert header[0].startswith("t")
 
 

@@ -268,7 +268,8 @@ pub enum CsvWriteError {
 /// Writes the motion sampled at `rate_hz` as CSV (RFC 4180 quoting, `\n` line ends): a header
 /// `t [s], s [-], sdot [1/s]`, then per joint `q_NAME`, `qdot_NAME`, `qddot_NAME`, `tau_NAME`
 /// with units in brackets (a joint name with a comma or a quote is quoted), then one row per
-/// sample time of [`controller_times`]: `t` with 6 decimals, every other value with 9.
+/// sample time of [`controller_times`], every value the shortest decimal that reads back as the
+/// same `f64`.
 ///
 /// # Errors
 /// [`CsvWriteError::Motion`] when a sample cannot be evaluated, [`CsvWriteError::Write`] when
@@ -304,16 +305,16 @@ pub fn write_csv_states(
         .terminator(csv::Terminator::Any(b'\n'))
         .from_writer(out);
     writer.write_record(csv_header(model))?;
-    let mut record: Vec<String> = Vec::new();
+    // The shortest decimal that reads back as the same f64 (ryu): lossless, and several times
+    // faster than fixed-precision `format!`.
+    let mut number = ryu::Buffer::new();
     for js in states {
-        record.clear();
-        record.push(format!("{:.6}", js.path.t));
-        record.push(format!("{:.9}", js.path.s));
-        record.push(format!("{:.9}", js.path.sdot));
-        for v in js.q.iter().chain(&js.qdot).chain(&js.qddot).chain(&js.tau) {
-            record.push(format!("{v:.9}"));
+        let path = [js.path.t, js.path.s, js.path.sdot];
+        let joints = js.q.iter().chain(&js.qdot).chain(&js.qddot).chain(&js.tau);
+        for &v in path.iter().chain(joints) {
+            writer.write_field(number.format(v))?;
         }
-        writer.write_record(&record)?;
+        writer.write_record(None::<&[u8]>)?;
     }
     writer.flush().map_err(csv::Error::from)?;
     Ok(())
