@@ -181,6 +181,36 @@ fn finite_runs(points: &[(f64, f64)]) -> impl Iterator<Item = &[(f64, f64)]> {
         .filter(|run| !run.is_empty())
 }
 
+/// The points of `run` that are vertices of its polyline in pixels (`pixel` maps a point to
+/// the backend's integer pixel): a point on the same pixel as the one kept before it, or on the
+/// straight pixel segment between its neighbours, draws nothing of its own and is left out, so
+/// that the SVG is the same picture with fewer numbers (a 1 kHz torque curve is flat or straight
+/// over most of its samples). Written here because plotters draws every point it is given.
+fn pixel_vertices(
+    run: &[(f64, f64)],
+    pixel: impl Fn(&(f64, f64)) -> (i32, i32),
+) -> Vec<(f64, f64)> {
+    let mut kept: Vec<((f64, f64), (i64, i64))> = Vec::with_capacity(run.len());
+    for point in run {
+        let (x, y) = pixel(point);
+        let at = (i64::from(x), i64::from(y));
+        if kept.last().is_some_and(|&(_, last)| last == at) {
+            continue;
+        }
+        // The last kept point lies on the segment from the one before it to this one: drop it.
+        if let [.., (_, a), (_, b)] = kept.as_slice() {
+            let (u, v) = ((b.0 - a.0, b.1 - a.1), (at.0 - b.0, at.1 - b.1));
+            let collinear = u.0 * v.1 - u.1 * v.0 == 0;
+            let forward = u.0 * v.0 + u.1 * v.1 > 0;
+            if collinear && forward {
+                kept.pop();
+            }
+        }
+        kept.push((*point, at));
+    }
+    kept.into_iter().map(|(point, _)| point).collect()
+}
+
 type DrawResult = Result<(), DrawingAreaErrorKind<std::io::Error>>;
 type Area<'a> = DrawingArea<SVGBackend<'a>, Shift>;
 
@@ -320,7 +350,8 @@ impl LinePlot {
         for (i, series) in self.series.iter().enumerate() {
             let style = COLORS[i % COLORS.len()].stroke_width(line_width);
             for run in finite_runs(&series.points) {
-                let run = run.iter().copied();
+                let kept = pixel_vertices(run, |p| chart.backend_coord(p));
+                let run = kept.into_iter();
                 if series.dashed {
                     chart.draw_series(DashedLineSeries::new(run, px(5.0), px(3.0), style))?;
                 } else {
@@ -500,5 +531,68 @@ mod tests {
         let axis = RoundTicks::new(-0.05, 1.05);
         assert_eq!(axis.ticks().len(), 6);
         assert_eq!(axis.format_ext(&axis.ticks()[5]), "1.0");
+    }
+
+    /// The kept vertices draw the same pixel path: every point left out lies on the pixel
+    /// segment between the kept points around it (or on a kept point's pixel), the ends are
+    /// kept, and a staircase of flat and sloped stretches loses most of its points.
+    #[test]
+    fn pixel_vertices_keep_the_pixel_path() {
+        let pixel = |p: &(f64, f64)| ((p.0 * 3.0).round() as i32, (p.1 * 2.0).round() as i32);
+        let mut rng = 0x9e37_79b9_7f4a_7c15_u64;
+        let mut next = || {
+            rng ^= rng << 13;
+            rng ^= rng >> 7;
+            rng ^= rng << 17;
+            (rng >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let run: Vec<(f64, f64)> = (0..2000)
+            .map(|k| {
+                let x = k as f64 * 0.1;
+                let y = match (k / 200) % 3 {
+                    0 => 5.0,
+                    1 => 5.0 + 0.05 * (k % 200) as f64,
+                    _ => 3.0 * next(),
+                };
+                (x, y)
+            })
+            .collect();
+        let kept = pixel_vertices(&run, pixel);
+        assert_eq!(kept.first(), run.first());
+        assert!(
+            kept.len() < run.len() / 2,
+            "{} of {}",
+            kept.len(),
+            run.len()
+        );
+        let kept_pixels: Vec<(i64, i64)> = kept
+            .iter()
+            .map(|p| {
+                let (x, y) = pixel(p);
+                (i64::from(x), i64::from(y))
+            })
+            .collect();
+        let on_segment = |a: (i64, i64), b: (i64, i64), p: (i64, i64)| {
+            let cross = (b.0 - a.0) * (p.1 - a.1) - (b.1 - a.1) * (p.0 - a.0);
+            let within = (p.0 - a.0) * (p.0 - b.0) <= 0 && (p.1 - a.1) * (p.1 - b.1) <= 0;
+            cross == 0 && within
+        };
+        // Walk the run: each point is on the current kept segment (or its start pixel).
+        let mut segment = 0;
+        for point in &run {
+            let (x, y) = pixel(point);
+            let p = (i64::from(x), i64::from(y));
+            while segment + 1 < kept_pixels.len()
+                && !on_segment(kept_pixels[segment], kept_pixels[segment + 1], p)
+            {
+                segment += 1;
+            }
+            let last = kept_pixels[segment.min(kept_pixels.len() - 1)];
+            assert!(
+                segment + 1 < kept_pixels.len() || p == last,
+                "{point:?} at {p:?} is off the kept path"
+            );
+        }
+        assert_eq!(pixel(kept.last().unwrap()), pixel(run.last().unwrap()));
     }
 }
