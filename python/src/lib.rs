@@ -22,7 +22,8 @@ use toppath::nlp::SolveStatus;
 use toppath::scenario::{
     self, ErrorClass, RobotStatus, SampleError, ScenarioError, UncertifiedMotions,
 };
-use toppath::topp::JointState;
+use toppath::solvers::clarabel::ClarabelOptions;
+use toppath::topp::{FreeSpaceBackend, JointState};
 
 create_exception!(
     _toppath,
@@ -206,11 +207,27 @@ impl Scenario {
     }
 
     /// Solves every robot in priority order and certifies each motion on the fine grid. The
-    /// GIL is released meanwhile. Raises `Infeasible` or `SolverFailed`; an uncertified motion
+    /// GIL is released meanwhile. `solver` chooses the backend of the free-space problems of
+    /// robots without collision pairs: `"ipopt"` (the default, with the file's `[solver]`
+    /// options), `"reachability"` or `"clarabel"`; collision problems are Ipopt's. Raises
+    /// `InvalidInput` (unknown solver), `Infeasible` or `SolverFailed`; an uncertified motion
     /// is a status, not an exception.
-    fn solve(&self, py: Python<'_>) -> PyResult<ScenarioResult> {
+    #[pyo3(signature = (solver = None))]
+    fn solve(&self, py: Python<'_>, solver: Option<&str>) -> PyResult<ScenarioResult> {
+        let mut scenario = self.inner.clone();
+        match solver {
+            None | Some("ipopt") => {}
+            Some("reachability") => scenario.set_free_space_backend(FreeSpaceBackend::Reachability),
+            Some("clarabel") => scenario
+                .set_free_space_backend(FreeSpaceBackend::Clarabel(ClarabelOptions::default())),
+            Some(other) => {
+                return Err(InvalidInput::new_err(format!(
+                    "solver = {other:?}: use \"ipopt\", \"reachability\" or \"clarabel\""
+                )))
+            }
+        }
         let inner = py
-            .allow_threads(|| self.inner.solve(&mut |_| {}))
+            .allow_threads(|| scenario.solve(&mut |_| {}))
             .map_err(scenario_error)?;
         Ok(ScenarioResult {
             inner: Arc::new(inner),

@@ -328,3 +328,16 @@ def test_samples_follow_the_rust_timing_to_round_off(tmp_path, box_conveyor):
     np.testing.assert_allclose(motion["sdot"], sdot, rtol=0, atol=1e-12)
     q = QA[None, :] + motion["s"][:, None] * (QB - QA)[None, :]
     np.testing.assert_allclose(motion["q"], q, rtol=0, atol=1e-12)
+
+
+def test_the_free_space_solver_can_be_chosen():
+    scenario = toppath.Scenario.from_file(SCENARIOS / "ur5_free_space.toml")
+    by = {name: scenario.solve(solver=name).robots[0] for name in ("ipopt", "reachability", "clarabel")}
+    default = scenario.solve().robots[0]
+    assert default.duration == by["ipopt"].duration
+    for name, robot in by.items():
+        assert robot.status == toppath.Status.Certified, name
+        assert robot.duration == pytest.approx(default.duration, rel=1e-7), name
+    assert by["reachability"].iterations == 0 and by["ipopt"].iterations > 0
+    with pytest.raises(toppath.InvalidInput, match="solver"):
+        scenario.solve(solver="ma97")

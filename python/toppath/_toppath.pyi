@@ -57,8 +57,9 @@ class Scenario:
     def set_gamma_t(self, gamma_t: float) -> None: ...
     def set_gamma_e(self, gamma_e: float) -> None: ...
     def set_max_iterations(self, max_iterations: int) -> None: ...
-    def solve(self) -> "ScenarioResult":
-        """Solves every robot (the GIL is released); raises Infeasible or SolverFailed."""
+    def solve(self, solver: Optional[str] = None) -> "ScenarioResult":
+        """Solves every robot (the GIL is released); solver: "ipopt" (default),
+        "reachability" or "clarabel" for free-space robots; raises Infeasible or SolverFailed."""
 
 class ScenarioResult:
     @property

@@ -5,7 +5,7 @@
 use super::{Scenario, ScenarioError};
 use crate::collision::CollisionSettings;
 use crate::solvers::ipopt::IpoptOptions;
-use crate::topp::{FreeSpaceSettings, GridSpec};
+use crate::topp::{FreeSpaceBackend, FreeSpaceSettings, GridSpec};
 
 /// A setting of a validated [`Scenario`] that can be changed after reading it; each is one
 /// field of the scenario file (its [`ScenarioSetting::field`]).
@@ -190,6 +190,14 @@ impl Scenario {
             options.max_iterations = m;
         }
         Ok(())
+    }
+
+    /// Sets the backend of the free-space problems (5) of the robots without collision pairs
+    /// (default Ipopt with the file's `[solver]` options); Algorithm I's own free-space step is
+    /// native and problem (13) is Ipopt's either way. Every backend solves the same discretised
+    /// problem (README, "Three backends").
+    pub fn set_free_space_backend(&mut self, backend: FreeSpaceBackend) {
+        self.free_space.backend = backend;
     }
 
     /// Sets Ipopt's `print_level` (0 silent to 12, e.g. 5 for the CLI's `--verbose`; the
