@@ -378,7 +378,7 @@ impl RobotResult {
     /// This robot's entry of `result.json` (a JSON string).
     #[getter]
     fn result_json(&self) -> String {
-        self.result.to_json()["robots"][self.index].to_string()
+        self.get().to_json().to_string()
     }
 
     /// The certified motion sampled at `rate_hz` (Hz) from 0 to `T`: a dict of NumPy arrays

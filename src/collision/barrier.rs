@@ -104,6 +104,7 @@ fn barrier_cells(
         evaluator: ClearanceEvaluator::new(problem.model(), problem.path(), scene),
         tolerance: settings.clearance_tolerance,
         blocking: vec![false; pairs.len()],
+        column: None,
     };
     // Cells of the previous column that a chain reaches.
     let mut previous = vec![false; ROWS];
@@ -156,6 +157,9 @@ struct Cells<'a> {
     tolerance: f64,
     /// Per pair: it blocks some cell.
     blocking: Vec<bool>,
+    /// The `s`-range the robot is placed for (at its centre) and, per pair, how far its robot
+    /// part can move within it: the cells of one column share them.
+    column: Option<((f64, f64), Vec<f64>)>,
 }
 
 impl Cells<'_> {
@@ -170,16 +174,26 @@ impl Cells<'_> {
         refinements: usize,
     ) -> Result<Option<bool>, CollisionError> {
         let (s_c, t_c) = (0.5 * (s_a + s_b), 0.5 * (t_a + t_b));
-        let Some(travel) = joint_travel_from(self.path, (s_a, s_c, s_b)) else {
-            return Ok(None);
-        };
-        self.evaluator.place_at(s_c)?;
+        if self
+            .column
+            .as_ref()
+            .is_none_or(|(range, _)| *range != (s_a, s_b))
+        {
+            let Some(travel) = joint_travel_from(self.path, (s_a, s_c, s_b)) else {
+                return Ok(None);
+            };
+            let moves = (0..self.scene.pairs().len())
+                .map(|p| self.bound.robot_travel(p, travel.iter().copied()))
+                .collect();
+            self.evaluator.place_at(s_c)?;
+            self.column = Some(((s_a, s_b), moves));
+        }
         let mut centre_short = false;
         for (p, pair) in self.scene.pairs().iter().enumerate() {
             let d = self.evaluator.pair_distance(p, t_c);
             let motion = self.scene.obstacles()[pair.obstacle].motion();
             let speed = motion.speed_bound(t_a, t_b, self.bound.obstacle_radius(p));
-            let robot = self.bound.robot_travel(p, travel.iter().copied());
+            let robot = self.column.as_ref().map_or(f64::INFINITY, |(_, m)| m[p]);
             let limit = pair.eps - self.tolerance;
             if d + robot + speed * (t_c - t_a) < limit {
                 self.blocking[p] = true;

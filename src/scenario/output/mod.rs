@@ -213,6 +213,13 @@ fn is_plain_file_name(name: &str) -> bool {
         && !name.contains(['/', '\\', '\0'])
 }
 
+impl RobotResult {
+    /// This robot's entry of `result.json` ([`ScenarioResult::to_json`]).
+    pub fn to_json(&self) -> serde_json::Value {
+        robot_json(self)
+    }
+}
+
 fn robot_json(r: &RobotResult) -> serde_json::Value {
     let c = &r.check;
     json!({
