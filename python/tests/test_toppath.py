@@ -341,3 +341,17 @@ def test_the_free_space_solver_can_be_chosen():
     assert by["reachability"].iterations == 0 and by["ipopt"].iterations > 0
     with pytest.raises(toppath.InvalidInput, match="solver"):
         scenario.solve(solver="ma97")
+
+
+def test_shipped_scenarios_read_in_toml_1_0():
+    """Every shipped scenario file parses with Python's TOML 1.0 reader (tomllib), not only
+    with toppath's (TOML 1.1 allows inline tables over several lines; 1.0 does not)."""
+    import tomllib
+
+    files = sorted(SCENARIOS.glob("*.toml"))
+    assert len(files) >= 5
+    for f in files:
+        with open(f, "rb") as fh:
+            doc = tomllib.load(fh)
+        assert doc["version"] == 1, f
+        assert doc["robots"], f
