@@ -3,9 +3,10 @@
 #   make test   installs what is missing, builds, runs fmt, clippy and every test
 SHELL := /bin/bash
 APT_PACKAGES := coinor-libipopt-dev libclang-dev pkg-config g++ valgrind
+VENV := .venv
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
-.PHONY: deps demo test bench doc capi capi-threads capi-helgrind header fuzz python-deps python-test
+.PHONY: deps robot-data demo test bench doc capi capi-threads capi-helgrind header fuzz python-deps python-test
 
 # The C API (src/capi/, include/toppath.h) from C++: examples/cpp/main.cpp is compiled against
 # the committed header and linked with the libraries of cargo's test profile (the profile
@@ -33,6 +34,22 @@ deps:
 	  $(SUDO) apt-get update -qq && DEBIAN_FRONTEND=noninteractive $(SUDO) apt-get install -y -qq $$missing; \
 	else echo "make deps: system packages present ($(APT_PACKAGES))"; fi
 	@command -v cargo >/dev/null || { echo "make deps: cargo is missing; install Rust from https://rustup.rs"; exit 1; }
+	@$(MAKE) --no-print-directory robot-data
+
+# Third-party robot descriptions with collision meshes for the mesh tests and
+# scenarios/panda_meshes.toml: PyPI's example-robot-data (its data only, no Python
+# dependencies) in the project's virtual environment, and descriptions/example-robot-data
+# linked to its package folder (package://example-robot-data/... resolves through
+# package_dirs = ["../descriptions"]). Nothing of it is committed.
+ROBOT_DATA := example-robot-data==6.0.0
+robot-data:
+	@test -x $(VENV)/bin/python || python3 -m venv $(VENV)
+	@$(VENV)/bin/python -c "import importlib.metadata as m; m.version('example-robot-data')" 2>/dev/null \
+	  || $(VENV)/bin/pip install -q --no-deps $(ROBOT_DATA)
+	@mkdir -p descriptions
+	@ln -sfn "$$($(VENV)/bin/python -c 'import sysconfig; print(sysconfig.get_paths()["purelib"])')/cmeel.prefix/share/example-robot-data" descriptions/example-robot-data
+	@test -f descriptions/example-robot-data/robots/panda_description/urdf/panda.urdf \
+	  || { echo "make robot-data: descriptions/example-robot-data has no panda_description"; exit 1; }
 
 demo: deps
 	@mkdir -p out
@@ -54,7 +71,6 @@ test: deps
 # environment .venv (maturin and the test packages come from PyPI) with its own target folder;
 # its tests compare with the CLI that `cargo test` built, and run the README's Python quick
 # start and the Python examples (pictures into target/python-examples).
-VENV := .venv
 PYTHON_TARGET := $(CURDIR)/target/python
 python-deps: deps
 	@test -x $(VENV)/bin/python || python3 -m venv $(VENV)

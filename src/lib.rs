@@ -75,6 +75,8 @@
 //!   the scalar, on a model and a separate workspace;
 //! - [`geometry`]: convex polyhedra in H-form, robot bodies and moving obstacles, GJK
 //!   distances (parry) and the dual separation certificates of eq. (12);
+//! - [`mesh`]: collision meshes (STL, OBJ, COLLADA), `package://` names resolved, and the
+//!   conservative polyhedron of a mesh with at most a given number of faces;
 //! - [`collision`]: collision avoidance with moving obstacles (problem 13) and Algorithm I, one
 //!   step per file;
 //! - [`path`]: geometric paths `q(s)`, `s ∈ [0, 1]`, in joint space and in Cartesian space;
@@ -96,6 +98,7 @@ pub mod capi;
 pub mod collision;
 pub mod experiments;
 pub mod geometry;
+pub mod mesh;
 pub mod nlp;
 pub mod path;
 pub mod path_dynamics;

@@ -480,7 +480,7 @@ fn urdf_capsule_contains_the_capsule() {
 }
 
 #[test]
-fn urdf_mesh_is_unsupported_with_a_hint() {
+fn urdf_mesh_needs_mesh_options_with_a_hint() {
     let g = urdf_rs::Geometry::Mesh {
         filename: "package://arm/link1.stl".into(),
         scale: None,
@@ -489,7 +489,7 @@ fn urdf_mesh_is_unsupported_with_a_hint() {
     assert!(matches!(err, CollisionGeometryError::Mesh { .. }));
     let msg = err.to_string();
     assert!(msg.contains("link1.stl"), "{msg}");
-    assert!(msg.contains("convex_hull"), "{msg}");
+    assert!(msg.contains("collision_shape"), "{msg}");
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -262,6 +262,12 @@ fn check(file: &Path, quiet: bool) -> i32 {
             toppath::topp::GridSpec::Nodes(n) => n.len() - 1,
         }
     );
+    if !scenario.meshes().is_empty() {
+        out!("meshes ({}):", scenario.meshes().len());
+        for m in scenario.meshes() {
+            out!("  {m}");
+        }
+    }
     for r in &summary.robots {
         out!(
             "robot `{}`: {} dof, chain {} -> {} (joints {})",

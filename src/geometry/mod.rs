@@ -6,6 +6,7 @@
 //! | [`ConvexPolyhedron`], [`HalfSpaces`] | `polyhedron/mod.rs` | `{x : A x ≤ b}` with unit outward normals and vertices; world H-form `A_w = A Rᵀ`, `b_w = b + A_w r` generic over the scalar |
 //! | [`PrimitiveResolution`] | `polyhedron/primitives.rs` | box, tubes, circumscribed spheres, cylinders and capsules from plain sizes |
 //! | | `polyhedron/convex_hull.rs`, `polyhedron/halfspace_intersection.rs` | hulls of points, intersections of half-spaces |
+//! | [`BoundingPolyhedron`] | `polyhedron/bounding.rs` | at most `k` faces containing a point cloud (collision meshes), with its excess |
 //! | [`RobotBody`], [`Obstacle`] | `body.rs` | unions of polyhedra on a robot frame, or with a motion |
 //! | [`Motion`], [`Waypoints`] | `motion.rs` | obstacle placement in time, generic over the scalar (AD in `t`) |
 //! | [`distance`], [`Separation`], [`union_distance`] | `distance.rs` | signed distance by GJK/EPA |
@@ -31,4 +32,4 @@ pub use duals::{
 };
 pub use error::GeometryError;
 pub use motion::{Motion, Waypoints};
-pub use polyhedron::{ConvexPolyhedron, HalfSpaces, PrimitiveResolution};
+pub use polyhedron::{BoundingPolyhedron, ConvexPolyhedron, HalfSpaces, PrimitiveResolution};

@@ -66,6 +66,22 @@ impl ParryHull {
         })
     }
 
+    /// The point of the solid hull nearest to `point` (both in the hull's frame, m); `point`
+    /// itself when it is inside.
+    pub(crate) fn nearest_point(&self, point: &Vector3<f64>) -> Vector3<f64> {
+        use parry3d_f64::query::PointQuery;
+        let projection =
+            self.shape
+                .project_point(&pose_to_glam(&self.offset), to_glam(point), true);
+        from_glam(projection.point)
+    }
+
+    /// The hull's volume (m³).
+    pub(crate) fn volume(&self) -> f64 {
+        use parry3d_f64::shape::Shape;
+        self.shape.mass_properties(1.0).mass()
+    }
+
     /// The same shape moved by `pose` (composed with its current offset).
     pub(crate) fn placed(&self, pose: &Pose<f64>) -> Self {
         Self {

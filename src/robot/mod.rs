@@ -5,7 +5,8 @@
 //!   (every URDF link below the base), the base placement in the world and gravity;
 //! - [`UrdfOptions`]: which chain to extract, locked joints, limit overrides, base pose, gravity;
 //! - [`ModelError`]: why a description was rejected (file, link, joint, value and what to do);
-//! - [`collision_polyhedron`]: a URDF `<collision>` geometry as a convex polyhedron (the
+//! - [`collision_shape`], [`collision_polyhedron`]: a URDF `<collision>` geometry (meshes too,
+//!   through [`crate::mesh`]) as a convex polyhedron (the
 //!   geometry module never sees URDF).
 //!
 //! The algorithms that evaluate the model live in [`crate::algorithm`]; they never see URDF.
@@ -19,7 +20,9 @@ mod urdf;
 mod urdf_tree;
 mod urdf_values;
 
-pub use collision_geometry::{collision_polyhedron, CollisionGeometryError};
+pub use collision_geometry::{
+    collision_polyhedron, collision_shape, CollisionGeometryError, CollisionShape, MeshOptions,
+};
 pub use error::{JointRole, LinkRole, ModelElement, ModelError};
 pub use model::{Body, Frame, FrameId, FrameParent, Joint, JointKind, JointLimits, RobotModel};
 pub use urdf::{LimitOverride, UrdfOptions};

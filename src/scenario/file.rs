@@ -16,8 +16,8 @@
 //! [[robots]]
 //! name = "panda"
 //! builtin = "panda"                 # or urdf = "robots/panda.urdf" (relative to this file)
-//! path.joint_line = { start = [-0.9, 0.2, 0.0, -1.8, 0.0, 2.0, 0.785],
-//!                     end   = [ 0.9, 0.2, 0.0, -1.8, 0.0, 2.0, 0.785] }
+//! path.joint_line.start = [-0.9, 0.2, 0.0, -1.8, 0.0, 2.0, 0.785]
+//! path.joint_line.end   = [ 0.9, 0.2, 0.0, -1.8, 0.0, 2.0, 0.785]
 //!
 //! [[robots.bodies]]
 //! name = "tube"
@@ -57,6 +57,10 @@ pub struct ScenarioFile {
     /// Free text.
     #[serde(default)]
     pub description: Option<String>,
+    /// Folders where `package://NAME/...` names of URDF files and meshes are looked up
+    /// (relative to this file), before those of the `ROS_PACKAGE_PATH` environment variable.
+    #[serde(default)]
+    pub package_dirs: Vec<String>,
     /// The robots (at least one).
     pub robots: Vec<RobotEntry>,
     /// Obstacles: shapes with a motion, or the solved motion of another robot.
@@ -106,7 +110,8 @@ pub struct RobotEntry {
     /// A builtin description; give exactly one of `builtin` and `urdf`.
     #[serde(default)]
     pub builtin: Option<Builtin>,
-    /// A URDF file, relative to the scenario file's folder.
+    /// A URDF file: a path relative to the scenario file's folder, or a `package://` or
+    /// `file://` name.
     #[serde(default)]
     pub urdf: Option<String>,
     /// The base link (fixed in the world). Default for builtins: their chain's base.
@@ -273,6 +278,18 @@ fn default_subdivisions() -> u8 {
     1
 }
 
+/// The default face budget of a mesh's polyhedron (BENCHMARKS.md §11: solve time against the
+/// excess over the mesh hull).
+pub const DEFAULT_MESH_FACES: usize = 16;
+
+fn default_mesh_faces() -> usize {
+    DEFAULT_MESH_FACES
+}
+
+fn unit_scale() -> [f64; 3] {
+    [1.0; 3]
+}
+
 /// A convex shape in the coordinates of its frame (robot frame or obstacle frame).
 #[derive(Debug, Clone, Deserialize)]
 #[serde(rename_all = "snake_case", deny_unknown_fields)]
@@ -317,8 +334,24 @@ pub enum ShapeEntry {
         /// At least 4 points, not in one plane.
         points: Vec<[f64; 3]>,
     },
+    /// A mesh file (STL, OBJ, COLLADA), bounded by a polyhedron with at most `max_faces`
+    /// faces that contains every vertex.
+    Mesh {
+        /// The file: relative to the scenario file, or a `package://` or `file://` name.
+        file: String,
+        /// Scale per axis applied to the vertices (the file's units to m). Default 1.
+        #[serde(default = "unit_scale")]
+        scale: [f64; 3],
+        /// Most faces of the polyhedron (4 to 128). Default 16.
+        #[serde(default = "default_mesh_faces")]
+        max_faces: usize,
+        /// Placement of the mesh in the frame. Default identity.
+        #[serde(default)]
+        pose: PoseEntry,
+    },
     /// The `<collision>` elements of the body's link in the robot's URDF (robot bodies only):
-    /// boxes exactly, cylinders, spheres and capsules circumscribed; meshes are refused.
+    /// boxes exactly, cylinders, spheres and capsules circumscribed, meshes bounded by
+    /// polyhedra of at most `max_faces` faces.
     UrdfCollision {
         /// Lateral faces of cylinders (3 to 256). Default 8.
         #[serde(default = "default_faces")]
@@ -326,6 +359,9 @@ pub enum ShapeEntry {
         /// Sphere subdivisions. Default 1.
         #[serde(default = "default_subdivisions")]
         sphere_subdivisions: u8,
+        /// Most faces of a mesh's polyhedron (4 to 128). Default 16.
+        #[serde(default = "default_mesh_faces")]
+        max_faces: usize,
     },
 }
 

@@ -22,8 +22,8 @@
 //! [[robots]]
 //! name = "ur5"
 //! builtin = "ur5"
-//! path.joint_line = { start = [0.0, -1.2, 1.2, -1.5, -1.5, 0.0],
-//!                     end   = [1.0, -1.0, 1.0, -1.5, -1.5, 0.5] }
+//! path.joint_line.start = [0.0, -1.2, 1.2, -1.5, -1.5, 0.0]
+//! path.joint_line.end   = [1.0, -1.0, 1.0, -1.5, -1.5, 0.5]
 //! [problem]
 //! intervals = 40
 //! "#;
@@ -68,8 +68,10 @@ pub use settings::ScenarioSetting;
 
 use crate::collision::CollisionSettings;
 use crate::geometry::RobotBody;
+use crate::mesh::MeshSummary;
 use crate::path::{CartesianPath, GeometricPath, JointLine, JointSpline, PathError, PathPoint};
 use crate::robot::RobotModel;
+use crate::spatial::Pose;
 use crate::topp::{FreeSpaceSettings, Limits};
 
 use resolve::{ObstacleSpec, PairOverride};
@@ -137,6 +139,74 @@ impl GeometricPath<f64> for ScenarioPath {
     }
 }
 
+/// Who carries a mesh of a scenario.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum MeshOwner {
+    /// A robot body (a `shape.mesh`, or a `<mesh>` of its link's URDF collision elements).
+    RobotBody {
+        /// The robot's name.
+        robot: String,
+        /// The body's name.
+        body: String,
+        /// The frame (link) it is attached to.
+        frame: String,
+    },
+    /// An obstacle's `shape.mesh`.
+    Obstacle {
+        /// The obstacle's name.
+        name: String,
+    },
+}
+
+/// A mesh file that became a collision polyhedron of a scenario: for reports (`toppath
+/// check`) and for independent checks against the mesh itself.
+#[derive(Debug, Clone)]
+pub struct MeshUse {
+    /// The scenario field that names it (`robots[0].bodies[1].shape`, `obstacles[0].shape`).
+    pub field: String,
+    /// The body or obstacle it belongs to.
+    pub owner: MeshOwner,
+    /// Placement of the mesh's coordinates in the owner's frame (`pose`, or the URDF
+    /// collision element's `<origin>`).
+    pub origin: Pose<f64>,
+    /// The file, its scale, the polyhedron's face count and its excess over the mesh's hull.
+    pub summary: MeshSummary,
+}
+
+impl std::fmt::Display for MeshUse {
+    /// One line: owner, name, file, triangles, faces and excess; a warning when a
+    /// `package://` name leaves its package's folder.
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let m = &self.summary;
+        match &self.owner {
+            MeshOwner::RobotBody { robot, body, frame } => {
+                write!(f, "robot `{robot}` body `{body}` ({frame})")?
+            }
+            MeshOwner::Obstacle { name } => write!(f, "obstacle `{name}`")?,
+        }
+        write!(
+            f,
+            ": {} -> {}: {} triangles, hull {} faces -> {} faces, Hausdorff {:.2} mm, volume \
+             +{:.1} %",
+            m.name,
+            m.file.path.display(),
+            m.triangles,
+            m.hull_faces,
+            m.faces,
+            m.hausdorff * 1e3,
+            m.volume_excess * 1e2
+        )?;
+        if let Some((root, true)) = &m.file.package {
+            write!(
+                f,
+                " (WARNING: outside its package's folder {})",
+                root.display()
+            )?;
+        }
+        Ok(())
+    }
+}
+
 /// One robot of a validated scenario.
 #[derive(Debug, Clone)]
 pub struct ScenarioRobot {
@@ -201,6 +271,7 @@ pub struct Scenario {
     collision: CollisionSettings,
     free_space: FreeSpaceSettings,
     output: OutputSettings,
+    meshes: Vec<MeshUse>,
 }
 
 impl Scenario {
@@ -279,6 +350,11 @@ impl Scenario {
     /// The output settings.
     pub fn output(&self) -> &OutputSettings {
         &self.output
+    }
+
+    /// Every mesh file read for a collision body or obstacle, in file order.
+    pub fn meshes(&self) -> &[MeshUse] {
+        &self.meshes
     }
 
     // The validated setters (`set_intervals`, `set_eps`, `set_gamma_t`, `set_gamma_e`,

@@ -18,6 +18,27 @@ impl ConvexPolyhedron {
     /// one plane or on one line ([`GeometryError::Flat`]: smallest singular value of the centred
     /// points below `1e-9` times the largest), or a parry failure.
     pub fn convex_hull(points: &[Vector3<f64>]) -> Result<Self, GeometryError> {
+        let planes = HullPlanes::of(points)?;
+        Self::from_unit_halfspaces(planes.normals, planes.offsets, "convex hull")
+    }
+}
+
+/// The facet planes of the convex hull of a point cloud: parry's hull triangles with coplanar
+/// ones merged, every offset the exact support value `max_p n·p` over the hull points (so every
+/// input point satisfies every plane in floating point).
+pub(super) struct HullPlanes {
+    /// The hull's vertices (m): the input points parry kept.
+    pub points: Vec<Vector3<f64>>,
+    /// Unit outward normals, one per facet.
+    pub normals: Vec<Vector3<f64>>,
+    /// Offsets (m), one per facet.
+    pub offsets: Vec<f64>,
+}
+
+impl HullPlanes {
+    /// The planes of the hull of `points`, with the checks of
+    /// [`ConvexPolyhedron::convex_hull`].
+    pub(super) fn of(points: &[Vector3<f64>]) -> Result<Self, GeometryError> {
         if points.len() < 4 {
             return Err(GeometryError::TooFewPoints { got: points.len() });
         }
@@ -65,13 +86,22 @@ impl ConvexPolyhedron {
         }
         // Make every hull point satisfy every plane exactly (merging may move a plane by ~tol).
         for (n, b) in normals.iter().zip(offsets.iter_mut()) {
-            *b = hull_points
-                .iter()
-                .map(|p| n.dot(p))
-                .fold(f64::NEG_INFINITY, f64::max);
+            *b = support(&hull_points, n);
         }
-        Self::from_unit_halfspaces(normals, offsets, "convex hull")
+        Ok(Self {
+            points: hull_points,
+            normals,
+            offsets,
+        })
     }
+}
+
+/// The support value `max_p n·p` of `points` in direction `n` (m for unit `n`).
+pub(super) fn support(points: &[Vector3<f64>], n: &Vector3<f64>) -> f64 {
+    points
+        .iter()
+        .map(|p| n.dot(p))
+        .fold(f64::NEG_INFINITY, f64::max)
 }
 
 /// Smallest singular value of the centred point cloud divided by `sqrt(n)` (m): the RMS

@@ -15,14 +15,17 @@
 //! | `mod.rs` | the type, its invariants, queries and H-form transforms |
 //! | `primitives.rs` | boxes, tubes (inscribed and circumscribed prisms), spheres, cylinders and capsules from plain sizes; [`PrimitiveResolution`] |
 //! | `convex_hull.rs` | [`ConvexPolyhedron::convex_hull`] of points (parry), coplanar triangles merged into faces |
+//! | `bounding.rs` | [`ConvexPolyhedron::bounding`]: at most a given number of faces around a point cloud (a mesh), with its Hausdorff and volume excess |
 //! | `halfspace_intersection.rs` | [`ConvexPolyhedron::from_halfspaces`]: vertex enumeration, redundant faces dropped |
 //! | `checks.rs` | input checks shared by the constructors (finite, positive) |
 
+mod bounding;
 mod checks;
 mod convex_hull;
 mod halfspace_intersection;
 mod primitives;
 
+pub use bounding::BoundingPolyhedron;
 pub use primitives::PrimitiveResolution;
 
 use super::error::GeometryError;

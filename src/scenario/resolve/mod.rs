@@ -15,6 +15,7 @@ mod problem;
 mod robot;
 mod shape;
 
+use std::cell::RefCell;
 use std::path::Path;
 
 use nalgebra::Vector3;
@@ -23,7 +24,8 @@ use serde::Deserialize;
 use super::error::{ScenarioError, Source};
 use super::file::{self, PoseEntry, ScenarioFile};
 use super::settings::check;
-use super::{OutputSettings, Scenario};
+use super::{MeshUse, OutputSettings, Scenario};
+use crate::mesh::PackagePaths;
 use crate::spatial::Pose;
 
 pub(crate) use names::{name_problem, MAX_NAME_LEN};
@@ -45,11 +47,34 @@ pub(crate) fn resolve(text: &str, base_dir: &Path, file: &str, default_name: &st
     let doc = ScenarioFile::deserialize(toml::de::Deserializer::from(tree))
         .map_err(|e| src.parse_error(&e))?;
     // 3. Values.
+    let packages = package_paths(&src, base_dir, &doc.package_dirs)?;
     Resolver {
         src: &src,
         base_dir,
+        packages,
+        meshes: RefCell::default(),
     }
     .scenario(doc, default_name)
+}
+
+/// The scenario's `package_dirs` (relative to its folder; each must be a folder), then the
+/// folders of `ROS_PACKAGE_PATH`.
+fn package_paths(src: &Source<'_>, base_dir: &Path, dirs: &[String]) -> R<PackagePaths> {
+    let mut given = Vec::with_capacity(dirs.len());
+    for (i, d) in dirs.iter().enumerate() {
+        let dir = base_dir.join(d);
+        if !dir.is_dir() {
+            return Err(src.invalid(
+                &format!("package_dirs[{i}]"),
+                format!(
+                    "{} is not a folder (package_dirs are relative to the scenario's folder)",
+                    dir.display()
+                ),
+            ));
+        }
+        given.push(dir);
+    }
+    Ok(PackagePaths::new(given).with_ros_package_path())
 }
 
 /// The file's `version`, if written, must be the one this toppath reads.
@@ -73,10 +98,13 @@ fn check_version(src: &Source<'_>) -> R<()> {
     Ok(())
 }
 
-/// The validation of one document: the text (for error locations) and the folder of its files.
+/// The validation of one document: the text (for error locations), the folder of its files,
+/// the search folders of `package://` names, and the meshes read so far.
 struct Resolver<'a> {
     src: &'a Source<'a>,
     base_dir: &'a Path,
+    packages: PackagePaths,
+    meshes: RefCell<Vec<MeshUse>>,
 }
 
 /// The first value of `values` that is NaN or infinite.
@@ -152,6 +180,7 @@ impl Resolver<'_> {
             collision,
             free_space,
             output,
+            meshes: self.meshes.take(),
         })
     }
 

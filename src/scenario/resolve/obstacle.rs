@@ -8,7 +8,7 @@ use nalgebra::Vector3;
 use super::{finite, list, Resolver, R};
 use crate::geometry::{GeometryError, Motion, Obstacle};
 use crate::scenario::file::{MotionEntry, ObstacleEntry};
-use crate::scenario::{ScenarioError, ScenarioRobot};
+use crate::scenario::{MeshOwner, ScenarioError, ScenarioRobot};
 use crate::spatial::Pose;
 
 /// An obstacle entry after validation.
@@ -205,7 +205,10 @@ impl Resolver<'_> {
                 ),
             )
         })?;
-        let part = self.shape(&at("shape"), shape)?;
+        let owner = MeshOwner::Obstacle {
+            name: o.name.clone(),
+        };
+        let part = self.shape(&at("shape"), shape, &owner)?;
         let motion = self.motion(&at("motion"), &o.motion)?;
         Obstacle::new(&o.name, vec![part], motion)
             .map_err(|e| self.invalid(&format!("obstacles[{j}]"), e.to_string()))

@@ -6,6 +6,7 @@ use std::sync::Arc;
 use nalgebra::Vector3;
 
 use super::{finite, list, Resolver, R};
+use crate::mesh::ResolveError;
 use crate::robot::{
     builtin, JointRole, LimitOverride, LinkRole, ModelElement, ModelError, RobotModel, UrdfOptions,
 };
@@ -13,11 +14,13 @@ use crate::scenario::file::{Builtin, RobotEntry};
 use crate::scenario::{ScenarioError, ScenarioRobot};
 use crate::topp::Limits;
 
-/// The URDF text of a robot, the label its errors use, and the default chain of a builtin.
-struct UrdfSource {
-    text: String,
+/// The URDF text of a robot, the label its errors use, the default chain of a builtin, and the
+/// folder of the URDF file (where relative mesh names start; none for a builtin).
+pub(super) struct UrdfSource {
+    pub(super) text: String,
     label: String,
     default_chain: Option<(&'static str, &'static str)>,
+    pub(super) dir: Option<std::path::PathBuf>,
 }
 
 impl Resolver<'_> {
@@ -68,7 +71,7 @@ impl Resolver<'_> {
             .map_err(|e| self.model_error(i, e, &source.label))?;
         let limits = self.limits(i, r, &model)?;
         let path = self.path(i, &r.path, &model)?;
-        let bodies = self.bodies(i, &r.bodies, &model, &source.text)?;
+        let bodies = self.bodies(i, r, &model, &source)?;
         Ok(ScenarioRobot {
             name: r.name.clone(),
             model: Arc::new(model),
@@ -93,17 +96,24 @@ impl Resolver<'_> {
                 text: builtin::PANDA_URDF.to_string(),
                 label: "builtin panda".to_string(),
                 default_chain: Some(("panda_link0", "panda_link7")),
+                dir: None,
             }),
             (Some(Builtin::Ur5), None) => Ok(UrdfSource {
                 text: builtin::UR5_URDF.to_string(),
                 label: "builtin ur5".to_string(),
                 default_chain: Some(("base_link", "tool0")),
+                dir: None,
             }),
             (None, Some(file)) => {
-                let path = self.base_dir.join(file);
+                let field = format!("robots[{i}].urdf");
+                let path = match self.packages.resolve(file, Some(self.base_dir)) {
+                    Ok(resolved) => resolved.path,
+                    Err(ResolveError::Missing { path, .. }) => path,
+                    Err(e) => return Err(self.invalid(&field, e.to_string())),
+                };
                 let text = std::fs::read_to_string(&path).map_err(|e| {
                     self.invalid(
-                        &format!("robots[{i}].urdf"),
+                        &field,
                         format!("cannot read the URDF file {}: {e}", path.display()),
                     )
                 })?;
@@ -111,6 +121,7 @@ impl Resolver<'_> {
                     text,
                     label: path.display().to_string(),
                     default_chain: None,
+                    dir: path.parent().map(|d| d.to_path_buf()),
                 })
             }
         }

@@ -5,10 +5,13 @@ use std::collections::HashSet;
 
 use nalgebra::Vector3;
 
+use super::robot::UrdfSource;
 use super::{finite, list, Resolver, R};
 use crate::geometry::{ConvexPolyhedron, GeometryError, PrimitiveResolution, RobotBody};
-use crate::robot::RobotModel;
-use crate::scenario::file::{BodyEntry, ShapeEntry};
+use crate::mesh::{mesh_body, MeshError};
+use crate::robot::{collision_shape, MeshOptions, RobotModel};
+use crate::scenario::file::{BodyEntry, PoseEntry, RobotEntry, ShapeEntry};
+use crate::scenario::{MeshOwner, MeshUse};
 use crate::spatial::Pose;
 
 /// Largest number of lateral faces of a tube or cylinder. The hull of a k-face prism costs
@@ -16,6 +19,17 @@ use crate::spatial::Pose;
 /// and 256 faces already approximate the cylinder to 7.5e-5 of its radius.
 const MAX_FACES: usize = 256;
 
+/// Largest face budget of a mesh's polyhedron: the final vertex enumeration costs `O(m⁴)`
+/// (about 10 ms at 64 faces, BENCHMARKS.md §11), and each face is a dual variable per node.
+const MAX_MESH_FACES: usize = 128;
+
+/// The fields of a `mesh` shape.
+struct MeshEntry<'e> {
+    file: &'e str,
+    scale: [f64; 3],
+    max_faces: usize,
+    pose: &'e PoseEntry,
+}
 /// The fields of a `tube` shape.
 struct TubeEntry {
     from: [f64; 3],
@@ -36,7 +50,13 @@ impl Resolver<'_> {
         self.invalid(&format!("{field}.{sub}"), e.to_string())
     }
 
-    pub(super) fn shape(&self, field: &str, shape: &ShapeEntry) -> R<ConvexPolyhedron> {
+    /// The polyhedron of `shape` at `field`, in its frame; a mesh is recorded for `owner`.
+    pub(super) fn shape(
+        &self,
+        field: &str,
+        shape: &ShapeEntry,
+        owner: &MeshOwner,
+    ) -> R<ConvexPolyhedron> {
         match shape {
             ShapeEntry::Tube {
                 from,
@@ -69,6 +89,20 @@ impl Resolver<'_> {
                 center,
                 subdivisions,
             } => self.sphere(field, *radius, center, *subdivisions),
+            ShapeEntry::Mesh {
+                file,
+                scale,
+                max_faces,
+                pose,
+            } => {
+                let entry = MeshEntry {
+                    file,
+                    scale: *scale,
+                    max_faces: *max_faces,
+                    pose,
+                };
+                self.mesh(field, &entry, owner)
+            }
             ShapeEntry::Hull { points } => {
                 let points: Vec<Vector3<f64>> = points.iter().map(|p| Vector3::from(*p)).collect();
                 ConvexPolyhedron::convex_hull(&points)
@@ -80,6 +114,56 @@ impl Resolver<'_> {
                  elements)",
             )),
         }
+    }
+
+    /// A `mesh` shape: the file (relative to the scenario) bounded by a polyhedron, placed by
+    /// its `pose`.
+    fn mesh(&self, field: &str, m: &MeshEntry<'_>, owner: &MeshOwner) -> R<ConvexPolyhedron> {
+        let at = |sub: &str| format!("{field}.mesh.{sub}");
+        self.mesh_budget(&at("max_faces"), m.max_faces)?;
+        if let Some(v) = finite(&m.scale) {
+            return Err(self.invalid(&at("scale"), format!("{v} is not a finite number")));
+        }
+        let origin = self.pose(&at("pose"), m.pose)?;
+        let body = mesh_body(
+            m.file,
+            Some(self.base_dir),
+            &self.packages,
+            &Vector3::from(m.scale),
+            m.max_faces,
+        )
+        .map_err(|e| {
+            let sub = match e {
+                MeshError::InvalidScale { .. } => "scale",
+                _ => "file",
+            };
+            self.invalid(&at(sub), e.to_string())
+        })?;
+        self.meshes.borrow_mut().push(MeshUse {
+            field: field.to_string(),
+            owner: owner.clone(),
+            origin,
+            summary: body.summary,
+        });
+        Ok(if origin == Pose::identity() {
+            body.polyhedron
+        } else {
+            body.polyhedron.transformed(&origin)
+        })
+    }
+
+    /// A face budget of a mesh's polyhedron must be 4 to [`MAX_MESH_FACES`].
+    fn mesh_budget(&self, field: &str, max_faces: usize) -> R<()> {
+        if (4..=MAX_MESH_FACES).contains(&max_faces) {
+            return Ok(());
+        }
+        Err(self.invalid(
+            field,
+            format!(
+                "{max_faces} faces: a mesh's polyhedron has 4 to {MAX_MESH_FACES} faces (each \
+                 face is a dual variable per grid node)"
+            ),
+        ))
     }
 
     fn tube(&self, field: &str, t: &TubeEntry) -> R<ConvexPolyhedron> {
@@ -140,13 +224,13 @@ impl Resolver<'_> {
     pub(super) fn bodies(
         &self,
         i: usize,
-        entries: &[BodyEntry],
+        robot: &RobotEntry,
         model: &RobotModel,
-        urdf_text: &str,
+        source: &UrdfSource,
     ) -> R<Vec<RobotBody>> {
         let mut names = HashSet::new();
-        let mut bodies = Vec::with_capacity(entries.len());
-        for (j, b) in entries.iter().enumerate() {
+        let mut bodies = Vec::with_capacity(robot.bodies.len());
+        for (j, b) in robot.bodies.iter().enumerate() {
             let at = |f: &str| format!("robots[{i}].bodies[{j}].{f}");
             self.entry_name(&at("name"), "body", &b.name, &mut names, " in this robot")?;
             if model.frame_id(&b.frame).is_none() {
@@ -161,7 +245,12 @@ impl Resolver<'_> {
                     ),
                 ));
             }
-            let parts = self.body_parts(&at("shape"), b, urdf_text)?;
+            let owner = MeshOwner::RobotBody {
+                robot: robot.name.clone(),
+                body: b.name.clone(),
+                frame: b.frame.clone(),
+            };
+            let parts = self.body_parts(&at("shape"), b, source, &owner)?;
             bodies.push(
                 RobotBody::on_frame(model, &b.name, &b.frame, Pose::identity(), parts)
                     .map_err(|e| self.invalid(&at("frame"), e.to_string()))?,
@@ -171,7 +260,13 @@ impl Resolver<'_> {
     }
 
     /// The polyhedra of body `b` (its shape at `field`), in its frame.
-    fn body_parts(&self, field: &str, b: &BodyEntry, urdf_text: &str) -> R<Vec<ConvexPolyhedron>> {
+    fn body_parts(
+        &self,
+        field: &str,
+        b: &BodyEntry,
+        source: &UrdfSource,
+        owner: &MeshOwner,
+    ) -> R<Vec<ConvexPolyhedron>> {
         match &b.shape {
             ShapeEntry::UrdfCollision { cylinder_faces, .. } if *cylinder_faces > MAX_FACES => {
                 Err(self.invalid(
@@ -182,26 +277,40 @@ impl Resolver<'_> {
             ShapeEntry::UrdfCollision {
                 cylinder_faces,
                 sphere_subdivisions,
-            } => self.urdf_collision(
-                &format!("{field}.urdf_collision"),
-                urdf_text,
-                &b.frame,
-                &PrimitiveResolution {
+                max_faces,
+            } => {
+                let field = format!("{field}.urdf_collision");
+                self.mesh_budget(&format!("{field}.max_faces"), *max_faces)?;
+                let resolution = PrimitiveResolution {
                     cylinder_faces: *cylinder_faces,
                     sphere_subdivisions: *sphere_subdivisions,
-                },
-            ),
-            shape => Ok(vec![self.shape(field, shape)?]),
+                };
+                let meshes = MeshOptions {
+                    packages: self.packages.clone(),
+                    urdf_dir: source.dir.clone(),
+                    max_faces: *max_faces,
+                };
+                self.urdf_collision(
+                    &field,
+                    &source.text,
+                    &b.frame,
+                    (&resolution, &meshes),
+                    owner,
+                )
+            }
+            shape => Ok(vec![self.shape(field, shape, owner)?]),
         }
     }
 
-    /// The `<collision>` elements of `link` as polyhedra in the link frame.
+    /// The `<collision>` elements of `link` as polyhedra in the link frame; meshes are
+    /// recorded for `owner`.
     fn urdf_collision(
         &self,
         field: &str,
         urdf_text: &str,
         link: &str,
-        resolution: &PrimitiveResolution,
+        (resolution, meshes): (&PrimitiveResolution, &MeshOptions),
+        owner: &MeshOwner,
     ) -> R<Vec<ConvexPolyhedron>> {
         let robot = urdf_rs::read_from_string(urdf_text)
             .map_err(|e| self.invalid(field, format!("the URDF cannot be read: {e}")))?;
@@ -222,13 +331,21 @@ impl Resolver<'_> {
         l.collision
             .iter()
             .map(|c| {
-                let poly = crate::robot::collision_polyhedron(&c.geometry, resolution)
+                let shape = collision_shape(&c.geometry, resolution, meshes)
                     .map_err(|e| self.invalid(field, format!("link `{link}`: {e}")))?;
                 let origin = Pose::from_xyz_rpy(*c.origin.xyz, *c.origin.rpy);
+                if let Some(summary) = shape.mesh {
+                    self.meshes.borrow_mut().push(MeshUse {
+                        field: field.to_string(),
+                        owner: owner.clone(),
+                        origin,
+                        summary,
+                    });
+                }
                 Ok(if origin == Pose::identity() {
-                    poly
+                    shape.polyhedron
                 } else {
-                    poly.transformed(&origin)
+                    shape.polyhedron.transformed(&origin)
                 })
             })
             .collect()
