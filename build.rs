@@ -23,11 +23,11 @@ fn main() {
             .header(header)
             .allowlist_function(
                 "CreateIpoptProblem|FreeIpoptProblem|AddIpopt(Str|Num|Int)Option|\
-                 OpenIpoptOutputFile|SetIntermediateCallback|IpoptSolve",
+                 OpenIpoptOutputFile|SetIntermediateCallback|IpoptSolve|LSL_setMA27",
             )
             .allowlist_type(
                 "ApplicationReturnStatus|AlgorithmMode|Eval_.*_CB|Intermediate_CB|IpoptProblem|\
-                 UserDataPtr|Number|Index|Int|Bool",
+                 UserDataPtr|Number|Index|Int|Bool|ma27[abci]d_t",
             )
             // A newtype, not a Rust enum: an unknown status value from C must not be UB.
             .newtype_enum("ApplicationReturnStatus|AlgorithmMode")

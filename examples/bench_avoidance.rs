@@ -7,7 +7,8 @@
 //! limit; not certified although a clear start exists; a solver's infeasibility as the answer);
 //! exit code 1 when one does.
 //!
-//! `cargo run --release --example bench_avoidance -- [--cases N (240)] [--seed S (2013)]`
+//! `cargo run --release --example bench_avoidance -- [--cases N (240)] [--seed S (2013)]
+//! [--linear-solver mumps|ldlt]` (Ipopt's linear solver, MUMPS by default)
 
 use std::collections::BTreeMap;
 use std::process::ExitCode;
@@ -20,15 +21,17 @@ use support::{loadavg, machine, median, parse_value};
 mod avoidance_cases;
 use avoidance_cases::{status_name, Outcome, Suite};
 use toppath::collision::CollisionStatus;
+use toppath::solvers::ipopt::LinearSolver;
 
-const USAGE: &str = "bench_avoidance [--cases N (240)] [--seed S (2013)]";
+const USAGE: &str =
+    "bench_avoidance [--cases N (240)] [--seed S (2013)] [--linear-solver mumps|ldlt (mumps)]";
 
 fn main() -> ExitCode {
     support::main_with(run)
 }
 
 fn run() -> Result<ExitCode, String> {
-    let (mut cases, mut seed) = (240_usize, 2013_u64);
+    let (mut cases, mut seed, mut linear_solver) = (240_usize, 2013_u64, LinearSolver::Mumps);
     let mut args = std::env::args().skip(1);
     while let Some(flag) = args.next() {
         let value = args
@@ -37,6 +40,13 @@ fn run() -> Result<ExitCode, String> {
         match flag.as_str() {
             "--cases" => cases = parse_value("--cases", &value, "a number of cases")?,
             "--seed" => seed = parse_value("--seed", &value, "a seed")?,
+            "--linear-solver" => {
+                linear_solver = match value.as_str() {
+                    "mumps" => LinearSolver::Mumps,
+                    "ldlt" => LinearSolver::Ldlt,
+                    _ => return Err(format!("--linear-solver {value}: mumps or ldlt")),
+                }
+            }
             _ => return Err(format!("unknown argument '{flag}' (usage: {USAGE})")),
         }
     }
@@ -45,7 +55,11 @@ fn run() -> Result<ExitCode, String> {
         machine(),
         loadavg()
     );
-    let suite = Suite::new();
+    let mut suite = Suite::new();
+    if let Some(options) = suite.settings.backend.ipopt_options_mut() {
+        options.linear_solver = linear_solver;
+    }
+    println!("Ipopt's linear solver: {linear_solver:?}");
     let outcomes: Vec<Outcome> = (0..cases).map(|i| suite.run(suite.case(seed, i))).collect();
     let mut counts: BTreeMap<(String, String), usize> = BTreeMap::new();
     for o in &outcomes {

@@ -79,6 +79,20 @@ enum ApplicationReturnStatus IpoptSolve(IpoptProblem ipopt_problem, Number *x, N
                                         Number *obj_val, Number *mult_g, Number *mult_x_L,
                                         Number *mult_x_U, UserDataPtr user_data);
 
+/* libipopt's loader of HSL solvers (HSLLoader.h of Ipopt 3.11; Fortran integers are int):
+ * functions registered by LSL_setMA27 become Ipopt's MA27 for `linear_solver ma27`
+ * (toppath registers its own sparse LDL^T factorisation there, src/solvers/ipopt/ma27.rs). */
+typedef void (*ma27ad_t)(int *N, int *NZ, const int *IRN, const int *ICN, int *IW, int *LIW,
+                         int *IKEEP, int *IW1, int *NSTEPS, int *IFLAG, int *ICNTL,
+                         double *CNTL, int *INFO, double *OPS);
+typedef void (*ma27bd_t)(int *N, int *NZ, const int *IRN, const int *ICN, double *A, int *LA,
+                         int *IW, int *LIW, int *IKEEP, int *NSTEPS, int *MAXFRT, int *IW1,
+                         int *ICNTL, double *CNTL, int *INFO);
+typedef void (*ma27cd_t)(int *N, double *A, int *LA, int *IW, int *LIW, double *W, int *MAXFRT,
+                         double *RHS, int *IW1, int *NSTEPS, int *ICNTL, double *CNTL);
+typedef void (*ma27id_t)(int *ICNTL, double *CNTL);
+void LSL_setMA27(ma27ad_t ma27ad, ma27bd_t ma27bd, ma27cd_t ma27cd, ma27id_t ma27id);
+
 #ifdef __cplusplus
 }
 #endif

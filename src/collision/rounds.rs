@@ -97,6 +97,9 @@ pub(crate) fn solve_rounds(
             status: solution.status,
             iterations: solution.iterations,
             solve_seconds: solution.timing.total_seconds,
+            callback_seconds: solution.timing.callback_seconds,
+            linear_solver_seconds: solution.timing.linear_factorizations.seconds
+                + solution.timing.linear_solves.seconds,
             active_constraints: constraints.len(),
             worst_margin: f64::NEG_INFINITY,
         };

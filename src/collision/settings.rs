@@ -1,7 +1,7 @@
 //! Typed settings of the collision-avoidance problem (13) and of Algorithm I, with their
 //! documented defaults and one validation.
 
-use crate::solvers::ipopt::{IpoptOptions, MuStrategy};
+use crate::solvers::ipopt::{IpoptOptions, LinearSolver, MuStrategy};
 use crate::topp::{FreeSpaceBackend, FreeSpaceSettings, GridSpec};
 
 use super::error::CollisionError;
@@ -58,6 +58,12 @@ impl CollisionBackend {
     /// barrier update otherwise drops to 1e-11 while the dual infeasibility of the degenerate
     /// dual variables still stalls near 1e-3 (box_conveyor `γ_t = 1`: 82 → 66 iterations;
     /// two_robots with intervals 74 / 69 → 70 / 68 for the two priorities).
+    ///
+    /// The Newton systems go to toppath's sparse LDLᵀ in MA27's slot
+    /// ([`LinearSolver::Ldlt`]), not MUMPS: the same iterates (same iteration counts and T to
+    /// 1e-9 on box_conveyor, two_robots and the 240 cases of the avoidance suite, every
+    /// outcome the same), 2-3x less time per iteration (BENCHMARKS.md §12). MUMPS stays one
+    /// field away (`linear_solver: LinearSolver::Mumps`; its lean options are kept for it).
     pub fn default_ipopt() -> IpoptOptions {
         IpoptOptions {
             tolerance: 1e-8,
@@ -65,6 +71,7 @@ impl CollisionBackend {
             mu_strategy: MuStrategy::Adaptive,
             max_iterations: 1000,
             mu_min: Some(1e-9),
+            linear_solver: LinearSolver::Ldlt,
             ..IpoptOptions::default()
         }
         .with_lean_mumps()

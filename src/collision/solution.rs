@@ -29,6 +29,14 @@ pub struct RoundReport {
     pub iterations: usize,
     /// Solve wall time (s).
     pub solve_seconds: f64,
+    /// Of it in our NLP callbacks (s). Not in result.json (which keeps its wall times to
+    /// `solve_seconds` and `total_seconds`).
+    #[serde(skip)]
+    pub callback_seconds: f64,
+    /// Of it in factorising and solving the Newton systems (s), when toppath's linear solver
+    /// does that (0 with MUMPS: unmeasured, inside the solver). Not in result.json.
+    #[serde(skip)]
+    pub linear_solver_seconds: f64,
     /// Number of constrained (pair, node) and (pair, interior point) combinations.
     pub active_constraints: usize,
     /// Smallest margin `distance − ε` on the fine grid after the round (m).

@@ -176,6 +176,12 @@ pub struct SolveTiming {
     pub jacobian: CallbackTime,
     /// Hessian evaluations (values and structure).
     pub hessian: CallbackTime,
+    /// Factorisations of the backend's Newton systems, when toppath's own linear solver does
+    /// them ([`crate::solvers::kkt`]); no calls otherwise (the time is then inside
+    /// `backend_seconds`, unmeasured).
+    pub linear_factorizations: CallbackTime,
+    /// Solves with those factorisations (each with its iterative refinement).
+    pub linear_solves: CallbackTime,
 }
 
 impl SolveTiming {

@@ -525,6 +525,21 @@ pub struct SolverEntry {
     /// Ipopt solve is also stopped after this much CPU time (`max_cpu_time`).
     #[serde(default)]
     pub max_seconds: Option<f64>,
+    /// Ipopt's linear solver for the Newton systems: `"ldlt"` (toppath's sparse LDLᵀ in MA27's
+    /// slot, BENCHMARKS.md §12) or `"mumps"` (Debian's libipopt). Default: `"ldlt"` for the
+    /// collision solves, `"mumps"` for a free-space solve by Ipopt.
+    #[serde(default)]
+    pub linear_solver: Option<LinearSolverEntry>,
+}
+
+/// `solver.linear_solver`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum LinearSolverEntry {
+    /// MUMPS.
+    Mumps,
+    /// toppath's sparse LDLᵀ.
+    Ldlt,
 }
 
 /// Outputs of `toppath solve`.

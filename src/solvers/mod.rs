@@ -3,3 +3,4 @@
 
 pub mod clarabel;
 pub mod ipopt;
+pub mod kkt;

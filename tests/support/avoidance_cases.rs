@@ -265,7 +265,7 @@ impl Suite {
 
     /// Solves `case` and judges it.
     pub fn run(&self, case: Case) -> Outcome {
-        let (model, path, scene, settings) = if case.kind == Kind::TwoRobots {
+        let (model, path, scene, mut settings) = if case.kind == Kind::TwoRobots {
             let (model, path, scene) = self.two_robot_problem(&case);
             let variant = two_robots::Variant {
                 priority: Robot::A,
@@ -281,6 +281,12 @@ impl Suite {
                 settings,
             )
         };
+        if let (Some(options), Some(suite)) = (
+            settings.backend.ipopt_options_mut(),
+            self.settings.backend.ipopt_options(),
+        ) {
+            options.linear_solver = suite.linear_solver;
+        }
         let limits = Limits::from_model(&model);
         let started = Instant::now();
         let solved = solve_collision(&model, &path, &limits, &scene, &settings);

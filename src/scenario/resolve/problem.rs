@@ -4,9 +4,10 @@
 use super::obstacle::ObstacleSpec;
 use super::{list, Resolver, R};
 use crate::collision::CollisionSettings;
-use crate::scenario::file::{PairEntry, ProblemEntry, SolverEntry};
+use crate::scenario::file::{LinearSolverEntry, PairEntry, ProblemEntry, SolverEntry};
 use crate::scenario::settings::{check, ipopt_options};
 use crate::scenario::{ScenarioRobot, ScenarioSetting};
+use crate::solvers::ipopt::LinearSolver;
 use crate::topp::{FreeSpaceBackend, FreeSpaceSettings, GridSpec};
 
 /// A per-pair minimal distance.
@@ -122,6 +123,15 @@ impl Resolver<'_> {
         let max_seconds = collision.work_limit.max_seconds;
         if let Some(options) = collision.backend.ipopt_options_mut() {
             options.max_cpu_seconds = Some(max_seconds);
+        }
+        if let Some(solver) = s.linear_solver {
+            let solver = match solver {
+                LinearSolverEntry::Mumps => LinearSolver::Mumps,
+                LinearSolverEntry::Ldlt => LinearSolver::Ldlt,
+            };
+            for options in ipopt_options(collision, free_space) {
+                options.linear_solver = solver;
+            }
         }
         if let Some(l) = s.print_level {
             let l = self.setting(ScenarioSetting::PrintLevel, check::print_level(l.into()))?;

@@ -35,6 +35,7 @@
 
 mod callbacks;
 mod ffi;
+mod ma27;
 mod options;
 mod presets;
 mod status;
@@ -290,6 +291,10 @@ impl NlpSolver for IpoptSolver {
         let _guard = IPOPT_LOCK
             .lock()
             .unwrap_or_else(|poisoned| poisoned.into_inner());
+        if self.options.linear_solver == LinearSolver::Ldlt {
+            ma27::register();
+        }
+        ma27::take_timing();
         let started = Instant::now();
         let problem = ProblemHandle::create(nlp, sizes)?;
         problem.configure(&self.options, log_file.as_ref())?;
@@ -320,6 +325,7 @@ impl NlpSolver for IpoptSolver {
             )
         };
         drop(problem);
+        ma27::release_all();
         let total = started.elapsed().as_secs_f64();
 
         if let Some(failure) = ctx.failure {
@@ -342,6 +348,7 @@ impl NlpSolver for IpoptSolver {
             status = SolveStatus::Cancelled;
         }
         let mut timing = ctx.timing;
+        (timing.linear_factorizations, timing.linear_solves) = ma27::take_timing();
         timing.total_seconds = total;
         timing.backend_seconds = (total - timing.callback_seconds).max(0.0);
         Ok(NlpSolution {

@@ -24,13 +24,20 @@ pub enum HessianMode {
     LimitedMemory,
 }
 
-/// Linear solver for the KKT systems. Debian's Ipopt 3.11 ships MUMPS only (the HSL solvers
-/// fail at run time, ma97 even exits the process), so that is the only choice offered.
+/// Linear solver for the KKT systems. Debian's Ipopt 3.11 ships MUMPS; its HSL solvers fail at
+/// run time (ma97 even exits the process), so none of them is offered, but MA27's slot is
+/// filled with toppath's own factorisation.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize)]
 pub enum LinearSolver {
     /// MUMPS (sequential).
     #[default]
     Mumps,
+    /// toppath's sparse LDLᵀ ([`crate::solvers::kkt::KktFactorization`]: AMD order with
+    /// constraint rows after their variables, no pivoting, exact inertia, iterative
+    /// refinement), registered as Ipopt's MA27 (`linear_solver ma27`, `linear_system_scaling
+    /// none`). A pivot that this order cannot take is reported as a singular matrix, which
+    /// Ipopt answers with more regularisation.
+    Ldlt,
 }
 
 /// How Ipopt scales the NLP (option `nlp_scaling_method`).
@@ -193,6 +200,7 @@ const TYPED: &[&str] = &[
     "warm_start_mult_bound_push",
     "bound_relax_factor",
     "linear_solver",
+    "linear_system_scaling",
     "mu_min",
     "mehrotra_algorithm",
     "nlp_scaling_method",
@@ -345,9 +353,14 @@ impl IpoptOptions {
                 "linear_solver".to_string(),
                 s(match self.linear_solver {
                     LinearSolver::Mumps => "mumps",
+                    LinearSolver::Ldlt => "ma27",
                 }),
             ),
         ];
+        if self.linear_solver == LinearSolver::Ldlt {
+            // MC19 (Ipopt's default scaling with MA27) is an HSL routine that is not there.
+            out.push(("linear_system_scaling".to_string(), s("none")));
+        }
         if let Some(t) = self.max_cpu_seconds {
             out.push(("max_cpu_time".to_string(), Num(t)));
         }

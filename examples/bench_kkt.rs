@@ -1,0 +1,146 @@
+//! The linear solver inside Ipopt, side by side in one run: MUMPS (Debian's libipopt) against
+//! toppath's sparse LDLᵀ registered as Ipopt's MA27 (`LinearSolver::Ldlt`), on Algorithm I's
+//! collision solves of box_conveyor (Table I rows 1, 2 and 5) and two_robots B (priority A,
+//! intervals). Per case and linear solver: rounds, Ipopt iterations, the collision NLP time, its
+//! time per iteration split into the Newton systems' factorisations and solves (measured for
+//! toppath's LDLᵀ; inside "rest" for MUMPS), our callbacks and the rest of Ipopt, the whole
+//! certified pipeline, T and whether it is certified. Medians over the repeats.
+//!
+//! With `--scaling`, then box_conveyor row 1 at N = 50, 100, 200, 500 and 1000 (one run each).
+//!
+//! `cargo run --release --example bench_kkt [-- --repeats R] [--scaling]`
+
+use std::process::ExitCode;
+
+use toppath::collision::{solve_collision, CollisionSettings, CollisionSolution};
+use toppath::experiments::{box_conveyor, two_robots};
+use toppath::solvers::ipopt::LinearSolver;
+
+#[path = "support/mod.rs"]
+mod support;
+use support::{loadavg, machine, median};
+
+fn main() -> ExitCode {
+    support::main_with(run)
+}
+
+fn with_solver(mut settings: CollisionSettings, solver: LinearSolver) -> CollisionSettings {
+    if let Some(options) = settings.backend.ipopt_options_mut() {
+        options.linear_solver = solver;
+    }
+    settings
+}
+
+fn run() -> Result<ExitCode, String> {
+    let args: Vec<String> = std::env::args().collect();
+    let repeats = support::count_arg(&args, "--repeats", 5);
+    println!(
+        "machine: {}; load average at start {}; medians of {repeats} runs",
+        machine(),
+        loadavg()
+    );
+    println!(
+        "| case | linear solver | rounds | iterations | NLP [ms] | ms/iter | of it KKT | callbacks | rest | pipeline [ms] | T [s] | certified |"
+    );
+    println!("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|");
+    let model = box_conveyor::robot().map_err(|e| e.to_string())?;
+    let path = box_conveyor::path();
+    let limits = box_conveyor::limits(&model);
+    let scene = box_conveyor::scene(&model).map_err(|e| e.to_string())?;
+    let solvers = [
+        ("MUMPS", LinearSolver::Mumps),
+        ("LDLt (MA27 slot)", LinearSolver::Ldlt),
+    ];
+    for (name, gamma_t, gamma_e) in [
+        ("box_conveyor row 1 (γ_t = 1)", 1.0, 0.0),
+        ("box_conveyor row 2 (γ_t = 0)", 0.0, 0.0),
+        ("box_conveyor row 5 (γ_E = 1e-4)", 0.0, 1e-4),
+    ] {
+        for (label, solver) in solvers {
+            let settings = with_solver(
+                CollisionSettings {
+                    gamma_t,
+                    gamma_e,
+                    ..CollisionSettings::default()
+                },
+                solver,
+            );
+            let runs: Vec<CollisionSolution> = (0..repeats)
+                .map(|_| {
+                    solve_collision(&model, &path, &limits, &scene, &settings)
+                        .map_err(|e| format!("{name}, {label}: {e}"))
+                })
+                .collect::<Result<_, _>>()?;
+            row(name, label, &runs);
+        }
+    }
+    let variant = two_robots::Variant {
+        priority: two_robots::Robot::A,
+        use_intervals: true,
+    };
+    for (label, solver) in solvers {
+        let settings = with_solver(two_robots::collision_settings(&variant), solver);
+        let runs: Vec<CollisionSolution> = (0..repeats)
+            .map(|_| {
+                two_robots::solve_variant(variant, &settings)
+                    .map(|outcome| outcome.solution)
+                    .map_err(|e| format!("two_robots, {label}: {e}"))
+            })
+            .collect::<Result<_, _>>()?;
+        row("two_robots B (intervals)", label, &runs);
+    }
+    if args.iter().any(|a| a == "--scaling") {
+        for n in [50, 100, 200, 500, 1000] {
+            for (label, solver) in solvers {
+                let settings = with_solver(
+                    CollisionSettings {
+                        gamma_t: 1.0,
+                        ..CollisionSettings::with_intervals(n)
+                    },
+                    solver,
+                );
+                let run = solve_collision(&model, &path, &limits, &scene, &settings)
+                    .map_err(|e| format!("N = {n}, {label}: {e}"))?;
+                row(&format!("box_conveyor row 1, N = {n}"), label, &[run]);
+            }
+        }
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+fn row(case: &str, solver: &str, runs: &[CollisionSolution]) {
+    let first = &runs[0];
+    let per_iteration = |f: fn(&toppath::collision::RoundReport) -> f64| {
+        median(
+            runs.iter()
+                .map(|r| r.rounds.iter().map(f).sum::<f64>() / r.iterations.max(1) as f64)
+                .collect(),
+        ) * 1e3
+    };
+    let solve = median(runs.iter().map(|r| r.solve_seconds).collect());
+    let pipeline = median(runs.iter().map(|r| r.total_seconds).collect());
+    let (total, kkt, callbacks) = (
+        per_iteration(|r| r.solve_seconds),
+        per_iteration(|r| r.linear_solver_seconds),
+        per_iteration(|r| r.callback_seconds),
+    );
+    let kkt_text = if kkt > 0.0 {
+        format!("{kkt:.2}")
+    } else {
+        "(in rest)".to_string()
+    };
+    println!(
+        "| {case} | {solver} | {} | {} | {:.1} | {total:.2} | {kkt_text} | {callbacks:.2} | {:.2} | {:.1} | {:.9} | {} |",
+        first.rounds.len(),
+        first.iterations,
+        1e3 * solve,
+        total - kkt - callbacks,
+        1e3 * pipeline,
+        first.duration,
+        if runs.iter().all(|r| r.is_certified()) {
+            "yes"
+        } else {
+            "NO"
+        }
+    );
+}
