@@ -1,5 +1,6 @@
-//! The linear solver inside Ipopt, side by side in one run: MUMPS (Debian's libipopt) against
-//! toppath's sparse LDLᵀ registered as Ipopt's MA27 (`LinearSolver::Ldlt`), on Algorithm I's
+//! The collision solvers side by side in one run: Ipopt with MUMPS (Debian's libipopt), Ipopt
+//! with toppath's sparse LDLᵀ registered as its MA27 (`LinearSolver::Ldlt`), and toppath's
+//! native interior-point method (`CollisionBackend::Native`, the same LDLᵀ), on Algorithm I's
 //! collision solves of box_conveyor (Table I rows 1, 2 and 5) and two_robots B (priority A,
 //! intervals). Per case and linear solver: rounds, Ipopt iterations, the collision NLP time, its
 //! time per iteration split into the Newton systems' factorisations and solves (measured for
@@ -12,7 +13,7 @@
 
 use std::process::ExitCode;
 
-use toppath::collision::{solve_collision, CollisionSettings, CollisionSolution};
+use toppath::collision::{solve_collision, CollisionBackend, CollisionSettings, CollisionSolution};
 use toppath::experiments::{box_conveyor, two_robots};
 use toppath::solvers::ipopt::LinearSolver;
 
@@ -24,9 +25,22 @@ fn main() -> ExitCode {
     support::main_with(run)
 }
 
-fn with_solver(mut settings: CollisionSettings, solver: LinearSolver) -> CollisionSettings {
-    if let Some(options) = settings.backend.ipopt_options_mut() {
-        options.linear_solver = solver;
+/// The solvers compared: Ipopt with each linear solver, and the native method.
+#[derive(Clone, Copy)]
+enum Solver {
+    Ipopt(LinearSolver),
+    Native,
+}
+
+fn with_solver(mut settings: CollisionSettings, solver: Solver) -> CollisionSettings {
+    match solver {
+        Solver::Ipopt(linear) => {
+            settings.backend = CollisionBackend::ipopt();
+            if let Some(options) = settings.backend.ipopt_options_mut() {
+                options.linear_solver = linear;
+            }
+        }
+        Solver::Native => settings.backend = CollisionBackend::native(),
     }
     settings
 }
@@ -40,7 +54,7 @@ fn run() -> Result<ExitCode, String> {
         loadavg()
     );
     println!(
-        "| case | linear solver | rounds | iterations | NLP [ms] | ms/iter | of it KKT | callbacks | rest | pipeline [ms] | T [s] | certified |"
+        "| case | solver | rounds | iterations | NLP [ms] | ms/iter | of it KKT | callbacks | rest | pipeline [ms] | T [s] | certified |"
     );
     println!("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|");
     let model = box_conveyor::robot().map_err(|e| e.to_string())?;
@@ -48,8 +62,9 @@ fn run() -> Result<ExitCode, String> {
     let limits = box_conveyor::limits(&model);
     let scene = box_conveyor::scene(&model).map_err(|e| e.to_string())?;
     let solvers = [
-        ("MUMPS", LinearSolver::Mumps),
-        ("LDLt (MA27 slot)", LinearSolver::Ldlt),
+        ("Ipopt + MUMPS", Solver::Ipopt(LinearSolver::Mumps)),
+        ("Ipopt + LDLᵀ", Solver::Ipopt(LinearSolver::Ldlt)),
+        ("native + LDLᵀ", Solver::Native),
     ];
     for (name, gamma_t, gamma_e) in [
         ("box_conveyor row 1 (γ_t = 1)", 1.0, 0.0),

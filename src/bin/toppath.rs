@@ -6,6 +6,7 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
+use toppath::collision::CollisionBackend;
 use toppath::scenario::{
     format_ranges, motion_file_name, uncertified_motion_file_name, ProgressEvent, Scenario,
     ScenarioError, UncertifiedMotions,
@@ -34,6 +35,15 @@ struct Cli {
     command: Command,
 }
 
+/// `--solver`.
+#[derive(clap::ValueEnum, Clone, Copy, Debug)]
+enum SolverChoice {
+    /// Ipopt (with toppath's LDLᵀ as its linear solver unless the file says otherwise).
+    Ipopt,
+    /// toppath's native interior-point method.
+    Native,
+}
+
 #[derive(Subcommand, Debug)]
 enum Command {
     /// Solve a scenario, certify the motions and write CSV, JSON and SVG outputs.
@@ -55,6 +65,10 @@ enum Command {
         /// as ROBOT.uncertified.csv, to inspect it; never as ROBOT.csv.
         #[arg(long)]
         keep_uncertified: bool,
+        /// The solver of the collision problems, overriding the file's `solver.backend`:
+        /// `ipopt` or `native` (toppath's own interior-point method).
+        #[arg(long, value_enum, value_name = "SOLVER")]
+        solver: Option<SolverChoice>,
     },
     /// Validate a scenario and print the model summary, the free-space T and the collision
     /// intervals at that timing, without the collision solve.
@@ -92,13 +106,21 @@ fn main() -> ExitCode {
             quiet,
             verbose,
             keep_uncertified,
+            solver,
         } => {
             let uncertified = if keep_uncertified {
                 UncertifiedMotions::WriteMarked
             } else {
                 UncertifiedMotions::Omit
             };
-            solve(&scenario, out, quiet, verbose, uncertified)
+            let options = SolveOptions {
+                out,
+                quiet,
+                verbose,
+                uncertified,
+                solver,
+            };
+            solve(&scenario, options)
         }
         Command::Check { scenario, quiet } => check(&scenario, quiet),
     };
@@ -143,17 +165,32 @@ fn reporter(quiet: bool) -> impl FnMut(&ProgressEvent) {
     }
 }
 
-fn solve(
-    file: &Path,
+/// The command-line options of `toppath solve`.
+struct SolveOptions {
     out: Option<PathBuf>,
     quiet: bool,
     verbose: bool,
     uncertified: UncertifiedMotions,
-) -> i32 {
+    solver: Option<SolverChoice>,
+}
+
+fn solve(file: &Path, options: SolveOptions) -> i32 {
+    let SolveOptions {
+        out,
+        quiet,
+        verbose,
+        uncertified,
+        solver,
+    } = options;
     let mut scenario = match Scenario::from_path(file) {
         Ok(s) => s,
         Err(e) => return fail(&e),
     };
+    match solver {
+        Some(SolverChoice::Native) => scenario.set_collision_backend(CollisionBackend::native()),
+        Some(SolverChoice::Ipopt) => scenario.set_collision_backend(CollisionBackend::ipopt()),
+        None => {}
+    }
     if verbose {
         if let Err(e) = scenario.set_print_level(5) {
             return fail(&e);

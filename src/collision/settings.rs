@@ -1,7 +1,9 @@
 //! Typed settings of the collision-avoidance problem (13) and of Algorithm I, with their
 //! documented defaults and one validation.
 
-use crate::solvers::ipopt::{IpoptOptions, LinearSolver, MuStrategy};
+use crate::nlp::{NlpSolver, SolveError};
+use crate::solvers::interior_point::{InteriorPointOptions, InteriorPointSolver};
+use crate::solvers::ipopt::{IpoptOptions, IpoptSolver, LinearSolver, MuStrategy};
 use crate::topp::{FreeSpaceBackend, FreeSpaceSettings, GridSpec};
 
 use super::error::CollisionError;
@@ -13,6 +15,10 @@ pub enum CollisionBackend {
     /// Ipopt on the NLP of [`super::transcription`] (default options:
     /// [`CollisionBackend::default_ipopt`]).
     Ipopt(IpoptOptions),
+    /// toppath's native interior-point method
+    /// ([`crate::solvers::interior_point::InteriorPointSolver`]; default options:
+    /// [`CollisionBackend::default_native`]).
+    Native(InteriorPointOptions),
 }
 
 impl CollisionBackend {
@@ -21,17 +27,37 @@ impl CollisionBackend {
         CollisionBackend::Ipopt(Self::default_ipopt())
     }
 
+    /// The native solver with [`CollisionBackend::default_native`].
+    pub fn native() -> Self {
+        CollisionBackend::Native(Self::default_native())
+    }
+
     /// A short name for tables and messages.
     pub fn name(&self) -> &'static str {
         match self {
             CollisionBackend::Ipopt(_) => "ipopt",
+            CollisionBackend::Native(_) => "native",
         }
+    }
+
+    /// The solver, its options checked.
+    ///
+    /// # Errors
+    /// [`SolveError::InvalidOption`] for an invalid option.
+    pub fn solver(&self) -> Result<Box<dyn NlpSolver>, SolveError> {
+        Ok(match self {
+            CollisionBackend::Ipopt(options) => Box::new(IpoptSolver::new(options.clone())?),
+            CollisionBackend::Native(options) => {
+                Box::new(InteriorPointSolver::new(options.clone())?)
+            }
+        })
     }
 
     /// The Ipopt options, when this backend is Ipopt.
     pub fn ipopt_options(&self) -> Option<&IpoptOptions> {
         match self {
             CollisionBackend::Ipopt(options) => Some(options),
+            CollisionBackend::Native(_) => None,
         }
     }
 
@@ -39,6 +65,7 @@ impl CollisionBackend {
     pub fn ipopt_options_mut(&mut self) -> Option<&mut IpoptOptions> {
         match self {
             CollisionBackend::Ipopt(options) => Some(options),
+            CollisionBackend::Native(_) => None,
         }
     }
 
@@ -46,6 +73,49 @@ impl CollisionBackend {
     pub fn max_iterations(&self) -> usize {
         match self {
             CollisionBackend::Ipopt(options) => options.max_iterations,
+            CollisionBackend::Native(options) => options.max_iterations,
+        }
+    }
+
+    /// Sets the iteration limit of one solve.
+    pub fn set_max_iterations(&mut self, max_iterations: usize) {
+        match self {
+            CollisionBackend::Ipopt(options) => options.max_iterations = max_iterations,
+            CollisionBackend::Native(options) => options.max_iterations = max_iterations,
+        }
+    }
+
+    /// The convergence tolerance.
+    pub fn tolerance(&self) -> f64 {
+        match self {
+            CollisionBackend::Ipopt(options) => options.tolerance,
+            CollisionBackend::Native(options) => options.tolerance,
+        }
+    }
+
+    /// Sets the convergence tolerance.
+    pub fn set_tolerance(&mut self, tolerance: f64) {
+        match self {
+            CollisionBackend::Ipopt(options) => options.tolerance = tolerance,
+            CollisionBackend::Native(options) => options.tolerance = tolerance,
+        }
+    }
+
+    /// Sets the time limit of one solve (s): Ipopt's CPU time, the native solver's wall time.
+    pub fn set_max_seconds(&mut self, seconds: f64) {
+        match self {
+            CollisionBackend::Ipopt(options) => options.max_cpu_seconds = Some(seconds),
+            CollisionBackend::Native(options) => options.max_seconds = Some(seconds),
+        }
+    }
+
+    /// Native options for problem (13): tolerance 1e-8 as Ipopt's, 1000 iterations at most.
+    pub fn default_native() -> InteriorPointOptions {
+        InteriorPointOptions {
+            tolerance: 1e-8,
+            max_iterations: 1000,
+            mu_min: 1e-9,
+            ..InteriorPointOptions::default()
         }
     }
 

@@ -18,7 +18,6 @@ use std::time::Instant;
 use crate::nlp::{NlpSolver, NoMonitor, SolveMonitor};
 use crate::path::GeometricPath;
 use crate::robot::RobotModel;
-use crate::solvers::ipopt::IpoptSolver;
 use crate::topp::{check_times, FreeSpaceProblem, FreeSpaceSolution, Limits};
 
 use super::at_rest::{split_at_rest, AtRestSplit};
@@ -28,7 +27,7 @@ use super::error::CollisionError;
 use super::intervals::CriticalRanges;
 use super::rounds::RoundsOutcome;
 use super::scene::CollisionScene;
-use super::settings::{CollisionBackend, CollisionSettings};
+use super::settings::CollisionSettings;
 use super::solution::{CollisionSolution, CollisionStatus};
 use super::start::StartTiming;
 use super::strategies::{solve_from_starts, Answers};
@@ -47,11 +46,9 @@ pub fn solve_collision(
     scene: &CollisionScene,
     settings: &CollisionSettings,
 ) -> Result<CollisionSolution, CollisionError> {
-    let solver = match &settings.backend {
-        CollisionBackend::Ipopt(options) => IpoptSolver::new(options.clone())?,
-    };
+    let solver = settings.backend.solver()?;
     solve_collision_with(
-        &solver,
+        solver.as_ref(),
         model,
         path,
         limits,

@@ -530,6 +530,20 @@ pub struct SolverEntry {
     /// collision solves, `"mumps"` for a free-space solve by Ipopt.
     #[serde(default)]
     pub linear_solver: Option<LinearSolverEntry>,
+    /// The solver of the collision problems (13): `"ipopt"` or `"native"` (toppath's own
+    /// interior-point method, BENCHMARKS.md §13). Default `"ipopt"`.
+    #[serde(default)]
+    pub backend: Option<BackendEntry>,
+}
+
+/// `solver.backend`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum BackendEntry {
+    /// Ipopt.
+    Ipopt,
+    /// toppath's interior-point method.
+    Native,
 }
 
 /// `solver.linear_solver`.

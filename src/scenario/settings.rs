@@ -3,7 +3,7 @@
 //! setters (values from a caller, [`ScenarioError::InvalidValue`]) use.
 
 use super::{Scenario, ScenarioError};
-use crate::collision::CollisionSettings;
+use crate::collision::{CollisionBackend, CollisionSettings};
 use crate::solvers::ipopt::IpoptOptions;
 use crate::topp::{FreeSpaceBackend, FreeSpaceSettings, GridSpec};
 
@@ -189,7 +189,18 @@ impl Scenario {
         for options in ipopt_options(&mut self.collision, &mut self.free_space) {
             options.max_iterations = m;
         }
+        self.collision.backend.set_max_iterations(m);
         Ok(())
+    }
+
+    /// Sets the solver of the collision problems (13) (the file's `solver.backend`), keeping
+    /// the scenario's iteration limit, tolerance and time limit.
+    pub fn set_collision_backend(&mut self, mut backend: CollisionBackend) {
+        let old = &self.collision.backend;
+        backend.set_max_iterations(old.max_iterations());
+        backend.set_tolerance(old.tolerance());
+        backend.set_max_seconds(self.collision.work_limit.max_seconds);
+        self.collision.backend = backend;
     }
 
     /// Sets the backend of the free-space problems (5) of the robots without collision pairs

@@ -11,11 +11,8 @@ use super::progress::{Phase, ProgressEvent};
 use super::resolve::ObstacleSource;
 use super::result::{RobotResult, RobotStatus, ScenarioResult};
 use super::Scenario;
-use crate::collision::{
-    solve_collision_prepared, CollisionBackend, CollisionScene, CollisionStatus,
-};
+use crate::collision::{solve_collision_prepared, CollisionScene, CollisionStatus};
 use crate::nlp::{Control, IterationRecord};
-use crate::solvers::ipopt::IpoptSolver;
 use crate::topp::{FreeSpaceProblem, FreeSpaceSolution, Timing};
 
 type R<T> = Result<T, ScenarioError>;
@@ -268,11 +265,11 @@ impl Scenario {
             robot: name.clone(),
             phase: Phase::CollisionSolve,
         });
-        let solver = match &self.collision.backend {
-            CollisionBackend::Ipopt(options) => {
-                IpoptSolver::new(options.clone()).map_err(|e| self.solver_error(r, e))?
-            }
-        };
+        let solver = self
+            .collision
+            .backend
+            .solver()
+            .map_err(|e| self.solver_error(r, e))?;
         let mut round = 0;
         let mut monitor = |record: &IterationRecord| {
             if record.iteration == 0 {
@@ -286,7 +283,7 @@ impl Scenario {
             Control::Continue
         };
         let solution = solve_collision_prepared(
-            &solver,
+            solver.as_ref(),
             problem,
             free,
             &scene,

@@ -2,5 +2,6 @@
 //! ([`clarabel`]) takes a [`clarabel::ConicProblem`]. Problem code never sees their own types.
 
 pub mod clarabel;
+pub mod interior_point;
 pub mod ipopt;
 pub mod kkt;

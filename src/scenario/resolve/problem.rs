@@ -3,8 +3,10 @@
 
 use super::obstacle::ObstacleSpec;
 use super::{list, Resolver, R};
-use crate::collision::CollisionSettings;
-use crate::scenario::file::{LinearSolverEntry, PairEntry, ProblemEntry, SolverEntry};
+use crate::collision::{CollisionBackend, CollisionSettings};
+use crate::scenario::file::{
+    BackendEntry, LinearSolverEntry, PairEntry, ProblemEntry, SolverEntry,
+};
 use crate::scenario::settings::{check, ipopt_options};
 use crate::scenario::{ScenarioRobot, ScenarioSetting};
 use crate::solvers::ipopt::LinearSolver;
@@ -101,6 +103,9 @@ impl Resolver<'_> {
         collision: &mut CollisionSettings,
         free_space: &mut FreeSpaceSettings,
     ) -> R<()> {
+        if s.backend == Some(BackendEntry::Native) {
+            collision.backend = CollisionBackend::native();
+        }
         if let Some(m) = s.max_iterations {
             let m = self.setting(
                 ScenarioSetting::MaxIterations,
@@ -109,21 +114,21 @@ impl Resolver<'_> {
             for options in ipopt_options(collision, free_space) {
                 options.max_iterations = m;
             }
+            collision.backend.set_max_iterations(m);
         }
         if let Some(t) = s.tolerance {
             let t = self.positive("solver.tolerance", t, "tolerance")?;
             for options in ipopt_options(collision, free_space) {
                 options.tolerance = t;
             }
+            collision.backend.set_tolerance(t);
         }
         if let Some(seconds) = s.max_seconds {
             let seconds = self.positive("solver.max_seconds", seconds, "time limit")?;
             collision.work_limit.max_seconds = seconds;
         }
         let max_seconds = collision.work_limit.max_seconds;
-        if let Some(options) = collision.backend.ipopt_options_mut() {
-            options.max_cpu_seconds = Some(max_seconds);
-        }
+        collision.backend.set_max_seconds(max_seconds);
         if let Some(solver) = s.linear_solver {
             let solver = match solver {
                 LinearSolverEntry::Mumps => LinearSolver::Mumps,

@@ -1,0 +1,228 @@
+//! The native interior-point solver (src/solvers/interior_point.rs) on the NLP test problems,
+//! against their literature optima and Ipopt's solutions.
+
+use toppath::nlp::test_problems::{
+    double_integrator, double_integrator_optimum, extended_rosenbrock, hs040, hs071,
+    pendulum_swing_up, HS071_OPTIMUM,
+};
+use toppath::nlp::{Nlp, NlpSolver, SolveStatus};
+use toppath::solvers::interior_point::{InteriorPointOptions, InteriorPointSolver};
+use toppath::solvers::ipopt::{IpoptOptions, IpoptSolver};
+
+fn problems() -> Vec<(&'static str, Nlp, Option<f64>)> {
+    vec![
+        ("hs071", hs071(), Some(HS071_OPTIMUM)),
+        ("hs040", hs040(), None),
+        ("extended_rosenbrock 50", extended_rosenbrock(50), Some(0.0)),
+        (
+            "double_integrator 40",
+            double_integrator(40),
+            Some(double_integrator_optimum(40)),
+        ),
+        ("pendulum_swing_up 30", pendulum_swing_up(30), None),
+    ]
+}
+
+#[test]
+fn native_reaches_ipopts_optima_on_the_test_problems() {
+    let native = InteriorPointSolver::new(InteriorPointOptions::default()).unwrap();
+    let ipopt = IpoptSolver::new(IpoptOptions::default()).unwrap();
+    for (name, nlp, optimum) in problems() {
+        let ours = native.solve(&nlp).unwrap();
+        let reference = ipopt.solve(&nlp).unwrap();
+        println!(
+            "{name}: native {:?} ({}) {} it f = {:.12e}; Ipopt {} it f = {:.12e}",
+            ours.status,
+            ours.backend_status.name,
+            ours.iterations,
+            ours.objective,
+            reference.iterations,
+            reference.objective
+        );
+        assert_eq!(ours.status, SolveStatus::Optimal, "{name}");
+        let scale = reference.objective.abs().max(1.0);
+        assert!(
+            (ours.objective - reference.objective).abs() <= 1e-6 * scale,
+            "{name}: {} against Ipopt's {}",
+            ours.objective,
+            reference.objective
+        );
+        if let Some(f) = optimum {
+            assert!(
+                (ours.objective - f).abs() <= 1e-6 * f.abs().max(1.0),
+                "{name}"
+            );
+        }
+    }
+}
+
+#[test]
+fn native_solves_in_two_threads_agree_with_the_serial_one() {
+    // Pure Rust, no global lock: the same problem solved in two threads at once gives the
+    // serial result bit for bit.
+    let serial = InteriorPointSolver::new(InteriorPointOptions::default())
+        .unwrap()
+        .solve(&pendulum_swing_up(30))
+        .unwrap();
+    let handles: Vec<_> = (0..2)
+        .map(|_| {
+            std::thread::spawn(|| {
+                InteriorPointSolver::new(InteriorPointOptions::default())
+                    .unwrap()
+                    .solve(&pendulum_swing_up(30))
+                    .unwrap()
+            })
+        })
+        .collect();
+    for h in handles {
+        let threaded = h.join().unwrap();
+        assert_eq!(threaded.x, serial.x);
+        assert_eq!(threaded.iterations, serial.iterations);
+    }
+}
+
+#[test]
+fn invalid_options_are_refused_by_name() {
+    for (options, name) in [
+        (
+            InteriorPointOptions {
+                tolerance: 0.0,
+                ..Default::default()
+            },
+            "tolerance",
+        ),
+        (
+            InteriorPointOptions {
+                max_iterations: 0,
+                ..Default::default()
+            },
+            "max_iterations",
+        ),
+        (
+            InteriorPointOptions {
+                mu_min: 1.0,
+                ..Default::default()
+            },
+            "mu_min",
+        ),
+        (
+            InteriorPointOptions {
+                bound_push: 0.7,
+                ..Default::default()
+            },
+            "bound_push",
+        ),
+    ] {
+        let e = InteriorPointSolver::new(options).unwrap_err();
+        assert!(e.to_string().contains(name), "{e}");
+    }
+}
+
+mod collision {
+    use toppath::collision::{solve_collision, CollisionBackend, CollisionSettings};
+    use toppath::experiments::{box_conveyor, two_robots};
+
+    fn same_motion(
+        case: &str,
+        ipopt: &toppath::collision::CollisionSolution,
+        native: &toppath::collision::CollisionSolution,
+    ) {
+        assert!(ipopt.is_certified(), "{case}: Ipopt certified");
+        assert!(
+            native.is_certified(),
+            "{case}: native certified ({:?})",
+            native.status
+        );
+        assert!(
+            (native.duration - ipopt.duration).abs() <= 1e-6 * ipopt.duration,
+            "{case}: T {} against Ipopt's {}",
+            native.duration,
+            ipopt.duration
+        );
+    }
+
+    #[test]
+    fn box_conveyor_row_1_is_certified_with_ipopts_t() {
+        let model = box_conveyor::robot().unwrap();
+        let path = box_conveyor::path();
+        let limits = box_conveyor::limits(&model);
+        let scene = box_conveyor::scene(&model).unwrap();
+        let run = |backend| {
+            let settings = CollisionSettings {
+                gamma_t: 1.0,
+                backend,
+                ..CollisionSettings::default()
+            };
+            solve_collision(&model, &path, &limits, &scene, &settings).unwrap()
+        };
+        same_motion(
+            "box_conveyor",
+            &run(CollisionBackend::ipopt()),
+            &run(CollisionBackend::native()),
+        );
+    }
+
+    #[test]
+    fn two_robots_b_is_certified_with_ipopts_t() {
+        let variant = two_robots::Variant {
+            priority: two_robots::Robot::A,
+            use_intervals: true,
+        };
+        let run = |backend| {
+            let settings = CollisionSettings {
+                backend,
+                ..two_robots::collision_settings(&variant)
+            };
+            two_robots::solve_variant(variant, &settings)
+                .unwrap()
+                .solution
+        };
+        same_motion(
+            "two_robots B",
+            &run(CollisionBackend::ipopt()),
+            &run(CollisionBackend::native()),
+        );
+    }
+}
+
+#[test]
+fn scenario_file_and_cli_choose_the_native_solver() {
+    use std::path::Path;
+    use std::process::Command;
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let file = root.join("scenarios/box_conveyor.toml");
+    let text = std::fs::read_to_string(&file).unwrap();
+    let solve = |extra: &str| {
+        let s = toppath::scenario::Scenario::from_str(
+            &format!("{text}\n[solver]\n{extra}\n"),
+            &root.join("scenarios"),
+            "box_conveyor.toml",
+        )
+        .unwrap();
+        let name = s.collision_settings().backend.name();
+        let result = s.solve(&mut |_| {}).unwrap();
+        assert!(result.is_certified(), "{name}");
+        (name, result.robots[0].duration)
+    };
+    let (ipopt, t_ipopt) = solve("");
+    let (native, t_native) = solve("backend = \"native\"\nmax_iterations = 900");
+    assert_eq!((ipopt, native), ("ipopt", "native"));
+    assert!(
+        (t_native - t_ipopt).abs() <= 1e-6 * t_ipopt,
+        "{t_native} vs {t_ipopt}"
+    );
+    // the CLI's --solver overrides the file
+    let out = std::env::temp_dir().join(format!("toppath-native-cli-{}", std::process::id()));
+    let status = Command::new(env!("CARGO_BIN_EXE_toppath"))
+        .args(["solve", "--quiet", "--solver", "native", "-o"])
+        .arg(&out)
+        .arg(&file)
+        .status()
+        .unwrap();
+    assert!(status.success());
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("result.json")).unwrap()).unwrap();
+    let t = json["robots"][0]["T"].as_f64().unwrap();
+    assert!((t - t_ipopt).abs() <= 1e-6 * t_ipopt, "CLI native T {t}");
+    let _ = std::fs::remove_dir_all(&out);
+}
