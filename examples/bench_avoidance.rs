@@ -8,7 +8,8 @@
 //! exit code 1 when one does.
 //!
 //! `cargo run --release --example bench_avoidance -- [--cases N (240)] [--seed S (2013)]
-//! [--linear-solver mumps|ldlt]` (Ipopt's linear solver, MUMPS by default)
+//! [--linear-solver mumps|ldlt] [--backend ipopt|native]` (the collision solver: Ipopt with
+//! the given linear solver, the LDLᵀ by default, or the native interior-point method)
 
 use std::collections::BTreeMap;
 use std::process::ExitCode;
@@ -20,18 +21,19 @@ use support::{loadavg, machine, median, parse_value};
 #[path = "../tests/support/avoidance_cases.rs"]
 mod avoidance_cases;
 use avoidance_cases::{status_name, Outcome, Suite};
-use toppath::collision::CollisionStatus;
+use toppath::collision::{CollisionBackend, CollisionStatus};
 use toppath::solvers::ipopt::LinearSolver;
 
-const USAGE: &str =
-    "bench_avoidance [--cases N (240)] [--seed S (2013)] [--linear-solver mumps|ldlt (mumps)]";
+const USAGE: &str = "bench_avoidance [--cases N (240)] [--seed S (2013)] \
+                     [--linear-solver mumps|ldlt (ldlt)] [--backend ipopt|native (ipopt)]";
 
 fn main() -> ExitCode {
     support::main_with(run)
 }
 
 fn run() -> Result<ExitCode, String> {
-    let (mut cases, mut seed, mut linear_solver) = (240_usize, 2013_u64, LinearSolver::Mumps);
+    let (mut cases, mut seed, mut linear_solver) = (240_usize, 2013_u64, LinearSolver::Ldlt);
+    let mut native = false;
     let mut args = std::env::args().skip(1);
     while let Some(flag) = args.next() {
         let value = args
@@ -47,6 +49,13 @@ fn run() -> Result<ExitCode, String> {
                     _ => return Err(format!("--linear-solver {value}: mumps or ldlt")),
                 }
             }
+            "--backend" => {
+                native = match value.as_str() {
+                    "ipopt" => false,
+                    "native" => true,
+                    _ => return Err(format!("--backend {value}: ipopt or native")),
+                }
+            }
             _ => return Err(format!("unknown argument '{flag}' (usage: {USAGE})")),
         }
     }
@@ -56,10 +65,13 @@ fn run() -> Result<ExitCode, String> {
         loadavg()
     );
     let mut suite = Suite::new();
-    if let Some(options) = suite.settings.backend.ipopt_options_mut() {
+    if native {
+        suite.settings.backend = CollisionBackend::native();
+        println!("collision solver: native");
+    } else if let Some(options) = suite.settings.backend.ipopt_options_mut() {
         options.linear_solver = linear_solver;
+        println!("collision solver: Ipopt, linear solver {linear_solver:?}");
     }
-    println!("Ipopt's linear solver: {linear_solver:?}");
     let outcomes: Vec<Outcome> = (0..cases).map(|i| suite.run(suite.case(seed, i))).collect();
     let mut counts: BTreeMap<(String, String), usize> = BTreeMap::new();
     for o in &outcomes {

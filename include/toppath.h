@@ -160,6 +160,32 @@ typedef int32_t ToppathStatus;
 #endif // __cplusplus
 
 /**
+ * The solver of the collision problems, for `toppath_set_solver` (which takes its value as
+ * an `int32_t`).
+ */
+enum ToppathSolver
+#if defined(__cplusplus) || __STDC_VERSION__ >= 202311L
+  : int32_t
+#endif // defined(__cplusplus) || __STDC_VERSION__ >= 202311L
+ {
+  /**
+   * Ipopt (with toppath's LDLᵀ as its linear solver unless the file says otherwise).
+   */
+  TOPPATH_SOLVER_IPOPT = 0,
+  /**
+   * toppath's native interior-point method.
+   */
+  TOPPATH_SOLVER_NATIVE = 1,
+};
+#ifndef __cplusplus
+#if __STDC_VERSION__ >= 202311L
+typedef enum ToppathSolver ToppathSolver;
+#else
+typedef int32_t ToppathSolver;
+#endif // __STDC_VERSION__ >= 202311L
+#endif // __cplusplus
+
+/**
  * An opaque handle: a validated scenario, its options and the result of its last solve.
  * Create it with `toppath_problem_from_file` or `toppath_problem_from_string`, free it with
  * `toppath_problem_destroy`.
@@ -278,6 +304,19 @@ ToppathCode toppath_set_max_iterations(struct ToppathProblem *problem, size_t ma
  * `problem` is NULL or a live handle.
  */
 ToppathCode toppath_set_print_level(struct ToppathProblem *problem, int print_level);
+
+/**
+ * Sets the solver of the collision problems (the file's `solver.backend`):
+ * `TOPPATH_SOLVER_IPOPT` or `TOPPATH_SOLVER_NATIVE` (toppath's interior-point method), keeping
+ * the iteration and time limits. Discards earlier results.
+ *
+ * Returns `TOPPATH_CODE_OK`, `TOPPATH_CODE_INVALID_ARGUMENT` (another value),
+ * `TOPPATH_CODE_NULL_POINTER`.
+ *
+ * # Safety
+ * `problem` is NULL or a live handle.
+ */
+ToppathCode toppath_set_solver(struct ToppathProblem *problem, int32_t solver);
 
 /**
  * Solves every robot in priority order (free space, or Algorithm I against its obstacles)

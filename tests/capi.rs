@@ -344,6 +344,12 @@ fn options_are_validated_and_applied_and_discard_results() {
             "toppath_set_print_level",
             "between 0 and 12",
         );
+        assert_fails(
+            toppath_set_solver(h.0, 2),
+            invalid,
+            "toppath_set_solver",
+            "TOPPATH_SOLVER_NATIVE",
+        );
     }
     // Nothing changed: the solve is that of the file (N = 20).
     solve(&h);

@@ -226,3 +226,32 @@ fn scenario_file_and_cli_choose_the_native_solver() {
     assert!((t - t_ipopt).abs() <= 1e-6 * t_ipopt, "CLI native T {t}");
     let _ = std::fs::remove_dir_all(&out);
 }
+
+#[test]
+fn the_c_api_chooses_the_native_solver() {
+    use std::ffi::CString;
+    use toppath::capi::*;
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let path = CString::new(root.join("scenarios/box_conveyor.toml").to_str().unwrap()).unwrap();
+    unsafe {
+        let mut t = [0.0; 2];
+        for (k, solver) in [ToppathSolver::Ipopt, ToppathSolver::Native]
+            .iter()
+            .enumerate()
+        {
+            let mut problem = std::ptr::null_mut();
+            assert_eq!(
+                toppath_problem_from_file(path.as_ptr(), &mut problem),
+                ToppathCode::Ok
+            );
+            assert_eq!(toppath_set_solver(problem, *solver as i32), ToppathCode::Ok);
+            assert_eq!(toppath_solve(problem), ToppathCode::Ok);
+            assert_eq!(
+                toppath_robot_duration(problem, 0, &mut t[k]),
+                ToppathCode::Ok
+            );
+            toppath_problem_destroy(problem);
+        }
+        assert!((t[1] - t[0]).abs() <= 1e-6 * t[0], "{t:?}");
+    }
+}

@@ -194,3 +194,14 @@ mod tests {
         assert_eq!(ToppathStatus::from_i32(7), None);
     }
 }
+
+/// The solver of the collision problems, for `toppath_set_solver` (which takes its value as
+/// an `int32_t`).
+#[repr(i32)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum ToppathSolver {
+    /// Ipopt (with toppath's LDLᵀ as its linear solver unless the file says otherwise).
+    Ipopt = 0,
+    /// toppath's native interior-point method.
+    Native = 1,
+}

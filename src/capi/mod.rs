@@ -70,7 +70,7 @@ mod errors;
 
 use std::ffi::{c_char, CStr};
 
-pub use codes::{ToppathCode, ToppathStatus};
+pub use codes::{ToppathCode, ToppathSolver, ToppathStatus};
 pub use errors::*;
 pub use handle::*;
 use last_error::CapiError;

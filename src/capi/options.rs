@@ -6,7 +6,7 @@ use std::ffi::c_int;
 
 use super::last_error::guard;
 use super::problem::ScenarioOption;
-use super::{problem_mut, ToppathCode, ToppathProblem};
+use super::{problem_mut, ToppathCode, ToppathProblem, ToppathSolver};
 
 /// Sets a scenario option (the shared body of the setters).
 ///
@@ -123,4 +123,35 @@ pub unsafe extern "C" fn toppath_set_print_level(
 ) -> ToppathCode {
     let option = ScenarioOption::PrintLevel(i64::from(print_level));
     set_option("toppath_set_print_level", problem, option)
+}
+
+/// Sets the solver of the collision problems (the file's `solver.backend`):
+/// `TOPPATH_SOLVER_IPOPT` or `TOPPATH_SOLVER_NATIVE` (toppath's interior-point method), keeping
+/// the iteration and time limits. Discards earlier results.
+///
+/// Returns `TOPPATH_CODE_OK`, `TOPPATH_CODE_INVALID_ARGUMENT` (another value),
+/// `TOPPATH_CODE_NULL_POINTER`.
+///
+/// # Safety
+/// `problem` is NULL or a live handle.
+#[no_mangle]
+pub unsafe extern "C" fn toppath_set_solver(
+    problem: *mut ToppathProblem,
+    solver: i32,
+) -> ToppathCode {
+    guard("toppath_set_solver", || {
+        let backend = match solver {
+            s if s == ToppathSolver::Ipopt as i32 => ToppathSolver::Ipopt,
+            s if s == ToppathSolver::Native as i32 => ToppathSolver::Native,
+            other => {
+                return Err(super::last_error::CapiError::new(
+                    ToppathCode::InvalidArgument,
+                    format!(
+                        "solver {other}: give TOPPATH_SOLVER_IPOPT (0) or TOPPATH_SOLVER_NATIVE (1)"
+                    ),
+                ))
+            }
+        };
+        problem_mut(problem)?.set_option(ScenarioOption::Solver(backend))
+    })
 }

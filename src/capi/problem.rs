@@ -34,6 +34,8 @@ pub(crate) enum ScenarioOption {
     MaxIterations(usize),
     /// `solver.print_level`.
     PrintLevel(i64),
+    /// `solver.backend`.
+    Solver(super::ToppathSolver),
 }
 
 /// Where the last solve stands.
@@ -87,6 +89,13 @@ impl Problem {
             ScenarioOption::GammaE(v) => s.set_gamma_e(v),
             ScenarioOption::MaxIterations(m) => s.set_max_iterations(m),
             ScenarioOption::PrintLevel(l) => s.set_print_level(l),
+            ScenarioOption::Solver(solver) => {
+                s.set_collision_backend(match solver {
+                    super::ToppathSolver::Ipopt => crate::collision::CollisionBackend::ipopt(),
+                    super::ToppathSolver::Native => crate::collision::CollisionBackend::native(),
+                });
+                Ok(())
+            }
         }
         .map_err(|e| CapiError::new(ToppathCode::InvalidArgument, e.to_string()))?;
         self.state = SolveState::NotSolved;

@@ -6,7 +6,7 @@ use std::collections::HashMap;
 use std::sync::Arc;
 
 use crate::geometry::separating_duals_placed;
-use crate::nlp::{NlpSolver, SolveMonitor, StartPoint};
+use crate::nlp::{NlpSolver, SolveMonitor, SolveStatus, StartPoint};
 use crate::spatial::Pose;
 use crate::topp::{check_times, FreeSpaceProblem, Timing, ToppError};
 
@@ -38,6 +38,9 @@ const PROGRESS: f64 = 1e-6;
 
 /// After this many rounds in a row without progress, the rounds from this start end.
 const STALLED_ROUNDS: usize = 2;
+
+/// A round's motion longer than this many times its start's is a failed round (not checked).
+const MAX_SLOWDOWN: f64 = 100.0;
 
 /// The last `(λ, μ)` of each constraint.
 type NodeDuals = HashMap<ConstraintKey, (Vec<f64>, Vec<f64>)>;
@@ -78,6 +81,7 @@ pub(crate) fn solve_rounds(
     let mut state = RoundState::new(problem, scene, settings, intervals, start_delay)?;
     // The best worst margin so far and the rounds since it last improved.
     let (mut best_margin, mut stalled) = (f64::NEG_INFINITY, 0);
+    let start_duration = start.duration();
     let mut outcome = RoundsOutcome {
         status: CollisionStatus::NotCertified,
         message: format!("not certified after {} rounds", settings.max_rounds),
@@ -111,6 +115,27 @@ pub(crate) fn solve_rounds(
             outcome.scan = None;
             return Ok(outcome);
         };
+        // A motion far slower than the clear start it began from is no candidate, and checking
+        // it at the controller rate would take without bound (a speed near zero somewhere
+        // makes T arbitrarily long): the round failed.
+        let duration = timing.duration();
+        if duration.is_nan() || duration > MAX_SLOWDOWN * start_duration {
+            outcome.rounds.push(report);
+            let status = if solution.status.is_success() {
+                SolveStatus::NumericalFailure
+            } else {
+                solution.status
+            };
+            outcome.status = CollisionStatus::SolverFailed(status);
+            outcome.message = format!(
+                "{} returned a motion of T = {:.3e} s, more than {MAX_SLOWDOWN}x the start's \
+                 {start_duration:.3} s; not checked",
+                solver.name(),
+                timing.duration()
+            );
+            outcome.scan = None;
+            return Ok(outcome);
+        }
         state.record_duals(&constraints, &nlp, &solution.x);
         let times = check_times(&timing, &settings.free_space.check);
         let scan = scan_clearance(problem.model(), problem.path(), &timing, scene, &times)?;

@@ -706,6 +706,7 @@ fn iterate(
     s.g = g;
     s.derivatives()?;
     let mut kkt = Kkt::new(s).map_err(|_| Stop::Done(SolveStatus::BackendError, "kkt"))?;
+    initial_multipliers(s, &mut kkt);
     let mut mu = options.mu_init;
     let mut c = vec![0.0; m];
     s.residual_into(&s.w, &s.g, &mut c);
@@ -992,6 +993,42 @@ fn newton_step(s: &mut State<'_>, kkt: &mut Kkt, mu: f64, c: &[f64]) -> Result<N
         grad_phi,
         rhs_w,
     })
+}
+
+/// Ipopt's least-squares start of the constraint multipliers: `y` of
+/// `[I Aᵀ; A 0] (d, y) = (−(∇f − z_L + z_U), 0)`, kept only when `‖y‖∞ ≤ 1000` (Ipopt's
+/// `constr_mult_init_max`; otherwise `y = 0`).
+fn initial_multipliers(s: &mut State<'_>, kkt: &mut Kkt) {
+    let (n, nw, m) = (s.n, s.nw(), s.m);
+    if m == 0 {
+        return;
+    }
+    let hess = vec![0.0; kkt.hess_end];
+    kkt.fill(s, &hess, &vec![1.0; nw]);
+    kkt.values[kkt.slack_end..].fill(0.0);
+    let started = Instant::now();
+    let factored = kkt.factor.factor(&kkt.values);
+    record_kkt(&mut s.timing.linear_factorizations, started);
+    if factored.is_err() {
+        return;
+    }
+    let mut rhs: Vec<f64> = (0..nw)
+        .map(|k| {
+            let gf = if k < n { s.grad[k] } else { 0.0 };
+            if k < n && s.fixed[k] {
+                0.0
+            } else {
+                -(gf - s.zl[k] + s.zu[k])
+            }
+        })
+        .collect();
+    rhs.extend(std::iter::repeat_n(0.0, m));
+    if kkt.factor.solve(&mut rhs).is_ok() {
+        let y = &rhs[nw..];
+        if y.iter().all(|v| v.is_finite()) && inf_norm(y) <= 1e3 {
+            s.y.copy_from_slice(y);
+        }
+    }
 }
 
 fn record_kkt(slot: &mut CallbackTime, started: Instant) {

@@ -281,12 +281,8 @@ impl Suite {
                 settings,
             )
         };
-        if let (Some(options), Some(suite)) = (
-            settings.backend.ipopt_options_mut(),
-            self.settings.backend.ipopt_options(),
-        ) {
-            options.linear_solver = suite.linear_solver;
-        }
+        // The suite's collision solver for every kind (two-robot cases bring their settings).
+        settings.backend = self.settings.backend.clone();
         let limits = Limits::from_model(&model);
         let started = Instant::now();
         let solved = solve_collision(&model, &path, &limits, &scene, &settings);
