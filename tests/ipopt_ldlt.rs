@@ -4,10 +4,7 @@
 
 use toppath::collision::{solve_collision, CollisionSettings};
 use toppath::experiments::{box_conveyor, two_robots};
-use toppath::nlp::test_problems::{
-    double_integrator, double_integrator_optimum, extended_rosenbrock, hs040, hs071,
-    pendulum_swing_up, HS071_OPTIMUM,
-};
+use toppath::nlp::test_problems::small_set;
 use toppath::nlp::{Nlp, NlpSolution, NlpSolver, SolveStatus};
 use toppath::solvers::ipopt::{IpoptOptions, IpoptSolver, LinearSolver};
 
@@ -23,18 +20,7 @@ fn solve(nlp: &Nlp, linear_solver: LinearSolver) -> NlpSolution {
 
 #[test]
 fn test_problems_reach_the_same_optima_as_with_mumps() {
-    let problems: Vec<(&str, Nlp, Option<f64>)> = vec![
-        ("hs071", hs071(), Some(HS071_OPTIMUM)),
-        ("hs040", hs040(), None),
-        ("extended_rosenbrock 50", extended_rosenbrock(50), Some(0.0)),
-        (
-            "double_integrator 40",
-            double_integrator(40),
-            Some(double_integrator_optimum(40)),
-        ),
-        ("pendulum_swing_up 30", pendulum_swing_up(30), None),
-    ];
-    for (name, nlp, optimum) in problems {
+    for (name, nlp, optimum) in small_set() {
         let mumps = solve(&nlp, LinearSolver::Mumps);
         let ldlt = solve(&nlp, LinearSolver::Ldlt);
         assert_eq!(mumps.status, SolveStatus::Optimal, "{name}: MUMPS");

@@ -1,33 +1,16 @@
 //! The native interior-point solver (src/solvers/interior_point.rs) on the NLP test problems,
 //! against their literature optima and Ipopt's solutions.
 
-use toppath::nlp::test_problems::{
-    double_integrator, double_integrator_optimum, extended_rosenbrock, hs040, hs071,
-    pendulum_swing_up, HS071_OPTIMUM,
-};
-use toppath::nlp::{Nlp, NlpSolver, SolveStatus};
+use toppath::nlp::test_problems::{pendulum_swing_up, small_set};
+use toppath::nlp::{NlpSolver, SolveStatus};
 use toppath::solvers::interior_point::{InteriorPointOptions, InteriorPointSolver};
 use toppath::solvers::ipopt::{IpoptOptions, IpoptSolver};
-
-fn problems() -> Vec<(&'static str, Nlp, Option<f64>)> {
-    vec![
-        ("hs071", hs071(), Some(HS071_OPTIMUM)),
-        ("hs040", hs040(), None),
-        ("extended_rosenbrock 50", extended_rosenbrock(50), Some(0.0)),
-        (
-            "double_integrator 40",
-            double_integrator(40),
-            Some(double_integrator_optimum(40)),
-        ),
-        ("pendulum_swing_up 30", pendulum_swing_up(30), None),
-    ]
-}
 
 #[test]
 fn native_reaches_ipopts_optima_on_the_test_problems() {
     let native = InteriorPointSolver::new(InteriorPointOptions::default()).unwrap();
     let ipopt = IpoptSolver::new(IpoptOptions::default()).unwrap();
-    for (name, nlp, optimum) in problems() {
+    for (name, nlp, optimum) in small_set() {
         let ours = native.solve(&nlp).unwrap();
         let reference = ipopt.solve(&nlp).unwrap();
         println!(

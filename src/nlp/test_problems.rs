@@ -337,3 +337,24 @@ pub fn pendulum_swing_up(intervals: usize) -> Nlp {
     }
     b.build().expect("pendulum is well formed")
 }
+
+/// A problem of the set [`small_set`]: its name, the NLP and its known optimum (`None` where
+/// only a solver's value is known).
+pub type NamedProblem = (&'static str, Nlp, Option<f64>);
+
+/// The small problems above, for comparing solver backends on one list: HS071, HS040, the
+/// extended Rosenbrock function with 50 pairs, the double integrator on 40 intervals and the
+/// pendulum swing-up on 30.
+pub fn small_set() -> Vec<NamedProblem> {
+    vec![
+        ("hs071", hs071(), Some(HS071_OPTIMUM)),
+        ("hs040", hs040(), None),
+        ("extended_rosenbrock 50", extended_rosenbrock(50), Some(0.0)),
+        (
+            "double_integrator 40",
+            double_integrator(40),
+            Some(double_integrator_optimum(40)),
+        ),
+        ("pendulum_swing_up 30", pendulum_swing_up(30), None),
+    ]
+}

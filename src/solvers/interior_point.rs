@@ -893,14 +893,9 @@ impl NewtonStep {
     /// The largest primal and dual step sizes that keep a fraction `tau` of the distance to
     /// the bounds.
     fn fraction_to_boundary(&self, s: &State<'_>, tau: f64) -> (f64, f64) {
-        let (mut alpha_p, mut alpha_d): (f64, f64) = (1.0, 1.0);
+        let alpha_p = primal_fraction_to_boundary(s, &self.dw, tau);
+        let mut alpha_d: f64 = 1.0;
         for k in 0..s.nw() {
-            if s.lower[k].is_finite() && self.dw[k] < 0.0 {
-                alpha_p = alpha_p.min(-tau * (s.w[k] - s.lower[k]) / self.dw[k]);
-            }
-            if s.upper[k].is_finite() && self.dw[k] > 0.0 {
-                alpha_p = alpha_p.min(tau * (s.upper[k] - s.w[k]) / self.dw[k]);
-            }
             if self.dzl[k] < 0.0 {
                 alpha_d = alpha_d.min(-tau * s.zl[k] / self.dzl[k]);
             }
@@ -910,6 +905,21 @@ impl NewtonStep {
         }
         (alpha_p, alpha_d)
     }
+}
+
+/// The largest step `α ≤ 1` along `d` that keeps a fraction `tau` of every distance to a
+/// bound.
+fn primal_fraction_to_boundary(s: &State<'_>, d: &[f64], tau: f64) -> f64 {
+    let mut alpha: f64 = 1.0;
+    for k in 0..s.nw() {
+        if s.lower[k].is_finite() && d[k] < 0.0 {
+            alpha = alpha.min(-tau * (s.w[k] - s.lower[k]) / d[k]);
+        }
+        if s.upper[k].is_finite() && d[k] > 0.0 {
+            alpha = alpha.min(tau * (s.upper[k] - s.w[k]) / d[k]);
+        }
+    }
+    alpha
 }
 
 /// The average and the smallest complementarity product over the finite bounds.
@@ -1185,15 +1195,7 @@ fn second_order_correction(
         return Ok(None);
     }
     let d = &rhs[..nw];
-    let mut alpha: f64 = 1.0;
-    for k in 0..nw {
-        if s.lower[k].is_finite() && d[k] < 0.0 {
-            alpha = alpha.min(-step.tau * (s.w[k] - s.lower[k]) / d[k]);
-        }
-        if s.upper[k].is_finite() && d[k] > 0.0 {
-            alpha = alpha.min(step.tau * (s.upper[k] - s.w[k]) / d[k]);
-        }
-    }
+    let alpha = primal_fraction_to_boundary(s, d, step.tau);
     let w: Vec<f64> = (0..nw).map(|k| s.w[k] + alpha * d[k]).collect();
     let mut g = vec![0.0; m];
     let Ok(f) = s.values(&w[..n], &mut g) else {

@@ -18,7 +18,7 @@
 use nalgebra::{Matrix3, Vector3};
 
 use super::checks::size_scale;
-use super::convex_hull::{support, HullPlanes};
+use super::convex_hull::{covariance, support, HullPlanes};
 use super::{ConvexPolyhedron, REL_TOL};
 use crate::geometry::parry_bridge::ParryHull;
 use crate::geometry::GeometryError;
@@ -258,12 +258,5 @@ impl Cuts {
 
 /// The eigenvectors of the covariance of `points` (columns, orthonormal).
 fn principal_axes(points: &[Vector3<f64>]) -> Matrix3<f64> {
-    let n = points.len() as f64;
-    let c = points.iter().sum::<Vector3<f64>>() / n;
-    let mut cov = Matrix3::zeros();
-    for p in points {
-        let d = p - c;
-        cov += d * d.transpose();
-    }
-    cov.symmetric_eigen().eigenvectors
+    covariance(points).symmetric_eigen().eigenvectors
 }

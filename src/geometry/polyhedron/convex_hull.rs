@@ -107,6 +107,12 @@ pub(super) fn support(points: &[Vector3<f64>], n: &Vector3<f64>) -> f64 {
 /// Smallest singular value of the centred point cloud divided by `sqrt(n)` (m): the RMS
 /// thickness in the thinnest direction.
 fn point_thickness(points: &[Vector3<f64>]) -> f64 {
+    let eig = covariance(points).symmetric_eigenvalues();
+    eig.min().max(0.0).sqrt()
+}
+
+/// The covariance `Σ (p − c)(p − c)ᵀ / n` of the points about their centroid `c` (m²).
+pub(super) fn covariance(points: &[Vector3<f64>]) -> Matrix3<f64> {
     let n = points.len() as f64;
     let c = points.iter().sum::<Vector3<f64>>() / n;
     let mut cov = Matrix3::zeros();
@@ -114,6 +120,5 @@ fn point_thickness(points: &[Vector3<f64>]) -> f64 {
         let d = p - c;
         cov += d * d.transpose();
     }
-    let eig = (cov / n).symmetric_eigenvalues();
-    eig.min().max(0.0).sqrt()
+    cov / n
 }
