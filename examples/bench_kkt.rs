@@ -1,6 +1,7 @@
 //! The collision solvers side by side in one run: Ipopt with MUMPS (Debian's libipopt), Ipopt
 //! with toppath's sparse LDLᵀ registered as its MA27 (`LinearSolver::Ldlt`), and toppath's
-//! native interior-point method (`CollisionBackend::Native`, the same LDLᵀ), on Algorithm I's
+//! native interior-point method (`CollisionBackend::Native`, the same LDLᵀ), alone and with
+//! Ipopt as its fallback (`CollisionBackend::NativeThenIpopt`), on Algorithm I's
 //! collision solves of box_conveyor (Table I rows 1, 2 and 5) and two_robots B (priority A,
 //! intervals). Per case and linear solver: rounds, Ipopt iterations, the collision NLP time, its
 //! time per iteration split into the Newton systems' factorisations and solves (measured for
@@ -30,6 +31,7 @@ fn main() -> ExitCode {
 enum Solver {
     Ipopt(LinearSolver),
     Native,
+    NativeThenIpopt,
 }
 
 fn with_solver(mut settings: CollisionSettings, solver: Solver) -> CollisionSettings {
@@ -41,6 +43,7 @@ fn with_solver(mut settings: CollisionSettings, solver: Solver) -> CollisionSett
             }
         }
         Solver::Native => settings.backend = CollisionBackend::native(),
+        Solver::NativeThenIpopt => settings.backend = CollisionBackend::native_then_ipopt(),
     }
     settings
 }
@@ -65,6 +68,7 @@ fn run() -> Result<ExitCode, String> {
         ("Ipopt + MUMPS", Solver::Ipopt(LinearSolver::Mumps)),
         ("Ipopt + LDLᵀ", Solver::Ipopt(LinearSolver::Ldlt)),
         ("native + LDLᵀ", Solver::Native),
+        ("native, then Ipopt", Solver::NativeThenIpopt),
     ];
     for (name, gamma_t, gamma_e) in [
         ("box_conveyor row 1 (γ_t = 1)", 1.0, 0.0),

@@ -176,6 +176,10 @@ enum ToppathSolver
    * toppath's native interior-point method.
    */
   TOPPATH_SOLVER_NATIVE = 1,
+  /**
+   * The native method, and Ipopt for each solve it ends without a solution.
+   */
+  TOPPATH_SOLVER_NATIVE_THEN_IPOPT = 2,
 };
 #ifndef __cplusplus
 #if __STDC_VERSION__ >= 202311L
@@ -307,7 +311,8 @@ ToppathCode toppath_set_print_level(struct ToppathProblem *problem, int print_le
 
 /**
  * Sets the solver of the collision problems (the file's `solver.backend`):
- * `TOPPATH_SOLVER_IPOPT` or `TOPPATH_SOLVER_NATIVE` (toppath's interior-point method), keeping
+ * `TOPPATH_SOLVER_IPOPT`, `TOPPATH_SOLVER_NATIVE` (toppath's interior-point method) or
+ * `TOPPATH_SOLVER_NATIVE_THEN_IPOPT` (Ipopt where the native method fails), keeping
  * the iteration and time limits. Discards earlier results.
  *
  * Returns `TOPPATH_CODE_OK`, `TOPPATH_CODE_INVALID_ARGUMENT` (another value),

@@ -345,7 +345,7 @@ fn options_are_validated_and_applied_and_discard_results() {
             "between 0 and 12",
         );
         assert_fails(
-            toppath_set_solver(h.0, 2),
+            toppath_set_solver(h.0, 3),
             invalid,
             "toppath_set_solver",
             "TOPPATH_SOLVER_NATIVE",

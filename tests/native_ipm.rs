@@ -146,6 +146,34 @@ mod collision {
     }
 
     #[test]
+    fn with_the_ipopt_fallback_two_robots_b_takes_ipopts_path_where_native_fails() {
+        let variant = two_robots::Variant {
+            priority: two_robots::Robot::A,
+            use_intervals: true,
+        };
+        let run = |backend| {
+            let settings = CollisionSettings {
+                backend,
+                ..two_robots::collision_settings(&variant)
+            };
+            two_robots::solve_variant(variant, &settings)
+                .unwrap()
+                .solution
+        };
+        let ipopt = run(CollisionBackend::ipopt());
+        let both = run(CollisionBackend::native_then_ipopt());
+        same_motion("two_robots B, native then Ipopt", &ipopt, &both);
+        let backends: Vec<&str> = both.rounds.iter().map(|r| r.backend).collect();
+        assert!(
+            backends.iter().all(|b| *b == "native" || *b == "Ipopt"),
+            "{backends:?}"
+        );
+        // the slowed start's rounds fail natively (BENCHMARKS §13): Ipopt took over there
+        assert!(backends.contains(&"Ipopt"), "{backends:?}");
+        assert!(both.is_certified());
+    }
+
+    #[test]
     fn two_robots_b_is_certified_with_ipopts_t() {
         let variant = two_robots::Variant {
             priority: two_robots::Robot::A,
@@ -187,6 +215,19 @@ fn scenario_file_and_cli_choose_the_native_solver() {
         assert!(result.is_certified(), "{name}");
         (name, result.robots[0].duration)
     };
+    let fallback = toppath::scenario::Scenario::from_str(
+        &format!("{text}\n[solver]\nbackend = \"native_then_ipopt\"\nlinear_solver = \"mumps\"\n"),
+        &root.join("scenarios"),
+        "box_conveyor.toml",
+    )
+    .unwrap();
+    let backend = &fallback.collision_settings().backend;
+    assert_eq!(backend.name(), "native_then_ipopt");
+    assert_eq!(
+        backend.ipopt_options().unwrap().linear_solver,
+        toppath::solvers::ipopt::LinearSolver::Mumps,
+        "the fallback keeps the file's Ipopt options"
+    );
     let (ipopt, t_ipopt) = solve("");
     let (native, t_native) = solve("backend = \"native\"\nmax_iterations = 900");
     assert_eq!((ipopt, native), ("ipopt", "native"));

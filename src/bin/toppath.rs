@@ -42,6 +42,8 @@ enum SolverChoice {
     Ipopt,
     /// toppath's native interior-point method.
     Native,
+    /// The native method, and Ipopt for each solve it ends without a solution.
+    NativeThenIpopt,
 }
 
 #[derive(Subcommand, Debug)]
@@ -66,7 +68,7 @@ enum Command {
         #[arg(long)]
         keep_uncertified: bool,
         /// The solver of the collision problems, overriding the file's `solver.backend`:
-        /// `ipopt` or `native` (toppath's own interior-point method).
+        /// `ipopt`, `native` (toppath's own interior-point method) or `native-then-ipopt`.
         #[arg(long, value_enum, value_name = "SOLVER")]
         solver: Option<SolverChoice>,
     },
@@ -188,6 +190,9 @@ fn solve(file: &Path, options: SolveOptions) -> i32 {
     };
     match solver {
         Some(SolverChoice::Native) => scenario.set_collision_backend(CollisionBackend::native()),
+        Some(SolverChoice::NativeThenIpopt) => {
+            scenario.set_collision_backend(CollisionBackend::native_then_ipopt())
+        }
         Some(SolverChoice::Ipopt) => scenario.set_collision_backend(CollisionBackend::ipopt()),
         None => {}
     }

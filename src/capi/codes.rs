@@ -204,4 +204,6 @@ pub enum ToppathSolver {
     Ipopt = 0,
     /// toppath's native interior-point method.
     Native = 1,
+    /// The native method, and Ipopt for each solve it ends without a solution.
+    NativeThenIpopt = 2,
 }

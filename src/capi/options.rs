@@ -126,7 +126,8 @@ pub unsafe extern "C" fn toppath_set_print_level(
 }
 
 /// Sets the solver of the collision problems (the file's `solver.backend`):
-/// `TOPPATH_SOLVER_IPOPT` or `TOPPATH_SOLVER_NATIVE` (toppath's interior-point method), keeping
+/// `TOPPATH_SOLVER_IPOPT`, `TOPPATH_SOLVER_NATIVE` (toppath's interior-point method) or
+/// `TOPPATH_SOLVER_NATIVE_THEN_IPOPT` (Ipopt where the native method fails), keeping
 /// the iteration and time limits. Discards earlier results.
 ///
 /// Returns `TOPPATH_CODE_OK`, `TOPPATH_CODE_INVALID_ARGUMENT` (another value),
@@ -143,11 +144,13 @@ pub unsafe extern "C" fn toppath_set_solver(
         let backend = match solver {
             s if s == ToppathSolver::Ipopt as i32 => ToppathSolver::Ipopt,
             s if s == ToppathSolver::Native as i32 => ToppathSolver::Native,
+            s if s == ToppathSolver::NativeThenIpopt as i32 => ToppathSolver::NativeThenIpopt,
             other => {
                 return Err(super::last_error::CapiError::new(
                     ToppathCode::InvalidArgument,
                     format!(
-                        "solver {other}: give TOPPATH_SOLVER_IPOPT (0) or TOPPATH_SOLVER_NATIVE (1)"
+                        "solver {other}: give TOPPATH_SOLVER_IPOPT (0), TOPPATH_SOLVER_NATIVE (1) \
+                         or TOPPATH_SOLVER_NATIVE_THEN_IPOPT (2)"
                     ),
                 ))
             }

@@ -93,6 +93,9 @@ impl Problem {
                 s.set_collision_backend(match solver {
                     super::ToppathSolver::Ipopt => crate::collision::CollisionBackend::ipopt(),
                     super::ToppathSolver::Native => crate::collision::CollisionBackend::native(),
+                    super::ToppathSolver::NativeThenIpopt => {
+                        crate::collision::CollisionBackend::native_then_ipopt()
+                    }
                 });
                 Ok(())
             }

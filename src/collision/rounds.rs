@@ -99,6 +99,7 @@ pub(crate) fn solve_rounds(
         outcome.solve_seconds += solution.timing.total_seconds;
         let mut report = RoundReport {
             status: solution.status,
+            backend: solution.backend_status.backend,
             iterations: solution.iterations,
             solve_seconds: solution.timing.total_seconds,
             callback_seconds: solution.timing.callback_seconds,

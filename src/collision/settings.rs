@@ -2,6 +2,7 @@
 //! documented defaults and one validation.
 
 use crate::nlp::{NlpSolver, SolveError};
+use crate::solvers::fallback::Fallback;
 use crate::solvers::interior_point::{InteriorPointOptions, InteriorPointSolver};
 use crate::solvers::ipopt::{IpoptOptions, IpoptSolver, LinearSolver, MuStrategy};
 use crate::topp::{FreeSpaceBackend, FreeSpaceSettings, GridSpec};
@@ -19,6 +20,10 @@ pub enum CollisionBackend {
     /// ([`crate::solvers::interior_point::InteriorPointSolver`]; default options:
     /// [`CollisionBackend::default_native`]).
     Native(InteriorPointOptions),
+    /// The native method, and Ipopt from the same start for each solve it ends without a
+    /// solution ([`crate::solvers::fallback::Fallback`]; each round's report names the
+    /// backend that produced its solution).
+    NativeThenIpopt(InteriorPointOptions, IpoptOptions),
 }
 
 impl CollisionBackend {
@@ -32,11 +37,17 @@ impl CollisionBackend {
         CollisionBackend::Native(Self::default_native())
     }
 
+    /// The native method with Ipopt as its fallback, both with their defaults.
+    pub fn native_then_ipopt() -> Self {
+        CollisionBackend::NativeThenIpopt(Self::default_native(), Self::default_ipopt())
+    }
+
     /// A short name for tables and messages.
     pub fn name(&self) -> &'static str {
         match self {
             CollisionBackend::Ipopt(_) => "ipopt",
             CollisionBackend::Native(_) => "native",
+            CollisionBackend::NativeThenIpopt(..) => "native_then_ipopt",
         }
     }
 
@@ -50,13 +61,20 @@ impl CollisionBackend {
             CollisionBackend::Native(options) => {
                 Box::new(InteriorPointSolver::new(options.clone())?)
             }
+            CollisionBackend::NativeThenIpopt(native, ipopt) => Box::new(Fallback::new(
+                Box::new(InteriorPointSolver::new(native.clone())?),
+                Box::new(IpoptSolver::new(ipopt.clone())?),
+                "native, then Ipopt",
+            )),
         })
     }
 
     /// The Ipopt options, when this backend is Ipopt.
     pub fn ipopt_options(&self) -> Option<&IpoptOptions> {
         match self {
-            CollisionBackend::Ipopt(options) => Some(options),
+            CollisionBackend::Ipopt(options) | CollisionBackend::NativeThenIpopt(_, options) => {
+                Some(options)
+            }
             CollisionBackend::Native(_) => None,
         }
     }
@@ -64,7 +82,9 @@ impl CollisionBackend {
     /// The Ipopt options to change, when this backend is Ipopt.
     pub fn ipopt_options_mut(&mut self) -> Option<&mut IpoptOptions> {
         match self {
-            CollisionBackend::Ipopt(options) => Some(options),
+            CollisionBackend::Ipopt(options) | CollisionBackend::NativeThenIpopt(_, options) => {
+                Some(options)
+            }
             CollisionBackend::Native(_) => None,
         }
     }
@@ -74,6 +94,10 @@ impl CollisionBackend {
         match self {
             CollisionBackend::Ipopt(options) => options.max_iterations,
             CollisionBackend::Native(options) => options.max_iterations,
+            // both may run
+            CollisionBackend::NativeThenIpopt(native, ipopt) => {
+                native.max_iterations + ipopt.max_iterations
+            }
         }
     }
 
@@ -82,6 +106,10 @@ impl CollisionBackend {
         match self {
             CollisionBackend::Ipopt(options) => options.max_iterations = max_iterations,
             CollisionBackend::Native(options) => options.max_iterations = max_iterations,
+            CollisionBackend::NativeThenIpopt(native, ipopt) => {
+                native.max_iterations = max_iterations;
+                ipopt.max_iterations = max_iterations;
+            }
         }
     }
 
@@ -89,7 +117,9 @@ impl CollisionBackend {
     pub fn tolerance(&self) -> f64 {
         match self {
             CollisionBackend::Ipopt(options) => options.tolerance,
-            CollisionBackend::Native(options) => options.tolerance,
+            CollisionBackend::Native(options) | CollisionBackend::NativeThenIpopt(options, _) => {
+                options.tolerance
+            }
         }
     }
 
@@ -98,6 +128,10 @@ impl CollisionBackend {
         match self {
             CollisionBackend::Ipopt(options) => options.tolerance = tolerance,
             CollisionBackend::Native(options) => options.tolerance = tolerance,
+            CollisionBackend::NativeThenIpopt(native, ipopt) => {
+                native.tolerance = tolerance;
+                ipopt.tolerance = tolerance;
+            }
         }
     }
 
@@ -106,6 +140,10 @@ impl CollisionBackend {
         match self {
             CollisionBackend::Ipopt(options) => options.max_cpu_seconds = Some(seconds),
             CollisionBackend::Native(options) => options.max_seconds = Some(seconds),
+            CollisionBackend::NativeThenIpopt(native, ipopt) => {
+                native.max_seconds = Some(seconds);
+                ipopt.max_cpu_seconds = Some(seconds);
+            }
         }
     }
 

@@ -23,8 +23,10 @@ pub enum CollisionStatus {
 /// One solve–certify round.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct RoundReport {
-    /// Ipopt status.
+    /// The solver's status.
     pub status: SolveStatus,
+    /// The backend that produced the round's solution (`Ipopt`, `native`).
+    pub backend: &'static str,
     /// Iterations.
     pub iterations: usize,
     /// Solve wall time (s).

@@ -530,8 +530,9 @@ pub struct SolverEntry {
     /// collision solves, `"mumps"` for a free-space solve by Ipopt.
     #[serde(default)]
     pub linear_solver: Option<LinearSolverEntry>,
-    /// The solver of the collision problems (13): `"ipopt"` or `"native"` (toppath's own
-    /// interior-point method, BENCHMARKS.md §13). Default `"ipopt"`.
+    /// The solver of the collision problems (13): `"ipopt"`, `"native"` (toppath's own
+    /// interior-point method, BENCHMARKS.md §13) or `"native_then_ipopt"` (Ipopt for each solve
+    /// the native method ends without a solution). Default `"ipopt"`.
     #[serde(default)]
     pub backend: Option<BackendEntry>,
 }
@@ -544,6 +545,8 @@ pub enum BackendEntry {
     Ipopt,
     /// toppath's interior-point method.
     Native,
+    /// toppath's interior-point method, Ipopt where it fails.
+    NativeThenIpopt,
 }
 
 /// `solver.linear_solver`.

@@ -2,6 +2,7 @@
 //! ([`clarabel`]) takes a [`clarabel::ConicProblem`]. Problem code never sees their own types.
 
 pub mod clarabel;
+pub mod fallback;
 pub mod interior_point;
 pub mod ipopt;
 pub mod kkt;

@@ -103,8 +103,12 @@ impl Resolver<'_> {
         collision: &mut CollisionSettings,
         free_space: &mut FreeSpaceSettings,
     ) -> R<()> {
-        if s.backend == Some(BackendEntry::Native) {
-            collision.backend = CollisionBackend::native();
+        match s.backend {
+            Some(BackendEntry::Native) => collision.backend = CollisionBackend::native(),
+            Some(BackendEntry::NativeThenIpopt) => {
+                collision.backend = CollisionBackend::native_then_ipopt()
+            }
+            Some(BackendEntry::Ipopt) | None => {}
         }
         if let Some(m) = s.max_iterations {
             let m = self.setting(
