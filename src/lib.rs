@@ -67,7 +67,9 @@
 //! The crate is organised as data flows through it:
 //! - [`nlp`]: a solver-agnostic sparse NLP made of small blocks, with exact derivatives by
 //!   forward-mode automatic differentiation (num-dual);
-//! - [`solvers`]: solver backends behind one trait ([`nlp::NlpSolver`]); Ipopt is the first.
+//! - [`solvers`]: solver backends behind one trait ([`nlp::NlpSolver`]): Ipopt (with toppath's
+//!   sparse LDLᵀ of [`solvers::kkt`] in its MA27 slot), the native interior-point method, and
+//!   Clarabel for the conic form of problem (5);
 //! - [`scalar`]: the scalar trait shared by every generic computation;
 //! - [`spatial`]: placements and rigid-body inertias;
 //! - [`robot`]: the immutable robot model and its URDF loader;

@@ -205,8 +205,9 @@ impl Scenario {
 
     /// Sets the backend of the free-space problems (5) of the robots without collision pairs
     /// (default Ipopt with the file's `[solver]` options); Algorithm I's own free-space step is
-    /// native and problem (13) is Ipopt's either way. Every backend solves the same discretised
-    /// problem (README, "Three backends").
+    /// native either way, and problem (13) goes to the collision backend
+    /// ([`Scenario::set_collision_backend`]). Every backend solves the same discretised problem
+    /// (README, "Three backends").
     pub fn set_free_space_backend(&mut self, backend: FreeSpaceBackend) {
         self.free_space.backend = backend;
     }
