@@ -9,8 +9,10 @@
 //! certified pipeline, T and whether it is certified. Medians over the repeats.
 //!
 //! With `--scaling`, then box_conveyor row 1 at N = 50, 100, 200, 500 and 1000 (one run each).
+//! With `--threads`, then two native solves of box_conveyor row 1 one after the other and in two
+//! threads at once (the native solver takes no global lock; Ipopt's solves are serialised).
 //!
-//! `cargo run --release --example bench_kkt [-- --repeats R] [--scaling]`
+//! `cargo run --release --example bench_kkt [-- --repeats R] [--scaling] [--threads]`
 
 use std::process::ExitCode;
 
@@ -124,7 +126,65 @@ fn run() -> Result<ExitCode, String> {
             }
         }
     }
+    if args.iter().any(|a| a == "--threads") {
+        threads(repeats)?;
+    }
     Ok(ExitCode::SUCCESS)
+}
+
+/// Two native (and two Ipopt) solves of box_conveyor row 1: serially and in two threads.
+fn threads(repeats: usize) -> Result<(), String> {
+    let model = box_conveyor::robot().map_err(|e| e.to_string())?;
+    let path = box_conveyor::path();
+    let limits = box_conveyor::limits(&model);
+    let scene = box_conveyor::scene(&model).map_err(|e| e.to_string())?;
+    println!("\n| two solves of box_conveyor row 1 | serial [ms] | two threads [ms] | ratio |");
+    println!("|---|---:|---:|---:|");
+    for (label, solver) in [
+        ("native + LDLᵀ", Solver::Native),
+        ("Ipopt + LDLᵀ", Solver::Ipopt(LinearSolver::Ldlt)),
+    ] {
+        let settings = with_solver(
+            CollisionSettings {
+                gamma_t: 1.0,
+                ..CollisionSettings::default()
+            },
+            solver,
+        );
+        let one = || {
+            solve_collision(&model, &path, &limits, &scene, &settings)
+                .map(|s| s.is_certified())
+                .map_err(|e| e.to_string())
+        };
+        let (mut serial, mut parallel) = (Vec::new(), Vec::new());
+        for _ in 0..repeats {
+            let started = std::time::Instant::now();
+            let ok = one()? && one()?;
+            serial.push(started.elapsed().as_secs_f64());
+            let started = std::time::Instant::now();
+            let both = std::thread::scope(|scope| {
+                let a = scope.spawn(one);
+                let b = scope.spawn(one);
+                (a.join(), b.join())
+            });
+            parallel.push(started.elapsed().as_secs_f64());
+            let certified = match both {
+                (Ok(a), Ok(b)) => a? && b?,
+                _ => return Err("a solving thread panicked".to_string()),
+            };
+            if !(ok && certified) {
+                return Err(format!("{label}: not certified"));
+            }
+        }
+        let (s, p) = (median(serial), median(parallel));
+        println!(
+            "| {label} | {:.1} | {:.1} | {:.2} |",
+            1e3 * s,
+            1e3 * p,
+            p / s
+        );
+    }
+    Ok(())
 }
 
 fn row(case: &str, solver: &str, runs: &[CollisionSolution]) {
