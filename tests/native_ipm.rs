@@ -1,4 +1,4 @@
-//! The native interior-point solver (src/solvers/interior_point.rs) on the NLP test problems,
+//! The native interior-point solver (src/solvers/interior_point/) on the NLP test problems,
 //! against their literature optima and Ipopt's solutions.
 
 use toppath::nlp::test_problems::{pendulum_swing_up, small_set};
@@ -124,6 +124,21 @@ mod collision {
         );
     }
 
+    /// two_robots with priority A (B avoids A, intervals) solved by `backend`.
+    fn two_robots_b(backend: CollisionBackend) -> toppath::collision::CollisionSolution {
+        let variant = two_robots::Variant {
+            priority: two_robots::Robot::A,
+            use_intervals: true,
+        };
+        let settings = CollisionSettings {
+            backend,
+            ..two_robots::collision_settings(&variant)
+        };
+        two_robots::solve_variant(variant, &settings)
+            .unwrap()
+            .solution
+    }
+
     #[test]
     fn box_conveyor_row_1_is_certified_with_ipopts_t() {
         let model = box_conveyor::robot().unwrap();
@@ -147,19 +162,7 @@ mod collision {
 
     #[test]
     fn with_the_ipopt_fallback_two_robots_b_takes_ipopts_path_where_native_fails() {
-        let variant = two_robots::Variant {
-            priority: two_robots::Robot::A,
-            use_intervals: true,
-        };
-        let run = |backend| {
-            let settings = CollisionSettings {
-                backend,
-                ..two_robots::collision_settings(&variant)
-            };
-            two_robots::solve_variant(variant, &settings)
-                .unwrap()
-                .solution
-        };
+        let run = two_robots_b;
         let ipopt = run(CollisionBackend::ipopt());
         let both = run(CollisionBackend::native_then_ipopt());
         same_motion("two_robots B, native then Ipopt", &ipopt, &both);
@@ -175,19 +178,7 @@ mod collision {
 
     #[test]
     fn two_robots_b_is_certified_with_ipopts_t() {
-        let variant = two_robots::Variant {
-            priority: two_robots::Robot::A,
-            use_intervals: true,
-        };
-        let run = |backend| {
-            let settings = CollisionSettings {
-                backend,
-                ..two_robots::collision_settings(&variant)
-            };
-            two_robots::solve_variant(variant, &settings)
-                .unwrap()
-                .solution
-        };
+        let run = two_robots_b;
         same_motion(
             "two_robots B",
             &run(CollisionBackend::ipopt()),

@@ -21,6 +21,18 @@ pub(super) struct UrdfSource {
     label: String,
     default_chain: Option<(&'static str, &'static str)>,
     pub(super) dir: Option<std::path::PathBuf>,
+    /// The document as urdf-rs reads it, parsed once for every body's `<collision>` elements.
+    document: std::cell::OnceCell<Result<urdf_rs::Robot, String>>,
+}
+
+impl UrdfSource {
+    /// The parsed document (parsed at the first call), or urdf-rs's reason.
+    pub(super) fn document(&self) -> Result<&urdf_rs::Robot, &str> {
+        self.document
+            .get_or_init(|| urdf_rs::read_from_string(&self.text).map_err(|e| e.to_string()))
+            .as_ref()
+            .map_err(String::as_str)
+    }
 }
 
 impl Resolver<'_> {
@@ -97,12 +109,14 @@ impl Resolver<'_> {
                 label: "builtin panda".to_string(),
                 default_chain: Some(("panda_link0", "panda_link7")),
                 dir: None,
+                document: Default::default(),
             }),
             (Some(Builtin::Ur5), None) => Ok(UrdfSource {
                 text: builtin::UR5_URDF.to_string(),
                 label: "builtin ur5".to_string(),
                 default_chain: Some(("base_link", "tool0")),
                 dir: None,
+                document: Default::default(),
             }),
             (None, Some(file)) => {
                 let field = format!("robots[{i}].urdf");
@@ -122,6 +136,7 @@ impl Resolver<'_> {
                     label: path.display().to_string(),
                     default_chain: None,
                     dir: path.parent().map(|d| d.to_path_buf()),
+                    document: Default::default(),
                 })
             }
         }

@@ -290,13 +290,7 @@ impl Resolver<'_> {
                     urdf_dir: source.dir.clone(),
                     max_faces: *max_faces,
                 };
-                self.urdf_collision(
-                    &field,
-                    &source.text,
-                    &b.frame,
-                    (&resolution, &meshes),
-                    owner,
-                )
+                self.urdf_collision(&field, source, &b.frame, (&resolution, &meshes), owner)
             }
             shape => Ok(vec![self.shape(field, shape, owner)?]),
         }
@@ -307,12 +301,13 @@ impl Resolver<'_> {
     fn urdf_collision(
         &self,
         field: &str,
-        urdf_text: &str,
+        source: &UrdfSource,
         link: &str,
         (resolution, meshes): (&PrimitiveResolution, &MeshOptions),
         owner: &MeshOwner,
     ) -> R<Vec<ConvexPolyhedron>> {
-        let robot = urdf_rs::read_from_string(urdf_text)
+        let robot = source
+            .document()
             .map_err(|e| self.invalid(field, format!("the URDF cannot be read: {e}")))?;
         let l = robot
             .links

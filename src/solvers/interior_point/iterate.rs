@@ -1,0 +1,209 @@
+//! The iterations: optimality test, barrier update (LOQO's rule or monotone), the Newton
+//! system, the line search and the step.
+
+// The iterate lives in parallel arrays (w, its bounds, z_L, z_U, the step): loops over their
+// index read as the formulas do, where zipping four or five iterators would not.
+#![allow(clippy::needless_range_loop)]
+
+use std::time::Instant;
+
+use super::kkt::{initial_multipliers, record_kkt, Kkt};
+use super::line_search::{line_search, LineSearchInput};
+use super::state::{inf_norm, State, Stop};
+use super::step::{average_complementarity, complementarity_spread, newton_step, NewtonStep};
+use super::{BarrierUpdate, InteriorPointOptions};
+use crate::nlp::{Control, EvalKind, IterationRecord, SolveMonitor, SolveStatus};
+
+const KAPPA_EPS: f64 = 10.0;
+const KAPPA_MU: f64 = 0.2;
+const THETA_MU: f64 = 1.5;
+const TAU_MIN: f64 = 0.99;
+const KAPPA_SIGMA: f64 = 1e10;
+/// Optimality errors the adaptive update compares against (Ipopt's
+/// `adaptive_mu_kkterror_red_iters`).
+const REFERENCES: usize = 4;
+
+/// The iterations; `Ok((status, name))` when they end normally.
+pub(super) fn iterate(
+    s: &mut State<'_>,
+    options: &InteriorPointOptions,
+    monitor: &mut dyn SolveMonitor,
+    log: &mut Vec<IterationRecord>,
+) -> Result<(SolveStatus, &'static str), Stop> {
+    let (n, m, nw) = (s.n, s.m, s.nw());
+    let x0 = s.w[..n].to_vec();
+    let mut g = vec![0.0; m];
+    s.f = s.values(&x0, &mut g)?;
+    s.g = g;
+    s.derivatives()?;
+    let mut kkt = Kkt::new(s).map_err(|_| Stop::Done(SolveStatus::BackendError, "kkt"))?;
+    initial_multipliers(s, &mut kkt);
+    let mut mu = options.mu_init;
+    let mut c = vec![0.0; m];
+    s.residual_into(&s.w, &s.g, &mut c);
+    let theta0 = c.iter().map(|v| v.abs()).sum::<f64>();
+    let theta_max = 1e4 * theta0.max(1.0);
+    let theta_min = 1e-4 * theta0.max(1.0);
+    let mut filter: Vec<(f64, f64)> = Vec::new();
+    let mut free_mode = options.barrier == BarrierUpdate::Adaptive;
+    let mut references: Vec<f64> = Vec::with_capacity(REFERENCES);
+    let mut hess = vec![0.0; s.nlp.hessian_nnz()];
+    let mut record = IterationRecord {
+        iteration: 0,
+        objective: s.f / s.obj_scale,
+        primal_infeasibility: 0.0,
+        dual_infeasibility: 0.0,
+        mu,
+        step_norm: 0.0,
+        regularization: 0.0,
+        alpha_dual: 0.0,
+        alpha_primal: 0.0,
+        line_search_trials: 0,
+        restoration: false,
+    };
+    for iteration in 0..=options.max_iterations {
+        s.residual_into(&s.w, &s.g, &mut c);
+        let (err, primal, dual) = s.error(&c, 0.0);
+        record.iteration = iteration;
+        record.objective = s.f / s.obj_scale;
+        record.primal_infeasibility = primal;
+        record.dual_infeasibility = dual;
+        record.mu = mu;
+        log.push(record);
+        if monitor.on_iteration(&record) == Control::Stop {
+            return Ok((SolveStatus::Cancelled, "Cancelled"));
+        }
+        if err <= options.tolerance {
+            return Ok((SolveStatus::Optimal, "Solve_Succeeded"));
+        }
+        if iteration == options.max_iterations {
+            return Ok((SolveStatus::IterationLimit, "Maximum_Iterations_Exceeded"));
+        }
+        if options
+            .max_seconds
+            .is_some_and(|t| s.started.elapsed().as_secs_f64() > t)
+        {
+            return Ok((SolveStatus::TimeLimit, "Maximum_CpuTime_Exceeded"));
+        }
+        let floor = (options.tolerance / 10.0).max(options.mu_min);
+        if free_mode {
+            // Sufficient progress of the optimality error, or monotone updates for a while.
+            let reference = references
+                .iter()
+                .fold(f64::NEG_INFINITY, |a: f64, b| a.max(*b));
+            if references.len() == REFERENCES && err > 0.9999 * reference {
+                free_mode = false;
+                mu = floor.max(0.8 * average_complementarity(s));
+                filter.clear();
+            } else {
+                if references.len() == REFERENCES {
+                    references.remove(0);
+                }
+                references.push(err);
+            }
+        }
+        if !free_mode {
+            // Fiacco–McCormick: while the barrier problem is solved well enough.
+            while mu > floor && s.error(&c, mu).0 <= KAPPA_EPS * mu {
+                mu = floor.max((KAPPA_MU * mu).min(mu.powf(THETA_MU)));
+                filter.clear();
+                if options.barrier == BarrierUpdate::Adaptive {
+                    free_mode = true;
+                    references.clear();
+                }
+            }
+        }
+        // The Newton system.
+        let x = s.w[..n].to_vec();
+        let lambda: Vec<f64> = (0..m).map(|i| s.y[i] * s.row_scale[i]).collect();
+        let obj_scale = s.obj_scale;
+        s.timed(EvalKind::Hessian, |nlp, ws| {
+            nlp.hessian_values(&x, obj_scale, &lambda, &mut hess, ws)
+        })?;
+        let mut sigma = vec![0.0; nw];
+        for k in 0..nw {
+            if s.lower[k].is_finite() {
+                sigma[k] += s.zl[k] / (s.w[k] - s.lower[k]);
+            }
+            if s.upper[k].is_finite() {
+                sigma[k] += s.zu[k] / (s.upper[k] - s.w[k]);
+            }
+        }
+        kkt.fill(s, &hess, &sigma);
+        let kkt_started = Instant::now();
+        let delta_w = kkt.factor_corrected(nw, m, mu);
+        record_kkt(&mut s.timing.linear_factorizations, kkt_started);
+        let Some(delta_w) = delta_w else {
+            return Err(Stop::Done(
+                SolveStatus::NumericalFailure,
+                "Error_In_Step_Computation",
+            ));
+        };
+        if free_mode {
+            // LOQO's rule (Vanderbei & Shanno 1999): the spread of the complementarity
+            // products sets the centring, σ = 0.1 min(0.05 (1 − ξ)/ξ, 2)³, ξ = min / average.
+            let (now, smallest) = complementarity_spread(s);
+            let xi = (smallest / now.max(f64::MIN_POSITIVE)).clamp(1e-300, 1.0);
+            let sigma = 0.1 * (0.05 * (1.0 - xi) / xi).min(2.0).powi(3);
+            let proposed = (sigma * now).clamp(floor, 1e5);
+            if proposed != mu {
+                mu = proposed;
+                filter.clear();
+            }
+        }
+        let tau = TAU_MIN.max(1.0 - mu);
+        let step = newton_step(s, &mut kkt, mu, &c)?;
+        let (alpha_max, alpha_z) = step.fraction_to_boundary(s, tau);
+        let NewtonStep {
+            dw,
+            dy,
+            dzl,
+            dzu,
+            grad_phi,
+            rhs_w,
+        } = step;
+        let step = LineSearchInput {
+            dw: &dw,
+            grad_phi: &grad_phi,
+            rhs_w: &rhs_w,
+            alpha_max,
+            tau,
+            mu,
+            theta_max,
+            theta_min,
+        };
+        let (alpha, trials, accepted) = line_search(s, &mut kkt, &step, &c, &mut filter)?;
+        let Some(trial) = accepted else {
+            return Err(Stop::Done(
+                SolveStatus::NumericalFailure,
+                "Search_Direction_Becomes_Too_Small",
+            ));
+        };
+        // Take the step.
+        s.w = trial.w;
+        s.f = trial.f;
+        s.g = trial.g;
+        for i in 0..m {
+            s.y[i] += alpha * dy[i];
+        }
+        for k in 0..nw {
+            if s.lower[k].is_finite() {
+                let d = s.w[k] - s.lower[k];
+                let z = s.zl[k] + alpha_z * dzl[k];
+                s.zl[k] = z.clamp(mu / (KAPPA_SIGMA * d), KAPPA_SIGMA * mu / d);
+            }
+            if s.upper[k].is_finite() {
+                let d = s.upper[k] - s.w[k];
+                let z = s.zu[k] + alpha_z * dzu[k];
+                s.zu[k] = z.clamp(mu / (KAPPA_SIGMA * d), KAPPA_SIGMA * mu / d);
+            }
+        }
+        s.derivatives()?;
+        record.step_norm = alpha * inf_norm(&dw);
+        record.regularization = delta_w;
+        record.alpha_primal = alpha;
+        record.alpha_dual = alpha_z;
+        record.line_search_trials = trials;
+    }
+    Ok((SolveStatus::IterationLimit, "Maximum_Iterations_Exceeded"))
+}

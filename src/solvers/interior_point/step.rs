@@ -1,0 +1,145 @@
+//! A Newton step at one barrier parameter, the fraction-to-boundary rule and the
+//! complementarity measures the barrier update reads.
+
+// The iterate lives in parallel arrays (w, its bounds, z_L, z_U, the step): loops over their
+// index read as the formulas do, where zipping four or five iterators would not.
+#![allow(clippy::needless_range_loop)]
+
+use std::time::Instant;
+
+use super::kkt::{record_kkt, Kkt};
+use super::state::{State, Stop};
+use crate::nlp::SolveStatus;
+
+/// A Newton step of the barrier problem at one `μ`.
+pub(super) struct NewtonStep {
+    pub(super) dw: Vec<f64>,
+    pub(super) dy: Vec<f64>,
+    pub(super) dzl: Vec<f64>,
+    pub(super) dzu: Vec<f64>,
+    /// `∇φ_μ` at the current point.
+    pub(super) grad_phi: Vec<f64>,
+    /// `−(∇φ_μ + Aᵀy)`, the first block of the right-hand side.
+    pub(super) rhs_w: Vec<f64>,
+}
+
+impl NewtonStep {
+    /// The largest primal and dual step sizes that keep a fraction `tau` of the distance to
+    /// the bounds.
+    pub(super) fn fraction_to_boundary(&self, s: &State<'_>, tau: f64) -> (f64, f64) {
+        let alpha_p = primal_fraction_to_boundary(s, &self.dw, tau);
+        let mut alpha_d: f64 = 1.0;
+        for k in 0..s.nw() {
+            if self.dzl[k] < 0.0 {
+                alpha_d = alpha_d.min(-tau * s.zl[k] / self.dzl[k]);
+            }
+            if self.dzu[k] < 0.0 {
+                alpha_d = alpha_d.min(-tau * s.zu[k] / self.dzu[k]);
+            }
+        }
+        (alpha_p, alpha_d)
+    }
+}
+
+/// The largest step `α ≤ 1` along `d` that keeps a fraction `tau` of every distance to a
+/// bound.
+pub(super) fn primal_fraction_to_boundary(s: &State<'_>, d: &[f64], tau: f64) -> f64 {
+    let mut alpha: f64 = 1.0;
+    for k in 0..s.nw() {
+        if s.lower[k].is_finite() && d[k] < 0.0 {
+            alpha = alpha.min(-tau * (s.w[k] - s.lower[k]) / d[k]);
+        }
+        if s.upper[k].is_finite() && d[k] > 0.0 {
+            alpha = alpha.min(tau * (s.upper[k] - s.w[k]) / d[k]);
+        }
+    }
+    alpha
+}
+
+/// The average and the smallest complementarity product over the finite bounds.
+pub(super) fn complementarity_spread(s: &State<'_>) -> (f64, f64) {
+    let (mut sum, mut count, mut smallest) = (0.0, 0usize, f64::INFINITY);
+    for k in 0..s.nw() {
+        if s.lower[k].is_finite() {
+            let p = (s.w[k] - s.lower[k]) * s.zl[k];
+            sum += p;
+            count += 1;
+            smallest = smallest.min(p);
+        }
+        if s.upper[k].is_finite() {
+            let p = (s.upper[k] - s.w[k]) * s.zu[k];
+            sum += p;
+            count += 1;
+            smallest = smallest.min(p);
+        }
+    }
+    (sum / count.max(1) as f64, smallest)
+}
+
+/// The average complementarity `(w − l) z_L`, `(u − w) z_U` over the finite bounds.
+pub(super) fn average_complementarity(s: &State<'_>) -> f64 {
+    complementarity_spread(s).0
+}
+
+/// The Newton step at `mu` with the factorisation in `kkt`.
+pub(super) fn newton_step(
+    s: &mut State<'_>,
+    kkt: &mut Kkt,
+    mu: f64,
+    c: &[f64],
+) -> Result<NewtonStep, Stop> {
+    let (n, nw) = (s.n, s.nw());
+    let aty = s.jac_t_y(&s.y);
+    let mut grad_phi = vec![0.0; nw];
+    for k in 0..nw {
+        grad_phi[k] = if k < n { s.grad[k] } else { 0.0 };
+        if s.lower[k].is_finite() {
+            grad_phi[k] -= mu / (s.w[k] - s.lower[k]);
+        }
+        if s.upper[k].is_finite() {
+            grad_phi[k] += mu / (s.upper[k] - s.w[k]);
+        }
+    }
+    let rhs_w: Vec<f64> = (0..nw)
+        .map(|k| {
+            if k < n && s.fixed[k] {
+                0.0
+            } else {
+                -(grad_phi[k] + aty[k])
+            }
+        })
+        .collect();
+    let mut rhs = rhs_w.clone();
+    rhs.extend(c.iter().map(|v| -v));
+    let started = Instant::now();
+    let solved = kkt.factor.solve(&mut rhs);
+    record_kkt(&mut s.timing.linear_solves, started);
+    if solved.is_err() || rhs.iter().any(|v| !v.is_finite()) {
+        return Err(Stop::Done(
+            SolveStatus::NumericalFailure,
+            "Error_In_Step_Computation",
+        ));
+    }
+    let dy = rhs.split_off(nw);
+    let dw = rhs;
+    let mut dzl = vec![0.0; nw];
+    let mut dzu = vec![0.0; nw];
+    for k in 0..nw {
+        if s.lower[k].is_finite() {
+            let d = s.w[k] - s.lower[k];
+            dzl[k] = mu / d - s.zl[k] - s.zl[k] / d * dw[k];
+        }
+        if s.upper[k].is_finite() {
+            let d = s.upper[k] - s.w[k];
+            dzu[k] = mu / d - s.zu[k] + s.zu[k] / d * dw[k];
+        }
+    }
+    Ok(NewtonStep {
+        dw,
+        dy,
+        dzl,
+        dzu,
+        grad_phi,
+        rhs_w,
+    })
+}
