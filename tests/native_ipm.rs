@@ -104,6 +104,7 @@ fn invalid_options_are_refused_by_name() {
 mod collision {
     use toppath::collision::{solve_collision, CollisionBackend, CollisionSettings};
     use toppath::experiments::{box_conveyor, two_robots};
+    use toppath::solvers::interior_point::InteriorPointOptions;
 
     fn same_motion(
         case: &str,
@@ -161,19 +162,33 @@ mod collision {
     }
 
     #[test]
-    fn with_the_ipopt_fallback_two_robots_b_takes_ipopts_path_where_native_fails() {
-        let run = two_robots_b;
-        let ipopt = run(CollisionBackend::ipopt());
-        let both = run(CollisionBackend::native_then_ipopt());
+    fn with_the_ipopt_fallback_a_native_solve_that_stops_short_is_redone_by_ipopt() {
+        // Ten native iterations end the longer rounds at the iteration limit: Ipopt solves
+        // them again from the same start, and the motion is Ipopt's.
+        let ipopt = two_robots_b(CollisionBackend::ipopt());
+        let short = InteriorPointOptions {
+            max_iterations: 10,
+            ..CollisionBackend::default_native()
+        };
+        let both = two_robots_b(CollisionBackend::NativeThenIpopt(
+            short,
+            CollisionBackend::default_ipopt(),
+        ));
         same_motion("two_robots B, native then Ipopt", &ipopt, &both);
         let backends: Vec<&str> = both.rounds.iter().map(|r| r.backend).collect();
-        assert!(
-            backends.iter().all(|b| *b == "native" || *b == "Ipopt"),
-            "{backends:?}"
-        );
-        // the slowed start's rounds fail natively (BENCHMARKS §13): Ipopt took over there
         assert!(backends.contains(&"Ipopt"), "{backends:?}");
+        for round in &both.rounds {
+            // a native round is one the native method finished within its 10 iterations
+            assert!(
+                round.backend == "Ipopt" || round.iterations <= 10,
+                "{backends:?}"
+            );
+        }
         assert!(both.is_certified());
+        // and with the native defaults no round needs Ipopt (BENCHMARKS §13)
+        let native_first = two_robots_b(CollisionBackend::native_then_ipopt());
+        let backends: Vec<&str> = native_first.rounds.iter().map(|r| r.backend).collect();
+        assert!(backends.iter().all(|b| *b == "native"), "{backends:?}");
     }
 
     #[test]

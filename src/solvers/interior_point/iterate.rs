@@ -1,5 +1,5 @@
-//! The iterations: optimality test, barrier update (LOQO's rule or monotone), the Newton
-//! system, the line search and the step.
+//! The iterations: optimality test, barrier update, the Newton system, the line search and
+//! the step.
 
 // The iterate lives in parallel arrays (w, its bounds, z_L, z_U, the step): loops over their
 // index read as the formulas do, where zipping four or five iterators would not.
@@ -7,21 +7,15 @@
 
 use std::time::Instant;
 
+use super::barrier::{Barrier, Progress};
 use super::kkt::{initial_multipliers, record_kkt, Kkt};
 use super::line_search::{line_search, LineSearchInput};
 use super::state::{inf_norm, State, Stop};
-use super::step::{average_complementarity, complementarity_spread, newton_step, NewtonStep};
+use super::step::{newton_directions, newton_step, NewtonStep};
 use super::{BarrierUpdate, InteriorPointOptions};
 use crate::nlp::{Control, EvalKind, IterationRecord, SolveMonitor, SolveStatus};
 
-const KAPPA_EPS: f64 = 10.0;
-const KAPPA_MU: f64 = 0.2;
-const THETA_MU: f64 = 1.5;
-const TAU_MIN: f64 = 0.99;
 const KAPPA_SIGMA: f64 = 1e10;
-/// Optimality errors the adaptive update compares against (Ipopt's
-/// `adaptive_mu_kkterror_red_iters`).
-const REFERENCES: usize = 4;
 
 /// The iterations; `Ok((status, name))` when they end normally.
 pub(super) fn iterate(
@@ -38,22 +32,22 @@ pub(super) fn iterate(
     s.derivatives()?;
     let mut kkt = Kkt::new(s).map_err(|_| Stop::Done(SolveStatus::BackendError, "kkt"))?;
     initial_multipliers(s, &mut kkt);
-    let mut mu = options.mu_init;
+    let floor = (options.tolerance / 10.0).max(options.mu_min);
+    let mut barrier = Barrier::new(options.barrier, options.mu_init, floor, s);
+    let mut tiny_step = false;
     let mut c = vec![0.0; m];
     s.residual_into(&s.w, &s.g, &mut c);
     let theta0 = c.iter().map(|v| v.abs()).sum::<f64>();
     let theta_max = 1e4 * theta0.max(1.0);
     let theta_min = 1e-4 * theta0.max(1.0);
     let mut filter: Vec<(f64, f64)> = Vec::new();
-    let mut free_mode = options.barrier == BarrierUpdate::Adaptive;
-    let mut references: Vec<f64> = Vec::with_capacity(REFERENCES);
     let mut hess = vec![0.0; s.nlp.hessian_nnz()];
     let mut record = IterationRecord {
         iteration: 0,
         objective: s.f / s.obj_scale,
         primal_infeasibility: 0.0,
         dual_infeasibility: 0.0,
-        mu,
+        mu: barrier.mu,
         step_norm: 0.0,
         regularization: 0.0,
         alpha_dual: 0.0,
@@ -68,7 +62,7 @@ pub(super) fn iterate(
         record.objective = s.f / s.obj_scale;
         record.primal_infeasibility = primal;
         record.dual_infeasibility = dual;
-        record.mu = mu;
+        record.mu = barrier.mu;
         log.push(record);
         if monitor.on_iteration(&record) == Control::Stop {
             return Ok((SolveStatus::Cancelled, "Cancelled"));
@@ -85,33 +79,14 @@ pub(super) fn iterate(
         {
             return Ok((SolveStatus::TimeLimit, "Maximum_CpuTime_Exceeded"));
         }
-        let floor = (options.tolerance / 10.0).max(options.mu_min);
-        if free_mode {
-            // Sufficient progress of the optimality error, or monotone updates for a while.
-            let reference = references
-                .iter()
-                .fold(f64::NEG_INFINITY, |a: f64, b| a.max(*b));
-            if references.len() == REFERENCES && err > 0.9999 * reference {
-                free_mode = false;
-                mu = floor.max(0.8 * average_complementarity(s));
-                filter.clear();
-            } else {
-                if references.len() == REFERENCES {
-                    references.remove(0);
-                }
-                references.push(err);
-            }
-        }
-        if !free_mode {
-            // Fiacco–McCormick: while the barrier problem is solved well enough.
-            while mu > floor && s.error(&c, mu).0 <= KAPPA_EPS * mu {
-                mu = floor.max((KAPPA_MU * mu).min(mu.powf(THETA_MU)));
-                filter.clear();
-                if options.barrier == BarrierUpdate::Adaptive {
-                    free_mode = true;
-                    references.clear();
-                }
-            }
+        let progress = Progress {
+            error: err,
+            objective: s.f,
+            violation: c.iter().map(|v| v.abs()).sum(),
+            tiny_step,
+        };
+        if barrier.update(s, &c, &progress) {
+            filter.clear();
         }
         // The Newton system.
         let x = s.w[..n].to_vec();
@@ -131,7 +106,7 @@ pub(super) fn iterate(
         }
         kkt.fill(s, &hess, &sigma);
         let kkt_started = Instant::now();
-        let delta_w = kkt.factor_corrected(nw, m, mu);
+        let delta_w = kkt.factor_corrected(nw, m, barrier.mu);
         record_kkt(&mut s.timing.linear_factorizations, kkt_started);
         let Some(delta_w) = delta_w else {
             return Err(Stop::Done(
@@ -139,20 +114,22 @@ pub(super) fn iterate(
                 "Error_In_Step_Computation",
             ));
         };
-        if free_mode {
-            // LOQO's rule (Vanderbei & Shanno 1999): the spread of the complementarity
-            // products sets the centring, σ = 0.1 min(0.05 (1 − ξ)/ξ, 2)³, ξ = min / average.
-            let (now, smallest) = complementarity_spread(s);
-            let xi = (smallest / now.max(f64::MIN_POSITIVE)).clamp(1e-300, 1.0);
-            let sigma = 0.1 * (0.05 * (1.0 - xi) / xi).min(2.0).powi(3);
-            let proposed = (sigma * now).clamp(floor, 1e5);
-            if proposed != mu {
-                mu = proposed;
+        let tau = barrier.tau(err);
+        let step = match barrier.oracle() {
+            Some(BarrierUpdate::QualityFunction) => {
+                let (aff, cen) = newton_directions(s, &mut kkt, &c)?;
                 filter.clear();
+                barrier.quality_function(s, &aff, &cen, &c, tau)
             }
-        }
-        let tau = TAU_MIN.max(1.0 - mu);
-        let step = newton_step(s, &mut kkt, mu, &c)?;
+            Some(BarrierUpdate::Loqo) => {
+                if barrier.loqo(s) {
+                    filter.clear();
+                }
+                newton_step(s, &mut kkt, barrier.mu, &c)?
+            }
+            _ => newton_step(s, &mut kkt, barrier.mu, &c)?,
+        };
+        let mu = barrier.mu;
         let (alpha_max, alpha_z) = step.fraction_to_boundary(s, tau);
         let NewtonStep {
             dw,
@@ -180,6 +157,7 @@ pub(super) fn iterate(
             ));
         };
         // Take the step.
+        tiny_step = trial.tiny;
         s.w = trial.w;
         s.f = trial.f;
         s.g = trial.g;

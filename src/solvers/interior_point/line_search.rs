@@ -32,6 +32,8 @@ pub(super) struct Trial {
     pub(super) w: Vec<f64>,
     pub(super) f: f64,
     pub(super) g: Vec<f64>,
+    /// The step changed nothing beyond round-off (taken whole, without a test).
+    pub(super) tiny: bool,
 }
 
 /// Ipopt's filter line search with one second-order correction; returns the step size, the
@@ -77,7 +79,16 @@ pub(super) fn line_search(
                 let ok =
                     tiny || acceptable((theta, phi), (theta_t, phi_t), alpha, slope, step, filter);
                 if ok {
-                    return Ok((alpha, trials, Some(Trial { w, f, g: g.clone() })));
+                    return Ok((
+                        alpha,
+                        trials,
+                        Some(Trial {
+                            w,
+                            f,
+                            g: g.clone(),
+                            tiny,
+                        }),
+                    ));
                 }
                 // One second-order correction at the first trial when θ grew.
                 if !soc_done && alpha == step.alpha_max && theta_t >= theta {
@@ -183,7 +194,15 @@ pub(super) fn second_order_correction(
         step,
         filter,
     ) {
-        return Ok(Some((alpha, Trial { w, f, g })));
+        return Ok(Some((
+            alpha,
+            Trial {
+                w,
+                f,
+                g,
+                tiny: false,
+            },
+        )));
     }
     Ok(None)
 }

@@ -8,11 +8,12 @@
 //! [`crate::solvers::kkt::KktFactorization`] with Ipopt's inertia correction
 //! (`δ_w`, `δ_c`); the fraction-to-boundary rule; a filter line search (Ipopt's switching
 //! condition, Armijo on the barrier function, the filter on `(θ, φ)`) with one second-order
-//! correction per iteration (when the full step raises the infeasibility); LOQO's barrier
-//! rule safeguarded by monotone Fiacco–McCormick updates; gradient-based scaling of objective
-//! and rows as Ipopt's default; least-squares start multipliers. It has no restoration phase: when the
-//! line search cannot make progress it ends with [`SolveStatus::NumericalFailure`] (a caller
-//! may then fall back to Ipopt, which has one).
+//! correction per iteration (when the full step raises the infeasibility); Ipopt's adaptive
+//! barrier update (the quality-function oracle, safeguarded by the objective–constraint filter,
+//! `barrier.rs`); gradient-based scaling of objective and rows as Ipopt's default;
+//! least-squares start multipliers. It has no restoration phase: when the line search cannot
+//! make progress it ends with [`SolveStatus::NumericalFailure`] (a caller may then fall back
+//! to Ipopt, which has one: [`crate::solvers::fallback`]).
 //!
 //! | file | what |
 //! |---|---|
@@ -20,9 +21,11 @@
 //! | `state.rs` | the scaled problem and the iterate, residuals, barrier, optimality error, start |
 //! | `kkt.rs` | the augmented system, inertia correction, least-squares multipliers |
 //! | `step.rs` | the Newton step, fraction to the boundary, complementarity |
-//! | `iterate.rs` | the iterations and the barrier update |
+//! | `barrier.rs` | the barrier parameter: quality function, LOQO, monotone |
+//! | `iterate.rs` | the iterations |
 //! | `line_search.rs` | the filter line search and the second-order correction |
 
+mod barrier;
 mod iterate;
 mod kkt;
 mod line_search;
@@ -63,11 +66,11 @@ pub struct InteriorPointOptions {
     /// Wall-time limit of one solve (s); the solve then ends with [`SolveStatus::TimeLimit`].
     /// Default `None`.
     pub max_seconds: Option<f64>,
-    /// How the barrier parameter falls. Default [`BarrierUpdate::Adaptive`].
+    /// How the barrier parameter falls. Default [`BarrierUpdate::QualityFunction`].
     pub barrier: BarrierUpdate,
 }
 
-/// The barrier parameter's update.
+/// The barrier parameter's update (`barrier.rs`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
 pub enum BarrierUpdate {
     /// Fiacco–McCormick: `μ` falls (`μ ← min(0.2 μ, μ^1.5)`) when the barrier problem is
@@ -75,12 +78,16 @@ pub enum BarrierUpdate {
     Monotone,
     /// LOQO's rule each iteration (Vanderbei & Shanno 1999: `μ = σ · average complementarity`,
     /// `σ = 0.1 min(0.05 (1 − ξ)/ξ, 2)³`, `ξ` the smallest product over the average),
-    /// safeguarded as Ipopt's adaptive strategy: when the optimality error stops falling (not
-    /// below 0.9999 times the largest of its last 4 values), monotone updates until the
-    /// barrier problem is solved, then the rule again. Measured on box_conveyor row 1 (one
-    /// run): 215 iterations, against 308 monotone and 535 with Mehrotra's probing (Ipopt's
-    /// `mu_oracle probing`, tried and not kept).
-    Adaptive,
+    /// safeguarded on the optimality error (Ipopt's `kkt-error` globalisation): when it stops
+    /// falling (not below 0.9999 times the largest of its last 4 values), monotone updates
+    /// until the barrier problem is solved, then the rule again.
+    Loqo,
+    /// Ipopt's default adaptive strategy: each iteration the `μ` whose step minimises a
+    /// quality function (the predicted optimality error after the step; Nocedal, Wächter &
+    /// Waltz 2009), with the affine and centring directions from one factorisation;
+    /// safeguarded by a filter on objective and constraint violation of the accepted points
+    /// (Ipopt's `obj-constr-filter`), with monotone updates while no point is acceptable.
+    QualityFunction,
 }
 
 impl Default for InteriorPointOptions {
@@ -93,7 +100,7 @@ impl Default for InteriorPointOptions {
             bound_push: 0.01,
             scaling_max_gradient: 100.0,
             max_seconds: None,
-            barrier: BarrierUpdate::Adaptive,
+            barrier: BarrierUpdate::QualityFunction,
         }
     }
 }

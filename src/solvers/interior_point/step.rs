@@ -109,8 +109,67 @@ pub(super) fn newton_step(
             }
         })
         .collect();
+    let rhs_c: Vec<f64> = c.iter().map(|v| -v).collect();
+    solve(s, kkt, grad_phi, rhs_w, &rhs_c, (mu, 1.0))
+}
+
+/// The affine step (`μ = 0`) and the centring direction (the step's derivative in `μ`): the
+/// step at any `μ` is `aff + μ cen` ([`NewtonStep::combined`]). Two solves with one
+/// factorisation.
+pub(super) fn newton_directions(
+    s: &mut State<'_>,
+    kkt: &mut Kkt,
+    c: &[f64],
+) -> Result<(NewtonStep, NewtonStep), Stop> {
+    let aff = newton_step(s, kkt, 0.0, c)?;
+    let (n, nw, m) = (s.n, s.nw(), s.m);
+    let mut rhs_w = vec![0.0; nw];
+    for k in 0..nw {
+        if k < n && s.fixed[k] {
+            continue;
+        }
+        if s.lower[k].is_finite() {
+            rhs_w[k] += 1.0 / (s.w[k] - s.lower[k]);
+        }
+        if s.upper[k].is_finite() {
+            rhs_w[k] -= 1.0 / (s.upper[k] - s.w[k]);
+        }
+    }
+    let grad_phi = rhs_w.iter().map(|v| -v).collect();
+    let cen = solve(s, kkt, grad_phi, rhs_w, &vec![0.0; m], (1.0, 0.0))?;
+    Ok((aff, cen))
+}
+
+impl NewtonStep {
+    /// `self + mu · cen`, field by field.
+    pub(super) fn combined(&self, cen: &NewtonStep, mu: f64) -> NewtonStep {
+        let add = |a: &[f64], b: &[f64]| -> Vec<f64> {
+            a.iter().zip(b).map(|(x, y)| x + mu * y).collect()
+        };
+        NewtonStep {
+            dw: add(&self.dw, &cen.dw),
+            dy: add(&self.dy, &cen.dy),
+            dzl: add(&self.dzl, &cen.dzl),
+            dzu: add(&self.dzu, &cen.dzu),
+            grad_phi: add(&self.grad_phi, &cen.grad_phi),
+            rhs_w: add(&self.rhs_w, &cen.rhs_w),
+        }
+    }
+}
+
+/// Solves the augmented system for `(rhs_w, rhs_c)`; the bound multipliers' steps follow as
+/// `dz = μ/d − ζ z − (z/d) dw` with `(μ, ζ) = terms` (ζ = 0 for the centring direction).
+fn solve(
+    s: &mut State<'_>,
+    kkt: &mut Kkt,
+    grad_phi: Vec<f64>,
+    rhs_w: Vec<f64>,
+    rhs_c: &[f64],
+    (mu, zeta): (f64, f64),
+) -> Result<NewtonStep, Stop> {
+    let nw = s.nw();
     let mut rhs = rhs_w.clone();
-    rhs.extend(c.iter().map(|v| -v));
+    rhs.extend_from_slice(rhs_c);
     let started = Instant::now();
     let solved = kkt.factor.solve(&mut rhs);
     record_kkt(&mut s.timing.linear_solves, started);
@@ -127,11 +186,11 @@ pub(super) fn newton_step(
     for k in 0..nw {
         if s.lower[k].is_finite() {
             let d = s.w[k] - s.lower[k];
-            dzl[k] = mu / d - s.zl[k] - s.zl[k] / d * dw[k];
+            dzl[k] = mu / d - zeta * s.zl[k] - s.zl[k] / d * dw[k];
         }
         if s.upper[k].is_finite() {
             let d = s.upper[k] - s.w[k];
-            dzu[k] = mu / d - s.zu[k] + s.zu[k] / d * dw[k];
+            dzu[k] = mu / d - zeta * s.zu[k] + s.zu[k] / d * dw[k];
         }
     }
     Ok(NewtonStep {
