@@ -334,6 +334,28 @@ impl KktFactorization {
         keyed.into_iter().map(|(_, _, row)| row).collect()
     }
 
+    /// Solves `A x = b` in place with the last factorisation, one forward and backward
+    /// substitution without refinement (where an inexact solution serves, as Ipopt's
+    /// `allow_inexact` solves of its barrier oracle).
+    ///
+    /// # Errors
+    /// As [`KktFactorization::solve`].
+    pub fn solve_unrefined(&mut self, rhs: &mut [f64]) -> Result<(), KktError> {
+        if rhs.len() != self.n {
+            return Err(KktError::ValueCount {
+                got: rhs.len(),
+                expected: self.n,
+            });
+        }
+        match (&mut self.factor, self.factored) {
+            (Some(f), true) => {
+                f.solve(rhs);
+                Ok(())
+            }
+            _ => Err(KktError::NotFactored),
+        }
+    }
+
     /// Solves `A x = b` in place (`rhs` is `b` on entry, `x` on exit) with the last
     /// factorisation, refined iteratively against the factored matrix (at most 3 steps, while
     /// the residual shrinks).
@@ -342,18 +364,11 @@ impl KktFactorization {
     /// [`KktError::NotFactored`] without a successful factorisation; [`KktError::ValueCount`]
     /// for a right-hand side of the wrong size.
     pub fn solve(&mut self, rhs: &mut [f64]) -> Result<(), KktError> {
-        if rhs.len() != self.n {
-            return Err(KktError::ValueCount {
-                got: rhs.len(),
-                expected: self.n,
-            });
-        }
-        let factor = match (&mut self.factor, self.factored) {
-            (Some(f), true) => f,
-            _ => return Err(KktError::NotFactored),
-        };
         let b = rhs.to_vec();
-        factor.solve(rhs);
+        self.solve_unrefined(rhs)?;
+        let Some(factor) = &mut self.factor else {
+            return Err(KktError::NotFactored);
+        };
         let mut previous = f64::INFINITY;
         for _ in 0..REFINEMENT_STEPS {
             residual_of(&self.upper, rhs, &b, &mut self.residual);

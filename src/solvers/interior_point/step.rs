@@ -110,7 +110,7 @@ pub(super) fn newton_step(
         })
         .collect();
     let rhs_c: Vec<f64> = c.iter().map(|v| -v).collect();
-    solve(s, kkt, grad_phi, rhs_w, &rhs_c, (mu, 1.0))
+    solve(s, kkt, grad_phi, rhs_w, &rhs_c, (mu, 1.0), Refine::Yes)
 }
 
 /// The affine step (`μ = 0`) and the centring direction (the step's derivative in `μ`): the
@@ -121,7 +121,6 @@ pub(super) fn newton_directions(
     kkt: &mut Kkt,
     c: &[f64],
 ) -> Result<(NewtonStep, NewtonStep), Stop> {
-    let aff = newton_step(s, kkt, 0.0, c)?;
     let (n, nw, m) = (s.n, s.nw(), s.m);
     let mut rhs_w = vec![0.0; nw];
     for k in 0..nw {
@@ -136,7 +135,30 @@ pub(super) fn newton_directions(
         }
     }
     let grad_phi = rhs_w.iter().map(|v| -v).collect();
-    let cen = solve(s, kkt, grad_phi, rhs_w, &vec![0.0; m], (1.0, 0.0))?;
+    let cen = solve(
+        s,
+        kkt,
+        grad_phi,
+        rhs_w,
+        &vec![0.0; m],
+        (1.0, 0.0),
+        Refine::No,
+    )?;
+    let aty = s.jac_t_y(&s.y);
+    let grad_phi: Vec<f64> = (0..nw)
+        .map(|k| if k < n { s.grad[k] } else { 0.0 })
+        .collect();
+    let rhs_w: Vec<f64> = (0..nw)
+        .map(|k| {
+            if k < n && s.fixed[k] {
+                0.0
+            } else {
+                -(grad_phi[k] + aty[k])
+            }
+        })
+        .collect();
+    let rhs_c: Vec<f64> = c.iter().map(|v| -v).collect();
+    let aff = solve(s, kkt, grad_phi, rhs_w, &rhs_c, (0.0, 1.0), Refine::No)?;
     Ok((aff, cen))
 }
 
@@ -157,6 +179,14 @@ impl NewtonStep {
     }
 }
 
+/// Whether a solve refines its solution iteratively.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Refine {
+    Yes,
+    /// One substitution (the barrier oracle's directions, as Ipopt's `allow_inexact`).
+    No,
+}
+
 /// Solves the augmented system for `(rhs_w, rhs_c)`; the bound multipliers' steps follow as
 /// `dz = μ/d − ζ z − (z/d) dw` with `(μ, ζ) = terms` (ζ = 0 for the centring direction).
 fn solve(
@@ -166,12 +196,16 @@ fn solve(
     rhs_w: Vec<f64>,
     rhs_c: &[f64],
     (mu, zeta): (f64, f64),
+    refine: Refine,
 ) -> Result<NewtonStep, Stop> {
     let nw = s.nw();
     let mut rhs = rhs_w.clone();
     rhs.extend_from_slice(rhs_c);
     let started = Instant::now();
-    let solved = kkt.factor.solve(&mut rhs);
+    let solved = match refine {
+        Refine::Yes => kkt.factor.solve(&mut rhs),
+        Refine::No => kkt.factor.solve_unrefined(&mut rhs),
+    };
     record_kkt(&mut s.timing.linear_solves, started);
     if solved.is_err() || rhs.iter().any(|v| !v.is_finite()) {
         return Err(Stop::Done(
