@@ -42,6 +42,7 @@ mod error;
 mod intervals;
 mod rounds;
 mod scene;
+mod separation;
 mod settings;
 mod solution;
 mod solve;

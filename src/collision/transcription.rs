@@ -23,10 +23,11 @@ use nalgebra::Vector3;
 use crate::geometry::{ConvexPolyhedron, Motion};
 use crate::nlp::{Block, Group, Nlp, NlpBuildError, NlpBuilder};
 use crate::scalar::Scalar;
-use crate::spatial::Pose;
 use crate::topp::{add_limit_rows, Grid, LoweredLimits, PathSamples};
 
 use super::error::CollisionError;
+use super::separation::DualSeparation;
+pub use super::separation::InteriorPoint;
 
 /// `(t_{k+1} − t_k)(e_k + e_{k+1}) − 2Δs` on inputs `(t_k, t_{k+1}, e_k, e_{k+1})`.
 struct IntervalTime {
@@ -91,111 +92,6 @@ impl Block for IntervalEnergy {
             sum += tau * tau;
         }
         out[0] = sum * (x[3] - x[2]) * self.weight;
-    }
-}
-
-/// The dual constraints of eq. (12) without the norm: outputs
-/// `(−b_rᵀλ − b_o(t)ᵀμ, A_rᵀλ + A_o(t)ᵀμ)` (4 values) on inputs `(λ, μ, t)` at a node, or
-/// `(λ, μ, t_k, e_k, e_{k+1})` at a point inside interval `k` (see [`InteriorPoint`]).
-pub(crate) struct DualSeparation {
-    /// World normals of the robot part at this node (rows of `A_r`).
-    pub robot_normals: Vec<Vector3<f64>>,
-    /// World offsets `b_r`.
-    pub robot_offsets: Vec<f64>,
-    /// The obstacle part in its own frame.
-    pub obstacle: Arc<ConvexPolyhedron>,
-    /// The obstacle's motion (pose in time).
-    pub motion: Arc<Motion>,
-    /// `None` at a node; inside an interval, where.
-    pub interior: Option<InteriorPoint>,
-}
-
-/// A point `s_k + θ Δs_k` inside interval `k`. With constant `s̈` in the interval, the robot
-/// reaches it at `t = t_k + 2θΔs / (e_k + √((1 − θ) e_k² + θ e_{k+1}²))` (the speed there is
-/// `√((1 − θ) b_k + θ b_{k+1})`), an expression in the variables `t_k, e_k, e_{k+1}`.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct InteriorPoint {
-    /// Fraction `θ ∈ (0, 1)` of the interval.
-    pub theta: f64,
-    /// Interval length `Δs_k`.
-    pub ds: f64,
-}
-
-impl InteriorPoint {
-    /// The time at the point from `(t_k, e_k, e_{k+1})`.
-    pub fn time<S: Scalar>(&self, t_k: S, e_k: S, e_next: S) -> S {
-        let theta = self.theta;
-        let speed = (e_k * e_k * (1.0 - theta) + e_next * e_next * theta).sqrt();
-        t_k + (e_k + speed + 1e-300).recip() * (2.0 * theta * self.ds)
-    }
-}
-
-impl DualSeparation {
-    fn time_inputs(&self) -> usize {
-        if self.interior.is_some() {
-            3
-        } else {
-            1
-        }
-    }
-}
-
-impl Block for DualSeparation {
-    fn num_inputs(&self) -> usize {
-        self.robot_normals.len() + self.obstacle.num_faces() + self.time_inputs()
-    }
-    fn num_outputs(&self) -> usize {
-        4
-    }
-    fn eval<S: Scalar>(&self, x: &[S], out: &mut [S]) {
-        let (mr, mo) = (self.robot_normals.len(), self.obstacle.num_faces());
-        let (lambda, rest) = x.split_at(mr);
-        let (mu, t) = rest.split_at(mo);
-        let time = match &self.interior {
-            None => t[0],
-            Some(point) => point.time(t[0], t[1], t[2]),
-        };
-        let pose: Pose<S> = self.motion.pose_at(time);
-        let mut bound = S::zero();
-        let mut normal = Vector3::<S>::zeros();
-        for ((n, &b), &l) in self
-            .robot_normals
-            .iter()
-            .zip(&self.robot_offsets)
-            .zip(lambda)
-        {
-            bound -= l * b;
-            normal += Vector3::new(S::cst(n.x), S::cst(n.y), S::cst(n.z)) * l;
-        }
-        for ((n, &b), &m) in self
-            .obstacle
-            .normals()
-            .iter()
-            .zip(self.obstacle.offsets())
-            .zip(mu)
-        {
-            // World face: n_w = R n, b_w = b + n_w · r.
-            let nw = pose.rotation * Vector3::new(S::cst(n.x), S::cst(n.y), S::cst(n.z));
-            let bw = nw.dot(&pose.translation) + b;
-            bound -= m * bw;
-            normal += nw * m;
-        }
-        out[0] = bound;
-        out[1] = normal.x;
-        out[2] = normal.y;
-        out[3] = normal.z;
-    }
-    fn hessian_pairs(&self) -> Option<Vec<(usize, usize)>> {
-        // λ enters linearly; μ multiplies functions of the time inputs, which enter
-        // nonlinearly.
-        let (mr, mo) = (self.robot_normals.len(), self.obstacle.num_faces());
-        let first_time = mr + mo;
-        let mut pairs = Vec::new();
-        for t in first_time..first_time + self.time_inputs() {
-            pairs.extend((mr..mr + mo).map(|j| (t, j)));
-            pairs.extend((first_time..=t).map(|u| (t, u)));
-        }
-        Some(pairs)
     }
 }
 

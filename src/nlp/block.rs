@@ -50,6 +50,27 @@ pub trait Block: Send + Sync + 'static {
     fn hessian_pairs(&self) -> Option<Vec<(usize, usize)>> {
         None
     }
+
+    /// The dense Jacobian at `x` (row-major `num_outputs × num_inputs`, every entry written)
+    /// by hand, where the block's structure gives it cheaper than AD; returns `false` (the
+    /// default) to leave it to AD. Test an override against [`super::check_derivatives`] or
+    /// the AD result.
+    fn jacobian_by_hand(&self, _x: &[f64], _jac: &mut [f64]) -> bool {
+        false
+    }
+
+    /// `Σ_o w_o ∂²y_o/∂x_i∂x_j` at `x` for each pair `(i, j)` of `pairs` (a subset of
+    /// [`Block::hessian_pairs`]) into `hess`, by hand; returns `false` (the default) to leave
+    /// it to AD. Test an override as [`Block::jacobian_by_hand`].
+    fn weighted_hessian_by_hand(
+        &self,
+        _x: &[f64],
+        _weights: &[f64],
+        _pairs: &[(usize, usize)],
+        _hess: &mut [f64],
+    ) -> bool {
+        false
+    }
 }
 
 /// Object-safe form of [`Block`]: values in `f64`, dense derivatives by AD (see [`super::ad`]).
@@ -77,7 +98,9 @@ impl<B: Block> ErasedBlock for B {
         self.eval(x, out)
     }
     fn jacobian(&self, x: &[f64], jac: &mut [f64], scratch: &mut AdScratch) {
-        ad::jacobian(self, x, jac, scratch)
+        if !self.jacobian_by_hand(x, jac) {
+            ad::jacobian(self, x, jac, scratch)
+        }
     }
     fn weighted_hessian(
         &self,
@@ -87,6 +110,8 @@ impl<B: Block> ErasedBlock for B {
         hess: &mut [f64],
         scratch: &mut AdScratch,
     ) {
-        ad::weighted_hessian(self, x, w, pairs, hess, scratch)
+        if !self.weighted_hessian_by_hand(x, w, pairs, hess) {
+            ad::weighted_hessian(self, x, w, pairs, hess, scratch)
+        }
     }
 }

@@ -21,7 +21,7 @@
 //! - [`export`] writes the Jacobian and Hessian at a point as Matrix Market files and the
 //!   bounds and point as JSON, for experiments with other optimisation tools.
 
-mod ad;
+pub(crate) mod ad;
 mod block;
 mod derivative_check;
 mod error;
