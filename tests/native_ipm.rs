@@ -285,3 +285,42 @@ fn the_c_api_chooses_the_native_solver() {
         assert!((t[1] - t[0]).abs() <= 1e-6 * t[0], "{t:?}");
     }
 }
+
+#[test]
+fn a_warm_start_from_the_solution_converges_at_once() {
+    // From its own solution (primal and multipliers), each test problem is solved again in a
+    // few iterations, to the same optimum; the cold start needs more.
+    use toppath::nlp::StartPoint;
+    let cold = InteriorPointSolver::new(InteriorPointOptions::default()).unwrap();
+    let warm = InteriorPointSolver::new(InteriorPointOptions {
+        warm_start: true,
+        warm_start_push: 1e-9,
+        ..InteriorPointOptions::default()
+    })
+    .unwrap();
+    for (name, nlp, _) in small_set() {
+        let first = cold.solve(&nlp).unwrap();
+        let start = StartPoint {
+            x: Some(first.x.clone()),
+            multipliers: Some(first.multipliers.clone()),
+        };
+        let again = warm
+            .solve_monitored(&nlp, &start, &mut toppath::nlp::NoMonitor)
+            .unwrap();
+        println!(
+            "{name}: cold {} it, warm {} it",
+            first.iterations, again.iterations
+        );
+        assert_eq!(again.status, SolveStatus::Optimal, "{name}");
+        assert!(
+            (again.objective - first.objective).abs() <= 1e-7 * first.objective.abs().max(1.0),
+            "{name}"
+        );
+        assert!(
+            again.iterations <= 3.max(first.iterations / 2),
+            "{name}: {} warm iterations, {} cold",
+            again.iterations,
+            first.iterations
+        );
+    }
+}

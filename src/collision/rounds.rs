@@ -6,7 +6,9 @@ use std::collections::HashMap;
 use std::sync::Arc;
 
 use crate::geometry::separating_duals_placed;
-use crate::nlp::{NlpSolver, SolveMonitor, SolveStatus, StartPoint};
+use crate::nlp::{
+    multipliers_by_name, Multipliers, NlpSolver, SolveMonitor, SolveStatus, StartPoint,
+};
 use crate::spatial::Pose;
 use crate::topp::{check_times, FreeSpaceProblem, Timing, ToppError};
 
@@ -91,10 +93,19 @@ pub(crate) fn solve_rounds(
         solve_seconds: 0.0,
         rounds: Vec::new(),
     };
+    // The last round's problem and multipliers: the next round's warm start (a backend uses
+    // them where its warm-start option is on).
+    let mut previous: Option<(CollisionNlp, Multipliers)> = None;
     for _round in 0..settings.max_rounds {
         let constraints = state.constraints(&outcome.timing);
         let nlp = state.build(&outcome.timing, &constraints)?;
-        let solution = solver.solve_monitored(&nlp.nlp, &StartPoint::default(), monitor)?;
+        let start = StartPoint {
+            x: None,
+            multipliers: previous
+                .as_ref()
+                .map(|(from, m)| multipliers_by_name(&from.nlp, m, &nlp.nlp)),
+        };
+        let solution = solver.solve_monitored(&nlp.nlp, &start, monitor)?;
         outcome.iterations += solution.iterations;
         outcome.solve_seconds += solution.timing.total_seconds;
         let mut report = RoundReport {
@@ -138,6 +149,7 @@ pub(crate) fn solve_rounds(
             return Ok(outcome);
         }
         state.record_duals(&constraints, &nlp, &solution.x);
+        let multipliers = solution.multipliers.clone();
         let times = check_times(&timing, &settings.free_space.check);
         let scan = scan_clearance(problem.model(), problem.path(), &timing, scene, &times)?;
         report.worst_margin = scan.worst_margin();
@@ -162,6 +174,7 @@ pub(crate) fn solve_rounds(
             outcome.message = String::new();
             return Ok(outcome);
         }
+        previous = Some((nlp, multipliers));
         // Rounds that make no progress end this start: the next one is tried instead.
         if margin > best_margin + PROGRESS {
             (best_margin, stalled) = (margin, 0);

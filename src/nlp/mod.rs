@@ -18,6 +18,8 @@
 //! - [`NlpSolver`] is the backend interface that every NLP backend implements; results carry a
 //!   backend-neutral [`SolveStatus`] and the backend's own [`BackendStatus`] (name, code), so
 //!   this layer names no backend.
+//! - [`multipliers_by_name`] carries a solution's multipliers to a neighbouring NLP (a warm
+//!   start).
 //! - [`export`] writes the Jacobian and Hessian at a point as Matrix Market files and the
 //!   bounds and point as JSON, for experiments with other optimisation tools.
 
@@ -31,6 +33,7 @@ mod problem;
 mod solver;
 mod sparse;
 pub mod test_problems;
+mod warm_start;
 
 pub use block::Block;
 pub use derivative_check::{check_derivatives, CheckError, DerivativeReport, WorstEntry};
@@ -41,3 +44,4 @@ pub use solver::{
     BackendStatus, CallbackTime, CancelToken, Control, IterationRecord, Multipliers, NlpSolution,
     NlpSolver, NoMonitor, SolveError, SolveMonitor, SolveStatus, SolveTiming, StartPoint,
 };
+pub use warm_start::multipliers_by_name;

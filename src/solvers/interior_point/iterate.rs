@@ -31,7 +31,9 @@ pub(super) fn iterate(
     s.g = g;
     s.derivatives()?;
     let mut kkt = Kkt::new(s).map_err(|_| Stop::Done(SolveStatus::BackendError, "kkt"))?;
-    initial_multipliers(s, &mut kkt);
+    if !s.warm {
+        initial_multipliers(s, &mut kkt);
+    }
     let floor = (options.tolerance / 10.0).max(options.mu_min);
     let mut barrier = Barrier::new(options.barrier, options.mu_init, floor, s);
     let mut tiny_step = false;

@@ -68,6 +68,15 @@ pub struct InteriorPointOptions {
     pub max_seconds: Option<f64>,
     /// How the barrier parameter falls. Default [`BarrierUpdate::QualityFunction`].
     pub barrier: BarrierUpdate,
+    /// Start from the multipliers of the [`StartPoint`] where it has them (a warm start, e.g.
+    /// from the solution of a neighbouring problem) instead of least-squares constraint
+    /// multipliers and unit bound multipliers. The primal start and the bound multipliers are
+    /// then pushed into the interior by `warm_start_push` (relative, as `bound_push`); a start
+    /// without multipliers is a cold start. Default `false`.
+    pub warm_start: bool,
+    /// With `warm_start`: the push of the primal start into its bounds and the smallest bound
+    /// multiplier. Default 1e-6.
+    pub warm_start_push: f64,
 }
 
 /// The barrier parameter's update (`barrier.rs`).
@@ -101,6 +110,8 @@ impl Default for InteriorPointOptions {
             scaling_max_gradient: 100.0,
             max_seconds: None,
             barrier: BarrierUpdate::QualityFunction,
+            warm_start: false,
+            warm_start_push: 1e-6,
         }
     }
 }
@@ -136,6 +147,13 @@ impl InteriorPointOptions {
         }
         if !(self.bound_push > 0.0 && self.bound_push < 0.5) {
             return bad("bound_push", self.bound_push, "must be in (0, 0.5)");
+        }
+        if !(self.warm_start_push > 0.0 && self.warm_start_push < 0.5) {
+            return bad(
+                "warm_start_push",
+                self.warm_start_push,
+                "must be in (0, 0.5)",
+            );
         }
         if let Some(t) = self.max_seconds {
             if t.is_nan() || t <= 0.0 {

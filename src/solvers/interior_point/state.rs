@@ -51,6 +51,8 @@ pub(super) struct State<'a> {
     pub(super) y: Vec<f64>,
     pub(super) zl: Vec<f64>,
     pub(super) zu: Vec<f64>,
+    /// The multipliers came from the start (a warm start).
+    pub(super) warm: bool,
     // evaluations at w
     pub(super) f: f64,
     pub(super) grad: Vec<f64>,
@@ -232,13 +234,47 @@ pub(super) fn initial_state<'a>(
     if let Some(v) = x.iter().find(|v| !v.is_finite()) {
         return Err(SolveError::InvalidStart(format!("{v} is not finite")));
     }
+    let warm = match (&start.multipliers, options.warm_start) {
+        (_, false) => None,
+        (None, true) => None,
+        (Some(mult), true) => {
+            let m = nlp.num_constraints();
+            let lengths = (
+                mult.constraints.len(),
+                mult.lower_bounds.len(),
+                mult.upper_bounds.len(),
+            );
+            if lengths != (m, n, n) {
+                return Err(SolveError::InvalidStart(format!(
+                    "multipliers have lengths {}/{}/{}, expected m = {m} and n = {n}",
+                    lengths.0, lengths.1, lengths.2
+                )));
+            }
+            let all = mult
+                .constraints
+                .iter()
+                .chain(&mult.lower_bounds)
+                .chain(&mult.upper_bounds);
+            if let Some(v) = all.clone().find(|v| !v.is_finite()) {
+                return Err(SolveError::InvalidStart(format!(
+                    "multiplier {v} is not finite"
+                )));
+            }
+            Some(mult)
+        }
+    };
+    let push = if warm.is_some() {
+        options.warm_start_push
+    } else {
+        options.bound_push
+    };
     let (xl, xu) = (nlp.variable_lower(), nlp.variable_upper());
     let fixed: Vec<bool> = (0..n).map(|k| xl[k] == xu[k]).collect();
     for k in 0..n {
         x[k] = if fixed[k] {
             xl[k]
         } else {
-            push_inside(x[k], xl[k], xu[k], options.bound_push)
+            push_inside(x[k], xl[k], xu[k], push)
         };
     }
     let (gl, gu) = (nlp.constraint_lower(), nlp.constraint_upper());
@@ -290,16 +326,42 @@ pub(super) fn initial_state<'a>(
         let (l, u) = (gl[i] * row_scale[i], gu[i] * row_scale[i]);
         lower.push(l);
         upper.push(u);
-        w.push(push_inside(g[i] * row_scale[i], l, u, options.bound_push));
+        w.push(push_inside(g[i] * row_scale[i], l, u, push));
     }
     let eq_value = (0..m).map(|i| gl[i] * row_scale[i]).collect();
     let nw = n + ns;
-    let zl = (0..nw)
+    let mut zl: Vec<f64> = (0..nw)
         .map(|k| if lower[k].is_finite() { 1.0 } else { 0.0 })
         .collect();
-    let zu = (0..nw)
+    let mut zu: Vec<f64> = (0..nw)
         .map(|k| if upper[k].is_finite() { 1.0 } else { 0.0 })
         .collect();
+    let mut y = vec![0.0; m];
+    if let Some(mult) = warm {
+        // Scaled as the problem: y = λ σ_f / σ_i, z = z σ_f; a slack's bound multipliers
+        // carry its row's multiplier (z_U − z_L = y).
+        for i in 0..m {
+            y[i] = mult.constraints[i] * obj_scale / row_scale[i];
+        }
+        let smallest = options.warm_start_push;
+        for k in 0..nw {
+            let (l, u) = if k < n {
+                (
+                    mult.lower_bounds[k] * obj_scale,
+                    mult.upper_bounds[k] * obj_scale,
+                )
+            } else {
+                let yi = y[row_of_slack[k - n]];
+                ((-yi).max(0.0), yi.max(0.0))
+            };
+            if lower[k].is_finite() {
+                zl[k] = l.max(smallest);
+            }
+            if upper[k].is_finite() {
+                zu[k] = u.max(smallest);
+            }
+        }
+    }
     Ok(State {
         nlp,
         ws,
@@ -314,9 +376,10 @@ pub(super) fn initial_state<'a>(
         upper,
         fixed,
         w,
-        y: vec![0.0; m],
+        y,
         zl,
         zu,
+        warm: warm.is_some(),
         f: 0.0,
         grad: vec![0.0; n],
         g: vec![0.0; m],
