@@ -37,6 +37,7 @@ mod at_rest;
 mod barrier;
 mod certify;
 mod clearance;
+mod coarse;
 mod displacement;
 mod error;
 mod intervals;

@@ -229,6 +229,11 @@ pub struct CollisionSettings {
     pub clearance_tolerance: f64,
     /// Largest number of solve–certify rounds. Default 8.
     pub max_rounds: usize,
+    /// Grid independence: on a grid of more than twice this many intervals, Algorithm I first
+    /// solves on this many uniform intervals and starts the fine rounds from the certified
+    /// coarse motion ([`super::coarse`]); `None` solves on the fine grid alone. Default
+    /// `Some(50)`.
+    pub coarse_grid: Option<usize>,
     /// The timing the first collision solve starts from. Default
     /// [`CollisionStart::ClearedFreeSpace`].
     pub start: CollisionStart,
@@ -255,6 +260,7 @@ impl Default for CollisionSettings {
             interval_margin: 0.05,
             clearance_tolerance: 1e-4,
             max_rounds: 8,
+            coarse_grid: Some(50),
             start: CollisionStart::ClearedFreeSpace,
             backend: CollisionBackend::ipopt(),
             work_limit: WorkLimit::default(),
@@ -308,6 +314,9 @@ impl CollisionSettings {
         }
         if self.max_rounds < 1 {
             return bad("max_rounds", "must be at least 1".to_string());
+        }
+        if self.coarse_grid.is_some_and(|n| n < 2) {
+            return bad("coarse_grid", "must be at least 2 intervals".to_string());
         }
         let WorkLimit {
             max_seconds,

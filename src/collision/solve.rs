@@ -23,6 +23,7 @@ use crate::topp::{check_times, FreeSpaceProblem, FreeSpaceSolution, Limits};
 use super::at_rest::{split_at_rest, AtRestSplit};
 use super::certify::Certifier;
 use super::clearance::{scan_clearance, ClearanceScan};
+use super::coarse::coarse_start;
 use super::error::CollisionError;
 use super::intervals::CriticalRanges;
 use super::rounds::RoundsOutcome;
@@ -163,13 +164,14 @@ fn algorithm_one(
     if let Some(answer) = free_space_answer(&free_certifier, &split, &free_scan)? {
         return Ok(answer);
     }
-    // Steps 4–7.
+    // Steps 4–7, from the certified motion of a coarse grid first on a fine one.
+    let coarse = coarse_start(solver, problem, (scene, moving), settings, monitor)?;
     solve_from_starts(
         solver,
         problem,
         moving,
         settings,
-        (&free.timing, &free_scan),
+        (&free.timing, &free_scan, coarse),
         Answers {
             certifier: &certifier,
             blocked: &|proof| {

@@ -24,6 +24,9 @@ pub(crate) struct StartTiming {
     pub pause: Option<StartPause>,
     /// The start keeps every clearance on the fine grid.
     pub clear: bool,
+    /// The certified motion of a solve on this many uniform intervals
+    /// ([`super::coarse`]), when it is one.
+    pub coarse: Option<usize>,
 }
 
 impl StartTiming {
@@ -35,11 +38,15 @@ impl StartTiming {
             delay: 0.0,
             pause: None,
             clear: false,
+            coarse: None,
         }
     }
 
     /// A short description for reports, e.g. `"1.50x slower"` or `"waits 0.85 s"`.
     pub fn describe(&self) -> String {
+        if let Some(intervals) = self.coarse {
+            return format!("certified motion of the {intervals}-interval grid");
+        }
         if let Some(pause) = self.pause {
             return format!(
                 "pause of {:.3} s at s = {:.3} on the way",
@@ -113,6 +120,7 @@ impl StartFamily {
                         delay: 0.0,
                         pause: None,
                         clear: true,
+                        coarse: None,
                     }),
                 StartFamily::Delay => {
                     let max_delay = max_duration - free.duration();
@@ -123,6 +131,7 @@ impl StartFamily {
                             delay,
                             pause: None,
                             clear: true,
+                            coarse: None,
                         },
                     )
                 }
@@ -135,6 +144,7 @@ impl StartFamily {
                             delay: 0.0,
                             pause: Some(pause),
                             clear: true,
+                            coarse: None,
                         },
                     )
                 }
@@ -144,6 +154,7 @@ impl StartFamily {
                     delay: 0.0,
                     pause: None,
                     clear: false,
+                    coarse: None,
                 }),
                 StartFamily::Cold(sdot) => Some(cold_start(problem, sdot)?),
             };
@@ -169,6 +180,7 @@ fn cold_start(problem: &FreeSpaceProblem, sdot: f64) -> Result<StartTiming, Coll
         delay: 0.0,
         pause: None,
         clear: false,
+        coarse: None,
     })
 }
 

@@ -13,6 +13,7 @@ use crate::topp::{FreeSpaceProblem, Timing};
 use super::barrier::blocking_barrier;
 use super::certify::Certifier;
 use super::clearance::{ClearanceEvaluator, ClearanceScan};
+use super::coarse::CoarseStart;
 use super::error::CollisionError;
 use super::intervals::{collision_ranges, everywhere, CriticalRanges};
 use super::rounds::{solve_rounds, RoundsOutcome};
@@ -29,8 +30,9 @@ pub(crate) struct Answers<'c, 'a> {
     pub blocked: &'c dyn Fn(String) -> CollisionSolution,
 }
 
-/// Solves from the start of every family of [`StartFamily::of`] in turn (after a certified
-/// motion or a clear start, only from a start shorter than it). When no family clears, the
+/// Solves from the certified motion of the coarse grid first (when `coarse` has one,
+/// [`super::coarse`]), then from the start of every family of [`StartFamily::of`] in turn
+/// (after a certified motion or a clear start, only from a start shorter than it). When no family clears, the
 /// answer is `blocked(proof)` if the obstacles block every motion ([`blocking_barrier`] up to
 /// [`BARRIER_HORIZON`] times the free-space duration), else the rounds run from the slow start
 /// of [`StartFamily::Slowed`]. While no solve has certified a motion, the free-space motion
@@ -50,7 +52,7 @@ pub(crate) fn solve_from_starts<'a>(
     problem: &FreeSpaceProblem,
     moving: &CollisionScene,
     settings: &CollisionSettings,
-    (free, free_scan): (&Timing, &ClearanceScan),
+    (free, free_scan, coarse): (&Timing, &ClearanceScan, Option<CoarseStart>),
     answers: Answers<'_, 'a>,
     monitor: &mut dyn SolveMonitor,
 ) -> Result<CollisionSolution, CollisionError> {
@@ -66,6 +68,12 @@ pub(crate) fn solve_from_starts<'a>(
         strategies: Vec::new(),
         starts: Vec::new(),
     };
+    if let Some(coarse) = coarse {
+        attempts.strategies.push(coarse.report);
+        if let Some(start) = coarse.start {
+            attempts.run(start)?;
+        }
+    }
     for family in StartFamily::of(settings) {
         let limit = attempts.limit();
         if let Some(start) = family.start(problem, moving, (free, free_scan), settings, limit)? {

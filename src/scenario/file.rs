@@ -480,6 +480,9 @@ pub struct ProblemEntry {
     pub limit_tolerance: f64,
     /// Largest number of solve–certify rounds. Default 8.
     pub max_rounds: i64,
+    /// Intervals of the coarse solve that starts a grid of more than twice as many
+    /// ([`CollisionSettings::coarse_grid`]); 0 for none. Default 50.
+    pub coarse_grid: i64,
     /// Per-pair minimal distances.
     pub pairs: Vec<PairEntry>,
 }
@@ -500,6 +503,7 @@ impl Default for ProblemEntry {
             clearance_tolerance: c.clearance_tolerance,
             limit_tolerance: c.free_space.tolerance,
             max_rounds: c.max_rounds as i64,
+            coarse_grid: c.coarse_grid.map_or(0, |n| n as i64),
             pairs: Vec::new(),
         }
     }

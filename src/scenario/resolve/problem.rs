@@ -68,6 +68,16 @@ impl Resolver<'_> {
                 format!("{} must be between 1 and 100", p.max_rounds),
             ));
         }
+        let coarse_grid = match p.coarse_grid {
+            0 => None,
+            n if (2..=100_000).contains(&n) => Some(n as usize),
+            n => {
+                return Err(self.invalid(
+                    &at("coarse_grid"),
+                    format!("{n} must be 0 (no coarse solve) or between 2 and 100000 intervals"),
+                ))
+            }
+        };
         let grid = GridSpec::Uniform(intervals);
         let mut free_space = FreeSpaceSettings {
             grid,
@@ -89,6 +99,7 @@ impl Resolver<'_> {
             interval_margin: margin,
             clearance_tolerance,
             max_rounds: p.max_rounds as usize,
+            coarse_grid,
             ..CollisionSettings::default()
         };
         self.solver(s, &mut collision, &mut free_space)?;

@@ -1,0 +1,123 @@
+//! Grid independence: on a fine grid, Algorithm I first solves on a coarse uniform grid and
+//! starts the fine rounds from the certified coarse motion.
+//!
+//! Within an interval of constant path acceleration `b = ṡ²` is linear in `s`, so the coarse
+//! motion evaluated at the fine nodes is the same motion (exactly, where every coarse node is a
+//! fine node), which the coarse certification checked on the same fine time grid. The fine
+//! rounds start from it; where they certify nothing shorter, the coarse motion itself,
+//! certified again on the fine grid, is the answer. So a finer grid never answers worse than
+//! the coarse one: box_conveyor row 1 at N = 200, 500, 1000 answers T = 1.557235 s (the
+//! 50-interval optimum) where it answered 1.5696 s (the delayed free-space motion) before
+//! (BENCHMARKS.md §13).
+
+use crate::nlp::{NlpSolver, SolveMonitor};
+use crate::topp::{check_times, FreeSpaceProblem, GridSpec, Timing};
+
+use super::clearance::scan_clearance;
+use super::error::CollisionError;
+use super::scene::CollisionScene;
+use super::settings::CollisionSettings;
+use super::solution::StrategyReport;
+use super::solve::solve_collision_prepared;
+use super::start::StartTiming;
+
+/// The coarse solve: what it spent (a strategy of the fine solve's report) and, when it
+/// certified a motion, the fine start from it.
+pub(crate) struct CoarseStart {
+    pub report: StrategyReport,
+    pub start: Option<StartTiming>,
+}
+
+/// The coarse solve on `settings.coarse_grid` uniform intervals and the start of the fine rounds
+/// from its certified motion; `None` without a coarse grid, for a fine grid of at most twice
+/// as many intervals, or when the coarse free-space step fails. `scene` is the whole scene (the coarse solve
+/// splits it again), `moving` its moving pairs, which the start must keep clear of on the fine
+/// time grid of `problem`.
+///
+/// # Errors
+/// As [`super::solve_collision_prepared`].
+pub(crate) fn coarse_start(
+    solver: &dyn NlpSolver,
+    problem: &FreeSpaceProblem,
+    (scene, moving): (&CollisionScene, &CollisionScene),
+    settings: &CollisionSettings,
+    monitor: &mut dyn SolveMonitor,
+) -> Result<Option<CoarseStart>, CollisionError> {
+    let Some(intervals) = settings.coarse_grid else {
+        return Ok(None);
+    };
+    if problem.grid().intervals() <= 2 * intervals {
+        return Ok(None);
+    }
+    let mut coarse = settings.clone();
+    coarse.free_space.grid = GridSpec::Uniform(intervals);
+    coarse.coarse_grid = None;
+    let coarse_problem = FreeSpaceProblem::new(
+        problem.model(),
+        problem.path(),
+        problem.limits(),
+        &coarse.free_space,
+    )?;
+    let free = coarse_problem.solve()?;
+    if !free.status.is_success() {
+        return Ok(None);
+    }
+    let solution =
+        solve_collision_prepared(solver, &coarse_problem, &free, scene, &coarse, monitor)?;
+    let report = StrategyReport {
+        start: format!("coarse solve on {intervals} intervals"),
+        start_clear: false,
+        status: solution.status.clone(),
+        message: solution.message.clone(),
+        rounds: solution.rounds.len(),
+        iterations: solution.iterations,
+        solve_seconds: solution.solve_seconds,
+        duration: solution.duration,
+        worst_margin: solution.worst_margin(),
+    };
+    if !solution.is_certified() {
+        return Ok(Some(CoarseStart {
+            report,
+            start: None,
+        }));
+    }
+    let timing = refined(&solution.timing, problem)?;
+    // Certified on the coarse run's fine time grid; sampled on this grid's, it keeps every
+    // clearance within the certification tolerance (a candidate answer as it is).
+    let times = check_times(&timing, &settings.free_space.check);
+    let scan = scan_clearance(problem.model(), problem.path(), &timing, moving, &times)?;
+    let clear = scan.worst_margin() >= -settings.clearance_tolerance;
+    let start = StartTiming {
+        delay: timing.t[0],
+        timing,
+        slowdown: f64::NAN,
+        pause: None,
+        clear,
+        coarse: Some(intervals),
+    };
+    Ok(Some(CoarseStart {
+        report,
+        start: Some(start),
+    }))
+}
+
+/// The motion of `coarse` on the grid of `problem`: `b` interpolated linearly in `s` (exact
+/// within each coarse interval), the start delay kept.
+fn refined(coarse: &Timing, problem: &FreeSpaceProblem) -> Result<Timing, CollisionError> {
+    let b: Vec<f64> = problem
+        .grid()
+        .nodes()
+        .iter()
+        .map(|&s| {
+            let k = coarse
+                .s
+                .partition_point(|&x| x <= s)
+                .clamp(1, coarse.s.len() - 1)
+                - 1;
+            let (s0, s1) = (coarse.s[k], coarse.s[k + 1]);
+            let u = ((s - s0) / (s1 - s0)).clamp(0.0, 1.0);
+            coarse.b[k] + u * (coarse.b[k + 1] - coarse.b[k])
+        })
+        .collect();
+    Ok(Timing::new(problem.grid(), &b)?.delayed(coarse.t[0])?)
+}

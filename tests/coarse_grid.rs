@@ -1,0 +1,68 @@
+//! Grid independence (src/collision/coarse.rs): a fine grid starts from the certified motion of
+//! the coarse one and never answers a longer motion than it.
+
+use toppath::collision::{solve_collision, CollisionBackend, CollisionSettings};
+use toppath::experiments::box_conveyor;
+
+fn row_1(intervals: usize, coarse_grid: Option<usize>) -> toppath::collision::CollisionSolution {
+    let model = box_conveyor::robot().unwrap();
+    let path = box_conveyor::path();
+    let limits = box_conveyor::limits(&model);
+    let scene = box_conveyor::scene(&model).unwrap();
+    let settings = CollisionSettings {
+        gamma_t: 1.0,
+        coarse_grid,
+        backend: CollisionBackend::native(),
+        ..CollisionSettings::with_intervals(intervals)
+    };
+    solve_collision(&model, &path, &limits, &scene, &settings).unwrap()
+}
+
+#[test]
+fn a_fine_grid_answers_no_longer_than_the_coarse_one() {
+    let coarse = row_1(50, Some(50));
+    assert!(coarse.is_certified());
+    // at most twice as many intervals: no coarse solve
+    assert!(!coarse.strategies[0].start.starts_with("coarse"));
+    let fine = row_1(200, Some(50));
+    assert!(fine.is_certified(), "{}", fine.message);
+    assert_eq!(fine.strategies[0].start, "coarse solve on 50 intervals");
+    assert_eq!(fine.strategies[0].duration, coarse.duration);
+    assert!(
+        fine.duration <= coarse.duration * (1.0 + 1e-9),
+        "N = 200: T = {} against the coarse {}",
+        fine.duration,
+        coarse.duration
+    );
+    // the coarse solve's iterations count in the total
+    let spent: usize = fine.strategies.iter().map(|s| s.iterations).sum();
+    assert_eq!(fine.iterations, spent);
+    assert!(fine.iterations >= coarse.iterations);
+    // without it, N = 200 ends at the delayed free-space motion, 0.8 % longer
+    let alone = row_1(200, None);
+    assert!(alone.is_certified());
+    assert!(
+        alone.duration > 1.005 * coarse.duration,
+        "{} against {}",
+        alone.duration,
+        coarse.duration
+    );
+}
+
+#[test]
+fn a_coarse_grid_of_one_interval_is_refused_by_name() {
+    let model = box_conveyor::robot().unwrap();
+    let settings = CollisionSettings {
+        coarse_grid: Some(1),
+        ..CollisionSettings::with_intervals(200)
+    };
+    let err = solve_collision(
+        &model,
+        &box_conveyor::path(),
+        &box_conveyor::limits(&model),
+        &box_conveyor::scene(&model).unwrap(),
+        &settings,
+    )
+    .unwrap_err();
+    assert!(err.to_string().contains("coarse_grid"), "{err}");
+}
