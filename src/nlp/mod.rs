@@ -22,6 +22,8 @@
 //!   start).
 //! - [`export`] writes the Jacobian and Hessian at a point as Matrix Market files and the
 //!   bounds and point as JSON, for experiments with other optimisation tools.
+//! - [`hock_schittkowski`] is a robustness suite of Hock–Schittkowski problems with their
+//!   literature optima, for comparing solver backends.
 
 pub(crate) mod ad;
 mod block;
@@ -29,6 +31,7 @@ mod derivative_check;
 mod error;
 mod evaluate;
 pub mod export;
+pub mod hock_schittkowski;
 mod problem;
 mod solver;
 mod sparse;
