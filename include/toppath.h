@@ -312,7 +312,7 @@ ToppathCode toppath_set_print_level(struct ToppathProblem *problem, int print_le
 /**
  * Sets the solver of the collision problems (the file's `solver.backend`):
  * `TOPPATH_SOLVER_IPOPT`, `TOPPATH_SOLVER_NATIVE` (toppath's interior-point method) or
- * `TOPPATH_SOLVER_NATIVE_THEN_IPOPT` (Ipopt where the native method fails), keeping
+ * `TOPPATH_SOLVER_NATIVE_THEN_IPOPT` (Ipopt where the native method fails; the default), keeping
  * the iteration and time limits. Discards earlier results.
  *
  * Returns `TOPPATH_CODE_OK`, `TOPPATH_CODE_INVALID_ARGUMENT` (another value),
@@ -417,7 +417,7 @@ ToppathCode toppath_robot_duration(const struct ToppathProblem *problem,
                                    double *duration);
 
 /**
- * Writes the Ipopt iterations of robot `robot`'s final motion (all collision rounds, or the
+ * Writes the solver iterations of robot `robot`'s final motion (all collision rounds, or the
  * free-space solve) to `*iterations`.
  *
  * Returns `TOPPATH_CODE_OK`, `TOPPATH_CODE_NOT_SOLVED`, `TOPPATH_CODE_INDEX_OUT_OF_RANGE`,

@@ -234,7 +234,9 @@ fn scenario_file_and_cli_choose_the_native_solver() {
         toppath::solvers::ipopt::LinearSolver::Mumps,
         "the fallback keeps the file's Ipopt options"
     );
-    let (ipopt, t_ipopt) = solve("");
+    let (default, _) = solve("");
+    assert_eq!(default, "native_then_ipopt", "the default backend");
+    let (ipopt, t_ipopt) = solve("backend = \"ipopt\"");
     let (native, t_native) = solve("backend = \"native\"\nmax_iterations = 900");
     assert_eq!((ipopt, native), ("ipopt", "native"));
     assert!(

@@ -68,7 +68,8 @@ enum Command {
         #[arg(long)]
         keep_uncertified: bool,
         /// The solver of the collision problems, overriding the file's `solver.backend`:
-        /// `ipopt`, `native` (toppath's own interior-point method) or `native-then-ipopt`.
+        /// `ipopt`, `native` (toppath's own interior-point method) or `native-then-ipopt`
+        /// (the default).
         #[arg(long, value_enum, value_name = "SOLVER")]
         solver: Option<SolverChoice>,
     },

@@ -127,7 +127,7 @@ pub unsafe extern "C" fn toppath_set_print_level(
 
 /// Sets the solver of the collision problems (the file's `solver.backend`):
 /// `TOPPATH_SOLVER_IPOPT`, `TOPPATH_SOLVER_NATIVE` (toppath's interior-point method) or
-/// `TOPPATH_SOLVER_NATIVE_THEN_IPOPT` (Ipopt where the native method fails), keeping
+/// `TOPPATH_SOLVER_NATIVE_THEN_IPOPT` (Ipopt where the native method fails; the default), keeping
 /// the iteration and time limits. Discards earlier results.
 ///
 /// Returns `TOPPATH_CODE_OK`, `TOPPATH_CODE_INVALID_ARGUMENT` (another value),

@@ -74,7 +74,7 @@ pub unsafe extern "C" fn toppath_robot_duration(
     })
 }
 
-/// Writes the Ipopt iterations of robot `robot`'s final motion (all collision rounds, or the
+/// Writes the solver iterations of robot `robot`'s final motion (all collision rounds, or the
 /// free-space solve) to `*iterations`.
 ///
 /// Returns `TOPPATH_CODE_OK`, `TOPPATH_CODE_NOT_SOLVED`, `TOPPATH_CODE_INDEX_OUT_OF_RANGE`,

@@ -94,9 +94,9 @@ impl CollisionBackend {
         match self {
             CollisionBackend::Ipopt(options) => options.max_iterations,
             CollisionBackend::Native(options) => options.max_iterations,
-            // both may run
+            // each solver stops at its own limit; the larger is the limit of a solve
             CollisionBackend::NativeThenIpopt(native, ipopt) => {
-                native.max_iterations + ipopt.max_iterations
+                native.max_iterations.max(ipopt.max_iterations)
             }
         }
     }
@@ -231,13 +231,18 @@ pub struct CollisionSettings {
     pub max_rounds: usize,
     /// Grid independence: on a grid of more than twice this many intervals, Algorithm I first
     /// solves on this many uniform intervals and starts the fine rounds from the certified
-    /// coarse motion ([`super::coarse`]); `None` solves on the fine grid alone. Default
+    /// coarse motion (`src/collision/coarse.rs`); `None` solves on the fine grid alone. Default
     /// `Some(50)`.
     pub coarse_grid: Option<usize>,
     /// The timing the first collision solve starts from. Default
     /// [`CollisionStart::ClearedFreeSpace`].
     pub start: CollisionStart,
-    /// The solver of the collision solves. Default [`CollisionBackend::ipopt`].
+    /// The solver of the collision solves. Default [`CollisionBackend::native_then_ipopt`]: the
+    /// native interior-point method, measured faster than Ipopt on every benchmark case with
+    /// the same iterations and `T` to 1e-6 (box_conveyor Table I row 1: 27 against 48 ms for the
+    /// whole pipeline, two_robots B: 121 against 160 ms; the seeded suite: the same 195 of 240
+    /// cases certified; BENCHMARKS.md §13), and Ipopt from the same start for any solve it
+    /// ends without a solution (Ipopt has a restoration phase; the native method has not).
     pub backend: CollisionBackend,
     /// The most work a collision solve may take: a problem estimated above it is refused
     /// before it is built ([`super::WorkEstimate`], [`CollisionError::TooMuchWork`]). Default
@@ -262,7 +267,7 @@ impl Default for CollisionSettings {
             max_rounds: 8,
             coarse_grid: Some(50),
             start: CollisionStart::ClearedFreeSpace,
-            backend: CollisionBackend::ipopt(),
+            backend: CollisionBackend::native_then_ipopt(),
             work_limit: WorkLimit::default(),
         }
     }

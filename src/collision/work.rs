@@ -66,9 +66,9 @@ pub struct WorkEstimate {
     pub block_rows: usize,
     /// Memory of the factorised KKT system (bytes).
     pub memory_bytes: f64,
-    /// Ipopt iterations over all rounds.
+    /// Solver iterations over all rounds.
     pub iterations: f64,
-    /// Ipopt iterations of the first round (the largest one).
+    /// Solver iterations of the first round (the largest one).
     pub first_round_iterations: f64,
     /// Solve time (s) on a machine like the one of the measurements.
     pub seconds: f64,
@@ -170,7 +170,7 @@ impl WorkEstimate {
     pub fn summary(&self) -> String {
         format!(
             "N = {} with {} moving pair(s): problem (13) has up to {} variables and {} \
-             constraints ({} KKT rows per node); estimated {}, {:.0} Ipopt iterations ({:.0} in \
+             constraints ({} KKT rows per node); estimated {}, {:.0} iterations ({:.0} in \
              the first round) and {:.2} GiB",
             self.intervals,
             self.moving_pairs,

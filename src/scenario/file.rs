@@ -536,7 +536,7 @@ pub struct SolverEntry {
     pub linear_solver: Option<LinearSolverEntry>,
     /// The solver of the collision problems (13): `"ipopt"`, `"native"` (toppath's own
     /// interior-point method, BENCHMARKS.md §13) or `"native_then_ipopt"` (Ipopt for each solve
-    /// the native method ends without a solution). Default `"ipopt"`.
+    /// the native method ends without a solution). Default `"native_then_ipopt"`.
     #[serde(default)]
     pub backend: Option<BackendEntry>,
 }

@@ -56,7 +56,7 @@ pub struct RobotResult {
     pub duration: f64,
     /// Energy `Σ_k Σ_i (τ_ik / τ_max,i)² Δt_k` (s); NaN when there is no motion.
     pub energy: f64,
-    /// Ipopt iterations of the final motion (all collision rounds, or the free-space solve).
+    /// Solver iterations of the final motion (all collision rounds, or the free-space solve).
     pub iterations: usize,
     /// Free-space `T` on the same grid and limits (s).
     pub free_space_duration: f64,

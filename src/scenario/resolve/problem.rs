@@ -119,7 +119,8 @@ impl Resolver<'_> {
             Some(BackendEntry::NativeThenIpopt) => {
                 collision.backend = CollisionBackend::native_then_ipopt()
             }
-            Some(BackendEntry::Ipopt) | None => {}
+            Some(BackendEntry::Ipopt) => collision.backend = CollisionBackend::ipopt(),
+            None => {}
         }
         if let Some(m) = s.max_iterations {
             let m = self.setting(
