@@ -8,8 +8,9 @@
 //! exit code 1 when one does.
 //!
 //! `cargo run --release --example bench_avoidance -- [--cases N (240)] [--seed S (2013)]
-//! [--linear-solver mumps|ldlt] [--backend ipopt|native]` (the collision solver: Ipopt with
-//! the given linear solver, the LDLᵀ by default, or the native interior-point method)
+//! [--linear-solver mumps|ldlt] [--backend ipopt|native|native-then-ipopt]` (the collision
+//! solver: the default native method with Ipopt as its fallback, Ipopt alone, or the native
+//! method alone; Ipopt with the given linear solver, the LDLᵀ by default)
 
 use std::collections::BTreeMap;
 use std::process::ExitCode;
@@ -25,7 +26,8 @@ use toppath::collision::{CollisionBackend, CollisionStatus};
 use toppath::solvers::ipopt::LinearSolver;
 
 const USAGE: &str = "bench_avoidance [--cases N (240)] [--seed S (2013)] \
-                     [--linear-solver mumps|ldlt (ldlt)] [--backend ipopt|native (ipopt)]";
+                     [--linear-solver mumps|ldlt (ldlt)] \
+                     [--backend ipopt|native|native-then-ipopt (native-then-ipopt)]";
 
 fn main() -> ExitCode {
     support::main_with(run)
@@ -33,7 +35,7 @@ fn main() -> ExitCode {
 
 fn run() -> Result<ExitCode, String> {
     let (mut cases, mut seed, mut linear_solver) = (240_usize, 2013_u64, LinearSolver::Ldlt);
-    let mut native = false;
+    let mut backend = CollisionBackend::native_then_ipopt();
     let mut args = std::env::args().skip(1);
     while let Some(flag) = args.next() {
         let value = args
@@ -50,10 +52,15 @@ fn run() -> Result<ExitCode, String> {
                 }
             }
             "--backend" => {
-                native = match value.as_str() {
-                    "ipopt" => false,
-                    "native" => true,
-                    _ => return Err(format!("--backend {value}: ipopt or native")),
+                backend = match value.as_str() {
+                    "ipopt" => CollisionBackend::ipopt(),
+                    "native" => CollisionBackend::native(),
+                    "native-then-ipopt" => CollisionBackend::native_then_ipopt(),
+                    _ => {
+                        return Err(format!(
+                            "--backend {value}: ipopt, native or native-then-ipopt"
+                        ))
+                    }
                 }
             }
             _ => return Err(format!("unknown argument '{flag}' (usage: {USAGE})")),
@@ -65,13 +72,14 @@ fn run() -> Result<ExitCode, String> {
         loadavg()
     );
     let mut suite = Suite::new();
-    if native {
-        suite.settings.backend = CollisionBackend::native();
-        println!("collision solver: native");
-    } else if let Some(options) = suite.settings.backend.ipopt_options_mut() {
+    if let Some(options) = backend.ipopt_options_mut() {
         options.linear_solver = linear_solver;
-        println!("collision solver: Ipopt, linear solver {linear_solver:?}");
     }
+    println!(
+        "collision solver: {} (Ipopt's linear solver {linear_solver:?})",
+        backend.name()
+    );
+    suite.settings.backend = backend;
     let outcomes: Vec<Outcome> = (0..cases).map(|i| suite.run(suite.case(seed, i))).collect();
     let mut counts: BTreeMap<(String, String), usize> = BTreeMap::new();
     for o in &outcomes {

@@ -19,7 +19,8 @@ use std::fmt::Write as _;
 use std::process::ExitCode;
 
 use toppath::collision::{
-    solve_collision, ClearanceEvaluator, CollisionScene, CollisionSettings, CollisionSolution,
+    solve_collision, ClearanceEvaluator, CollisionBackend, CollisionScene, CollisionSettings,
+    CollisionSolution,
 };
 use toppath::experiments::box_conveyor;
 use toppath::path::JointLine;
@@ -180,6 +181,37 @@ fn run() -> Result<ExitCode, String> {
                 println!("    round: {r}");
             }
         }
+    }
+
+    // The solver swap: the same cases with Ipopt alone beside the default backend.
+    println!();
+    println!(
+        "solver swap: {} (the default) against Ipopt alone",
+        CollisionSettings::default().backend.name()
+    );
+    println!(
+        "{:>8} {:>8}  {:>6} {:>10} {:>6} {:>10} {:>12}",
+        "gamma_t", "gamma_E", "iter", "solve ms", "Ipopt", "Ipopt ms", "T rel. diff"
+    );
+    for ((gamma_t, gamma_e), sol) in CASES.iter().zip(&solutions) {
+        let settings = CollisionSettings {
+            gamma_t: *gamma_t,
+            gamma_e: *gamma_e,
+            backend: CollisionBackend::ipopt(),
+            ..CollisionSettings::with_intervals(box_conveyor::INTERVALS)
+        };
+        let ipopt = solve_collision(&model, &path, &limits, &scene, &settings)
+            .map_err(|e| e.to_string())?;
+        println!(
+            "{:>8} {:>8}  {:>6} {:>10.1} {:>6} {:>10.1} {:>12.1e}",
+            gamma_t,
+            format!("{gamma_e:e}"),
+            sol.iterations,
+            1e3 * sol.solve_seconds,
+            ipopt.iterations,
+            1e3 * ipopt.solve_seconds,
+            (sol.duration - ipopt.duration) / ipopt.duration
+        );
     }
 
     std::fs::create_dir_all(&args.out).map_err(|e| format!("cannot create {}: {e}", args.out))?;
