@@ -31,7 +31,9 @@
 //! clearance falls short: missing nodes are added, and where the motion is short between two
 //! constrained nodes, a constraint at the closest approach inside the interval (its time an
 //! exact expression of the interval's speeds, [`transcription::InteriorPoint`]); until
-//! certified or a clear status says which pair, where and by how much.
+//! certified or a clear status says which pair, where and by how much. On a fine grid the
+//! rounds start from the certified motion of a coarse one (`coarse.rs`,
+//! [`CollisionSettings::coarse_grid`]).
 
 mod at_rest;
 mod barrier;
