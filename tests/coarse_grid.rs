@@ -1,21 +1,28 @@
 //! Grid independence (src/collision/coarse.rs): a fine grid starts from the certified motion of
 //! the coarse one and never answers a longer motion than it.
 
-use toppath::collision::{solve_collision, CollisionBackend, CollisionSettings};
+use toppath::collision::{
+    solve_collision, CollisionBackend, CollisionError, CollisionSettings, CollisionSolution,
+};
 use toppath::experiments::box_conveyor;
 
-fn row_1(intervals: usize, coarse_grid: Option<usize>) -> toppath::collision::CollisionSolution {
+fn solve(settings: &CollisionSettings) -> Result<CollisionSolution, CollisionError> {
     let model = box_conveyor::robot().unwrap();
     let path = box_conveyor::path();
     let limits = box_conveyor::limits(&model);
     let scene = box_conveyor::scene(&model).unwrap();
-    let settings = CollisionSettings {
+    solve_collision(&model, &path, &limits, &scene, settings)
+}
+
+/// Table I row 1 (γ_t = 1) on `intervals`, natively.
+fn row_1(intervals: usize, coarse_grid: Option<usize>) -> CollisionSolution {
+    solve(&CollisionSettings {
         gamma_t: 1.0,
         coarse_grid,
         backend: CollisionBackend::native(),
         ..CollisionSettings::with_intervals(intervals)
-    };
-    solve_collision(&model, &path, &limits, &scene, &settings).unwrap()
+    })
+    .unwrap()
 }
 
 #[test]
@@ -51,18 +58,10 @@ fn a_fine_grid_answers_no_longer_than_the_coarse_one() {
 
 #[test]
 fn a_coarse_grid_of_one_interval_is_refused_by_name() {
-    let model = box_conveyor::robot().unwrap();
-    let settings = CollisionSettings {
+    let err = solve(&CollisionSettings {
         coarse_grid: Some(1),
         ..CollisionSettings::with_intervals(200)
-    };
-    let err = solve_collision(
-        &model,
-        &box_conveyor::path(),
-        &box_conveyor::limits(&model),
-        &box_conveyor::scene(&model).unwrap(),
-        &settings,
-    )
+    })
     .unwrap_err();
     assert!(err.to_string().contains("coarse_grid"), "{err}");
 }

@@ -64,17 +64,11 @@ pub(crate) fn coarse_start(
     }
     let solution =
         solve_collision_prepared(solver, &coarse_problem, &free, scene, &coarse, monitor)?;
-    let report = StrategyReport {
-        start: format!("coarse solve on {intervals} intervals"),
-        start_clear: false,
-        status: solution.status.clone(),
-        message: solution.message.clone(),
-        rounds: solution.rounds.len(),
-        iterations: solution.iterations,
-        solve_seconds: solution.solve_seconds,
-        duration: solution.duration,
-        worst_margin: solution.worst_margin(),
-    };
+    let report = StrategyReport::of(
+        format!("coarse solve on {intervals} intervals"),
+        false,
+        &solution,
+    );
     if !solution.is_certified() {
         return Ok(Some(CoarseStart {
             report,

@@ -143,6 +143,24 @@ pub struct StrategyReport {
     pub worst_margin: f64,
 }
 
+impl StrategyReport {
+    /// The report of the solve of `solution` from the start described by `start`
+    /// (`start_clear`: that start keeps every clearance itself).
+    pub(crate) fn of(start: String, start_clear: bool, solution: &CollisionSolution) -> Self {
+        Self {
+            start,
+            start_clear,
+            status: solution.status.clone(),
+            message: solution.message.clone(),
+            rounds: solution.rounds.len(),
+            iterations: solution.iterations,
+            solve_seconds: solution.solve_seconds,
+            duration: solution.duration,
+            worst_margin: solution.worst_margin(),
+        }
+    }
+}
+
 impl CollisionSolution {
     /// The smallest margin `distance − ε` over all pairs (m; `+∞` without pairs).
     pub fn worst_margin(&self) -> f64 {

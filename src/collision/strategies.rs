@@ -266,17 +266,7 @@ fn keep_totals(mut solution: CollisionSolution, solved: &CollisionSolution) -> C
 }
 
 fn report(start: String, timing: &StartTiming, solution: &CollisionSolution) -> StrategyReport {
-    StrategyReport {
-        start,
-        start_clear: timing.clear,
-        status: solution.status.clone(),
-        message: solution.message.clone(),
-        rounds: solution.rounds.len(),
-        iterations: solution.iterations,
-        solve_seconds: solution.solve_seconds,
-        duration: solution.duration,
-        worst_margin: solution.worst_margin(),
-    }
+    StrategyReport::of(start, timing.clear, solution)
 }
 
 /// Of two endings, `a` is better than `b`: certified, and then shorter; or else closer to

@@ -88,6 +88,17 @@ pub(super) fn newton_step(
     mu: f64,
     c: &[f64],
 ) -> Result<NewtonStep, Stop> {
+    step_at(s, kkt, mu, c, Refine::Yes)
+}
+
+/// The Newton step at `mu`, refined or not.
+fn step_at(
+    s: &mut State<'_>,
+    kkt: &mut Kkt,
+    mu: f64,
+    c: &[f64],
+    refine: Refine,
+) -> Result<NewtonStep, Stop> {
     let (n, nw) = (s.n, s.nw());
     let aty = s.jac_t_y(&s.y);
     let mut grad_phi = vec![0.0; nw];
@@ -110,7 +121,7 @@ pub(super) fn newton_step(
         })
         .collect();
     let rhs_c: Vec<f64> = c.iter().map(|v| -v).collect();
-    solve(s, kkt, grad_phi, rhs_w, &rhs_c, (mu, 1.0), Refine::Yes)
+    solve(s, kkt, grad_phi, rhs_w, &rhs_c, (mu, 1.0), refine)
 }
 
 /// The affine step (`μ = 0`) and the centring direction (the step's derivative in `μ`): the
@@ -144,21 +155,7 @@ pub(super) fn newton_directions(
         (1.0, 0.0),
         Refine::No,
     )?;
-    let aty = s.jac_t_y(&s.y);
-    let grad_phi: Vec<f64> = (0..nw)
-        .map(|k| if k < n { s.grad[k] } else { 0.0 })
-        .collect();
-    let rhs_w: Vec<f64> = (0..nw)
-        .map(|k| {
-            if k < n && s.fixed[k] {
-                0.0
-            } else {
-                -(grad_phi[k] + aty[k])
-            }
-        })
-        .collect();
-    let rhs_c: Vec<f64> = c.iter().map(|v| -v).collect();
-    let aff = solve(s, kkt, grad_phi, rhs_w, &rhs_c, (0.0, 1.0), Refine::No)?;
+    let aff = step_at(s, kkt, 0.0, c, Refine::No)?;
     Ok((aff, cen))
 }
 
