@@ -42,3 +42,76 @@ fn every_avoidable_case_is_certified_and_every_certified_motion_is_clear() {
         "only {certified} of {CASES} certified"
     );
 }
+
+/// Fifty seeded variants of box_conveyor (one box of varied size, start and speed; some cannot
+/// be avoided), solved by the default backend (the native method, then Ipopt) and by Ipopt
+/// alone: both meet every criterion of the suite, both certify the same cases, and where both
+/// certify the default's T is Ipopt's within 1e-6 (relative) or shorter (another local
+/// optimum, certified all the same; BENCHMARKS.md §13 runs all 240 cases).
+#[test]
+fn fifty_box_conveyor_variants_agree_between_the_backends() {
+    use toppath::collision::{CollisionBackend, CollisionStatus};
+    let native = Suite::new();
+    let mut ipopt = Suite::new();
+    ipopt.settings.backend = CollisionBackend::ipopt();
+    let mut failures = Vec::new();
+    let (mut certified, mut unavoidable, mut shorter) = (0, 0, 0);
+    // the kinds cycle through four; every fourth case is one box
+    let one_box: Vec<usize> = (0..)
+        .map(|k| 4 * k)
+        .filter(|&i| native.case(SEED, i).kind == avoidance_cases::Kind::OneBox)
+        .take(50)
+        .collect();
+    assert_eq!(one_box.len(), 50);
+    for &index in &one_box {
+        let ours = native.run(native.case(SEED, index));
+        let reference = ipopt.run(ipopt.case(SEED, index));
+        for (name, outcome) in [("default", &ours), ("Ipopt", &reference)] {
+            if !outcome.violations.is_empty() {
+                failures.push(format!(
+                    "case {index} {name}: {}",
+                    outcome.violations.join("; ")
+                ));
+            }
+        }
+        match (&ours.status, &reference.status) {
+            (CollisionStatus::Certified, CollisionStatus::Certified) => {
+                certified += 1;
+                // Equal T, or a shorter certified motion (another local optimum).
+                let relative = (ours.duration - reference.duration) / reference.duration;
+                if relative > 1e-6 {
+                    failures.push(format!(
+                        "case {index}: T {} against Ipopt's {}",
+                        ours.duration, reference.duration
+                    ));
+                }
+                if relative < -1e-6 {
+                    println!(
+                        "case {index}: T {} shorter than Ipopt's {}",
+                        ours.duration, reference.duration
+                    );
+                    shorter += 1;
+                }
+            }
+            (CollisionStatus::CannotBeAvoided, CollisionStatus::CannotBeAvoided) => {
+                unavoidable += 1
+            }
+            (a, b) => failures.push(format!(
+                "case {index}: {} against Ipopt's {}",
+                status_name(a),
+                status_name(b)
+            )),
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+    // Not vacuous: most are solved, some cannot be avoided.
+    assert!(
+        certified >= 30 && unavoidable >= 1,
+        "{certified} certified, {unavoidable} unavoidable"
+    );
+    // and shorter only now and then: the backends follow the same path
+    assert!(shorter <= 5, "{shorter} cases shorter than Ipopt's");
+    println!(
+        "{certified} certified by both ({shorter} shorter natively), {unavoidable} unavoidable"
+    );
+}
