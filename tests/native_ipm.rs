@@ -221,7 +221,7 @@ fn scenario_file_and_cli_choose_the_native_solver() {
         assert!(result.is_certified(), "{name}");
         (name, result.robots[0].duration)
     };
-    let fallback = toppath::scenario::Scenario::from_str(
+    let mut fallback = toppath::scenario::Scenario::from_str(
         &format!("{text}\n[solver]\nbackend = \"native_then_ipopt\"\nlinear_solver = \"mumps\"\n"),
         &root.join("scenarios"),
         "box_conveyor.toml",
@@ -233,6 +233,15 @@ fn scenario_file_and_cli_choose_the_native_solver() {
         backend.ipopt_options().unwrap().linear_solver,
         toppath::solvers::ipopt::LinearSolver::Mumps,
         "the fallback keeps the file's Ipopt options"
+    );
+    // and so does a switch to Ipopt alone (the CLI's --solver, the C API's toppath_set_solver)
+    fallback.set_collision_backend(toppath::collision::CollisionBackend::ipopt());
+    let backend = &fallback.collision_settings().backend;
+    assert_eq!(backend.name(), "ipopt");
+    assert_eq!(
+        backend.ipopt_options().unwrap().linear_solver,
+        toppath::solvers::ipopt::LinearSolver::Mumps,
+        "a backend switch keeps the file's Ipopt options"
     );
     let (default, _) = solve("");
     assert_eq!(default, "native_then_ipopt", "the default backend");

@@ -194,12 +194,17 @@ impl Scenario {
     }
 
     /// Sets the solver of the collision problems (13) (the file's `solver.backend`), keeping
-    /// the scenario's iteration limit, tolerance and time limit.
+    /// the scenario's iteration limit, tolerance and time limit, and, where both the old and
+    /// the new backend run Ipopt, the file's Ipopt linear solver and print level.
     pub fn set_collision_backend(&mut self, mut backend: CollisionBackend) {
         let old = &self.collision.backend;
         backend.set_max_iterations(old.max_iterations());
         backend.set_tolerance(old.tolerance());
         backend.set_max_seconds(self.collision.work_limit.max_seconds);
+        if let (Some(kept), Some(options)) = (old.ipopt_options(), backend.ipopt_options_mut()) {
+            options.linear_solver = kept.linear_solver;
+            options.print_level = kept.print_level;
+        }
         self.collision.backend = backend;
     }
 
