@@ -17,6 +17,69 @@ pub struct StartPoint {
     pub multipliers: Option<Multipliers>,
 }
 
+impl StartPoint {
+    /// The primal start for `nlp`: `x`, or [`Nlp::initial_point`], checked once for every
+    /// backend.
+    ///
+    /// # Errors
+    /// [`SolveError::InvalidStart`] for a wrong length or a non-finite value (named).
+    pub fn primal(&self, nlp: &Nlp) -> Result<Vec<f64>, SolveError> {
+        let n = nlp.num_variables();
+        let x = match &self.x {
+            Some(x) if x.len() != n => {
+                return Err(SolveError::InvalidStart(format!(
+                    "x has length {}, the problem has {n} variables",
+                    x.len()
+                )))
+            }
+            Some(x) => x.clone(),
+            None => nlp.initial_point().to_vec(),
+        };
+        if let Some(i) = x.iter().position(|v| !v.is_finite()) {
+            return Err(SolveError::InvalidStart(format!(
+                "x[{i}] ({}) is {}",
+                nlp.variable_label(i),
+                x[i]
+            )));
+        }
+        Ok(x)
+    }
+
+    /// The multipliers of a warm start for `nlp`, when given: lengths `m`, `n`, `n` and
+    /// every value finite.
+    ///
+    /// # Errors
+    /// [`SolveError::InvalidStart`] giving the lengths, or the first non-finite value.
+    pub fn checked_multipliers(&self, nlp: &Nlp) -> Result<Option<&Multipliers>, SolveError> {
+        let Some(given) = &self.multipliers else {
+            return Ok(None);
+        };
+        let (n, m) = (nlp.num_variables(), nlp.num_constraints());
+        let lengths = (
+            given.constraints.len(),
+            given.lower_bounds.len(),
+            given.upper_bounds.len(),
+        );
+        if lengths != (m, n, n) {
+            return Err(SolveError::InvalidStart(format!(
+                "multipliers have lengths {}/{}/{}, expected m = {m} and n = {n}",
+                lengths.0, lengths.1, lengths.2
+            )));
+        }
+        let all = given
+            .constraints
+            .iter()
+            .chain(&given.lower_bounds)
+            .chain(&given.upper_bounds);
+        if let Some(v) = all.clone().find(|v| !v.is_finite()) {
+            return Err(SolveError::InvalidStart(format!(
+                "multiplier {v} is not finite"
+            )));
+        }
+        Ok(Some(given))
+    }
+}
+
 /// Lagrange multipliers of a solution (Ipopt's sign convention: the Lagrangian is
 /// `f + λᵀg - z_Lᵀ(x - x_L) + z_Uᵀ(x - x_U)` with `z_L, z_U ≥ 0`).
 #[derive(Debug, Clone, Default, PartialEq, serde::Serialize)]

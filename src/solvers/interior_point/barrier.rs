@@ -74,18 +74,12 @@ pub(super) struct Barrier {
 impl Barrier {
     pub(super) fn new(kind: BarrierUpdate, mu_init: f64, floor: f64, s: &State<'_>) -> Self {
         let bounded = (0..s.nw()).any(|k| s.lower[k].is_finite() || s.upper[k].is_finite());
-        if !bounded {
-            // No barrier term: μ only sets the regularisation; Ipopt takes its smallest.
-            return Self {
-                kind: BarrierUpdate::Monotone,
-                mu: floor,
-                free: false,
-                floor,
-                ceiling: floor,
-                references: Vec::new(),
-                accepted: Vec::new(),
-            };
-        }
+        // Without a barrier term μ only sets the regularisation: Ipopt takes its smallest.
+        let (kind, mu) = if bounded {
+            (kind, mu_init)
+        } else {
+            (BarrierUpdate::Monotone, floor)
+        };
         let ceiling = match kind {
             BarrierUpdate::QualityFunction => {
                 (MU_MAX_FACTOR * average_complementarity(s)).max(floor)
@@ -94,7 +88,7 @@ impl Barrier {
         };
         Self {
             kind,
-            mu: mu_init,
+            mu,
             free: kind != BarrierUpdate::Monotone,
             floor,
             ceiling,

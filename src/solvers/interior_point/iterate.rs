@@ -119,8 +119,8 @@ pub(super) fn iterate(
         let tau = barrier.tau(err);
         let step = match barrier.oracle() {
             Some(BarrierUpdate::QualityFunction) => {
+                // (the update above cleared the filter: every free iteration has a new μ)
                 let (aff, cen) = newton_directions(s, &mut kkt, &c)?;
-                filter.clear();
                 barrier.quality_function(s, &aff, &cen, &c, tau)
             }
             Some(BarrierUpdate::Loqo) => {

@@ -221,47 +221,11 @@ pub(super) fn initial_state<'a>(
     options: &InteriorPointOptions,
 ) -> Result<State<'a>, SolveError> {
     let (n, m) = (nlp.num_variables(), nlp.num_constraints());
-    let mut x = match &start.x {
-        Some(x) if x.len() != n => {
-            return Err(SolveError::InvalidStart(format!(
-                "{} values for {n} variables",
-                x.len()
-            )))
-        }
-        Some(x) => x.clone(),
-        None => nlp.initial_point().to_vec(),
-    };
-    if let Some(v) = x.iter().find(|v| !v.is_finite()) {
-        return Err(SolveError::InvalidStart(format!("{v} is not finite")));
-    }
-    let warm = match (&start.multipliers, options.warm_start) {
-        (_, false) => None,
-        (None, true) => None,
-        (Some(mult), true) => {
-            let m = nlp.num_constraints();
-            let lengths = (
-                mult.constraints.len(),
-                mult.lower_bounds.len(),
-                mult.upper_bounds.len(),
-            );
-            if lengths != (m, n, n) {
-                return Err(SolveError::InvalidStart(format!(
-                    "multipliers have lengths {}/{}/{}, expected m = {m} and n = {n}",
-                    lengths.0, lengths.1, lengths.2
-                )));
-            }
-            let all = mult
-                .constraints
-                .iter()
-                .chain(&mult.lower_bounds)
-                .chain(&mult.upper_bounds);
-            if let Some(v) = all.clone().find(|v| !v.is_finite()) {
-                return Err(SolveError::InvalidStart(format!(
-                    "multiplier {v} is not finite"
-                )));
-            }
-            Some(mult)
-        }
+    let mut x = start.primal(nlp)?;
+    let warm = if options.warm_start {
+        start.checked_multipliers(nlp)?
+    } else {
+        None
     };
     let push = if warm.is_some() {
         options.warm_start_push

@@ -139,23 +139,7 @@ fn checked_start(
     warm_start: bool,
 ) -> Result<(Vec<f64>, Multipliers), SolveError> {
     let (n, m) = (nlp.num_variables(), nlp.num_constraints());
-    let x = match &start.x {
-        Some(x) if x.len() != n => {
-            return Err(SolveError::InvalidStart(format!(
-                "x has length {}, the problem has {n} variables",
-                x.len()
-            )))
-        }
-        Some(x) => x.clone(),
-        None => nlp.initial_point().to_vec(),
-    };
-    if let Some(i) = x.iter().position(|v| !v.is_finite()) {
-        return Err(SolveError::InvalidStart(format!(
-            "x[{i}] ({}) is {}",
-            nlp.variable_label(i),
-            x[i]
-        )));
-    }
+    let x = start.primal(nlp)?;
     if !warm_start {
         let zeros = Multipliers {
             constraints: vec![0.0; m],
@@ -164,24 +148,13 @@ fn checked_start(
         };
         return Ok((x, zeros));
     }
-    let Some(given) = &start.multipliers else {
+    let Some(given) = start.checked_multipliers(nlp)? else {
         return Err(SolveError::InvalidStart(
             "warm_start is on but the start point has no multipliers; pass the \
              multipliers of a previous solution or turn warm_start off"
                 .to_string(),
         ));
     };
-    if given.constraints.len() != m
-        || given.lower_bounds.len() != n
-        || given.upper_bounds.len() != n
-    {
-        return Err(SolveError::InvalidStart(format!(
-            "multipliers have lengths {}/{}/{}, expected m = {m} and n = {n}",
-            given.constraints.len(),
-            given.lower_bounds.len(),
-            given.upper_bounds.len()
-        )));
-    }
     Ok((x, given.clone()))
 }
 
