@@ -87,6 +87,8 @@
 //!   ([`topp::FreeSpaceProblem`]), its backends, trajectories and the independent checker;
 //! - [`collision`] (above) builds on it: Algorithm I takes the prepared problem and its
 //!   free-space solution;
+//! - [`replan`]: online re-planning of the rest of the path from the executed state against
+//!   updated obstacle estimates, under a time budget, with a certified stop as the fallback;
 //! - [`plot`]: SVG line plots and scene pictures for reports (plotters);
 //! - [`experiments`]: the paper's experiments (box on a conveyor, two robots), shared by examples,
 //!   tests and benchmarks;
@@ -105,6 +107,7 @@ pub mod nlp;
 pub mod path;
 pub mod path_dynamics;
 pub mod plot;
+pub mod replan;
 pub mod robot;
 pub mod scalar;
 pub mod scenario;

@@ -19,12 +19,13 @@ use super::scene::CollisionScene;
 use super::settings::CollisionSettings;
 use super::solution::StrategyReport;
 use super::solve::solve_collision_prepared;
-use super::start::StartTiming;
+use super::start::{PriorMotion, StartTiming};
 
-/// The coarse solve: what it spent (a strategy of the fine solve's report) and, when it
-/// certified a motion, the fine start from it.
+/// A motion known before the rounds: what the coarse solve spent (a strategy of the fine solve's
+/// report) and, when it certified a motion (or a motion was given), the fine start from it.
 pub(crate) struct CoarseStart {
-    pub report: StrategyReport,
+    /// The coarse solve's report (`None` for a given motion, which took no solve).
+    pub report: Option<StrategyReport>,
     pub start: Option<StartTiming>,
 }
 
@@ -71,28 +72,50 @@ pub(crate) fn coarse_start(
     );
     if !solution.is_certified() {
         return Ok(Some(CoarseStart {
-            report,
+            report: Some(report),
             start: None,
         }));
     }
-    let timing = refined(&solution.timing, problem)?;
-    // Certified on the coarse run's fine time grid; sampled on this grid's, it keeps every
-    // clearance within the certification tolerance (a candidate answer as it is).
+    let start = prior_start(
+        problem,
+        moving,
+        settings,
+        &solution.timing,
+        PriorMotion::CoarseGrid(intervals),
+    )?;
+    Ok(Some(CoarseStart {
+        report: Some(report),
+        start: Some(start),
+    }))
+}
+
+/// The start of the rounds from a motion known before the solve (`motion`, a timing of the same
+/// path on any grid: a coarse grid's certified motion or a given one, e.g. the previous plan of
+/// a re-plan), on the grid of `problem`, with whether it keeps every clearance of `moving` on the
+/// fine time grid (then it is a candidate answer as it is).
+///
+/// # Errors
+/// As [`scan_clearance`]; a motion that cannot be put on the grid (zero speed at both ends of
+/// an interval) is [`CollisionError::FreeSpace`].
+pub(crate) fn prior_start(
+    problem: &FreeSpaceProblem,
+    moving: &CollisionScene,
+    settings: &CollisionSettings,
+    motion: &Timing,
+    prior: PriorMotion,
+) -> Result<StartTiming, CollisionError> {
+    let timing = refined(motion, problem)?;
     let times = check_times(&timing, &settings.free_space.check);
     let scan = scan_clearance(problem.model(), problem.path(), &timing, moving, &times)?;
     let clear = scan.worst_margin() >= -settings.clearance_tolerance;
-    let start = StartTiming {
+    Ok(StartTiming {
         delay: timing.t[0],
         timing,
         slowdown: f64::NAN,
         pause: None,
         clear,
-        coarse: Some(intervals),
-    };
-    Ok(Some(CoarseStart {
-        report,
-        start: Some(start),
-    }))
+        prior: Some(prior),
+    })
 }
 
 /// The motion of `coarse` on the grid of `problem`: `b` interpolated linearly in `s` (exact

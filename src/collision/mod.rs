@@ -67,6 +67,8 @@ pub use intervals::{collision_ranges, CriticalRanges};
 pub use scene::{CollisionScene, PairSpec};
 pub use settings::{CollisionBackend, CollisionSettings, CollisionStart};
 pub use solution::{CollisionSolution, CollisionStatus, RoundReport, StartPause, StrategyReport};
-pub use solve::{solve_collision, solve_collision_prepared, solve_collision_with};
+pub use solve::{
+    solve_collision, solve_collision_prepared, solve_collision_warm, solve_collision_with,
+};
 pub use start::{collision_free_delay, collision_free_pause, collision_free_start};
 pub use work::{TooMuchWork, WorkEstimate, WorkLimit};

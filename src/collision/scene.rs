@@ -1,7 +1,7 @@
 //! The collision scene: robot bodies, obstacles and the pairs of convex parts to keep apart.
 
 use crate::algorithm::{attached_frame_pose, RobotData};
-use crate::geometry::{ConvexPolyhedron, Obstacle, RobotBody};
+use crate::geometry::{ConvexPolyhedron, Motion, Obstacle, RobotBody};
 use crate::robot::RobotModel;
 use crate::spatial::Pose;
 
@@ -188,6 +188,60 @@ impl CollisionScene {
             obstacles: self.obstacles.clone(),
             pairs: keep.iter().map(|&i| self.pairs[i].clone()).collect(),
         }
+    }
+
+    /// The same scene on a clock that starts `dt` seconds later: every obstacle at time `t`
+    /// is where it was at `t + dt` ([`crate::geometry::Motion::shifted`]).
+    pub fn shifted(&self, dt: f64) -> CollisionScene {
+        CollisionScene {
+            bodies: self.bodies.clone(),
+            obstacles: self
+                .obstacles
+                .iter()
+                .map(|o| o.with_motion(o.motion().shifted(dt)))
+                .collect(),
+            pairs: self.pairs.clone(),
+        }
+    }
+
+    /// The same scene with obstacle `obstacle` following `motion` and every pair of it kept
+    /// `margin` (m) further apart: `ε + margin`, the obstacle grown by a ball of radius
+    /// `margin` (e.g. the uncertainty of an estimated motion, [`crate::replan::Estimate`]).
+    ///
+    /// # Errors
+    /// [`CollisionError::InvalidSetting`] for an obstacle index out of range or a margin that
+    /// is not a finite distance ≥ 0.
+    pub fn with_obstacle_estimate(
+        &self,
+        obstacle: usize,
+        motion: Motion,
+        margin: f64,
+    ) -> Result<CollisionScene, CollisionError> {
+        let invalid = |field: &str, reason: String| CollisionError::InvalidSetting {
+            field: field.to_string(),
+            reason,
+        };
+        let Some(old) = self.obstacles.get(obstacle) else {
+            return Err(invalid(
+                "obstacle",
+                format!(
+                    "{obstacle} is not an obstacle index ({} obstacles)",
+                    self.obstacles.len()
+                ),
+            ));
+        };
+        if !(margin.is_finite() && margin >= 0.0) {
+            return Err(invalid(
+                "margin",
+                format!("{margin} must be a finite distance >= 0 m"),
+            ));
+        }
+        let mut scene = self.clone();
+        scene.obstacles[obstacle] = old.with_motion(motion);
+        for p in scene.pairs.iter_mut().filter(|p| p.obstacle == obstacle) {
+            p.eps += margin;
+        }
+        Ok(scene)
     }
 
     /// The robot part of pair `p`.

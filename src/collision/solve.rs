@@ -18,19 +18,19 @@ use std::time::Instant;
 use crate::nlp::{NlpSolver, NoMonitor, SolveMonitor};
 use crate::path::GeometricPath;
 use crate::robot::RobotModel;
-use crate::topp::{check_times, FreeSpaceProblem, FreeSpaceSolution, Limits};
+use crate::topp::{check_times, FreeSpaceProblem, FreeSpaceSolution, Limits, Timing};
 
 use super::at_rest::{split_at_rest, AtRestSplit};
 use super::certify::Certifier;
 use super::clearance::{scan_clearance, ClearanceScan};
-use super::coarse::coarse_start;
+use super::coarse::{coarse_start, prior_start, CoarseStart};
 use super::error::CollisionError;
 use super::intervals::CriticalRanges;
 use super::rounds::RoundsOutcome;
 use super::scene::CollisionScene;
 use super::settings::CollisionSettings;
 use super::solution::{CollisionSolution, CollisionStatus};
-use super::start::StartTiming;
+use super::start::{PriorMotion, StartTiming};
 use super::strategies::{solve_from_starts, Answers};
 use super::unavoidable::unavoidable_moving_pair;
 use super::work::WorkEstimate;
@@ -82,7 +82,7 @@ pub fn solve_collision_with(
     let problem = FreeSpaceProblem::new(model, path, limits, &settings.free_space)?;
     let free = problem.solve()?;
     check_free_space(&problem, &free)?;
-    algorithm_one(solver, &problem, &free, scene, settings, monitor)
+    algorithm_one(solver, &problem, &free, scene, settings, None, monitor)
 }
 
 /// Algorithm I on a prepared problem: `problem` (built with `settings.free_space`) and its
@@ -100,7 +100,28 @@ pub fn solve_collision_prepared(
     monitor: &mut dyn SolveMonitor,
 ) -> Result<CollisionSolution, CollisionError> {
     check_inputs(problem, free, scene, settings)?;
-    algorithm_one(solver, problem, free, scene, settings, monitor)
+    algorithm_one(solver, problem, free, scene, settings, None, monitor)
+}
+
+/// Algorithm I on a prepared problem whose rounds start first from `warm`, a motion of the same
+/// path known before the solve (any grid on `[0, 1]`, e.g. the previous plan of a re-plan,
+/// [`crate::replan`]), put on the problem's grid (`b` interpolated linearly in `s`) instead
+/// of a coarse grid's motion. Where `warm` keeps every clearance it is a candidate answer as it
+/// is; the other starts of Algorithm I are tried after it as in [`solve_collision_prepared`].
+///
+/// # Errors
+/// As [`solve_collision_prepared`].
+pub fn solve_collision_warm(
+    solver: &dyn NlpSolver,
+    problem: &FreeSpaceProblem,
+    free: &FreeSpaceSolution,
+    scene: &CollisionScene,
+    settings: &CollisionSettings,
+    warm: &Timing,
+    monitor: &mut dyn SolveMonitor,
+) -> Result<CollisionSolution, CollisionError> {
+    check_inputs(problem, free, scene, settings)?;
+    algorithm_one(solver, problem, free, scene, settings, Some(warm), monitor)
 }
 
 /// Algorithm I's steps on checked inputs.
@@ -110,6 +131,7 @@ fn algorithm_one(
     free: &FreeSpaceSolution,
     scene: &CollisionScene,
     settings: &CollisionSettings,
+    warm: Option<&Timing>,
     monitor: &mut dyn SolveMonitor,
 ) -> Result<CollisionSolution, CollisionError> {
     let started = Instant::now();
@@ -164,14 +186,27 @@ fn algorithm_one(
     if let Some(answer) = free_space_answer(&free_certifier, &split, &free_scan)? {
         return Ok(answer);
     }
-    // Steps 4–7, from the certified motion of a coarse grid first on a fine one.
-    let coarse = coarse_start(solver, problem, (scene, moving), settings, monitor)?;
+    // Steps 4–7, from the given motion first, else from the certified motion of a coarse grid
+    // on a fine one.
+    let prior = match warm {
+        Some(motion) => Some(CoarseStart {
+            report: None,
+            start: Some(prior_start(
+                problem,
+                moving,
+                settings,
+                motion,
+                PriorMotion::Given,
+            )?),
+        }),
+        None => coarse_start(solver, problem, (scene, moving), settings, monitor)?,
+    };
     solve_from_starts(
         solver,
         problem,
         moving,
         settings,
-        (&free.timing, &free_scan, coarse),
+        (&free.timing, &free_scan, prior),
         Answers {
             certifier: &certifier,
             blocked: &|proof| {

@@ -24,9 +24,18 @@ pub(crate) struct StartTiming {
     pub pause: Option<StartPause>,
     /// The start keeps every clearance on the fine grid.
     pub clear: bool,
-    /// The certified motion of a solve on this many uniform intervals
-    /// ([`super::coarse`]), when it is one.
-    pub coarse: Option<usize>,
+    /// The motion known before the rounds that it is, when it is one ([`super::coarse`]).
+    pub prior: Option<PriorMotion>,
+}
+
+/// A start that is a motion known before the rounds.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) enum PriorMotion {
+    /// The certified motion of a solve on this many uniform intervals.
+    CoarseGrid(usize),
+    /// A motion given by the caller ([`super::solve_collision_warm`]; the previous plan of a
+    /// re-plan).
+    Given,
 }
 
 impl StartTiming {
@@ -38,14 +47,18 @@ impl StartTiming {
             delay: 0.0,
             pause: None,
             clear: false,
-            coarse: None,
+            prior: None,
         }
     }
 
     /// A short description for reports, e.g. `"1.50x slower"` or `"waits 0.85 s"`.
     pub fn describe(&self) -> String {
-        if let Some(intervals) = self.coarse {
-            return format!("certified motion of the {intervals}-interval grid");
+        match self.prior {
+            Some(PriorMotion::CoarseGrid(intervals)) => {
+                return format!("certified motion of the {intervals}-interval grid")
+            }
+            Some(PriorMotion::Given) => return "the given motion (previous plan)".to_string(),
+            None => {}
         }
         if let Some(pause) = self.pause {
             return format!(
@@ -120,7 +133,7 @@ impl StartFamily {
                         delay: 0.0,
                         pause: None,
                         clear: true,
-                        coarse: None,
+                        prior: None,
                     }),
                 StartFamily::Delay => {
                     let max_delay = max_duration - free.duration();
@@ -131,7 +144,7 @@ impl StartFamily {
                             delay,
                             pause: None,
                             clear: true,
-                            coarse: None,
+                            prior: None,
                         },
                     )
                 }
@@ -144,7 +157,7 @@ impl StartFamily {
                             delay: 0.0,
                             pause: Some(pause),
                             clear: true,
-                            coarse: None,
+                            prior: None,
                         },
                     )
                 }
@@ -154,7 +167,7 @@ impl StartFamily {
                     delay: 0.0,
                     pause: None,
                     clear: false,
-                    coarse: None,
+                    prior: None,
                 }),
                 StartFamily::Cold(sdot) => Some(cold_start(problem, sdot)?),
             };
@@ -180,7 +193,7 @@ fn cold_start(problem: &FreeSpaceProblem, sdot: f64) -> Result<StartTiming, Coll
         delay: 0.0,
         pause: None,
         clear: false,
-        coarse: None,
+        prior: None,
     })
 }
 

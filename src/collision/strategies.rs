@@ -69,7 +69,7 @@ pub(crate) fn solve_from_starts<'a>(
         starts: Vec::new(),
     };
     if let Some(coarse) = coarse {
-        attempts.strategies.push(coarse.report);
+        attempts.strategies.extend(coarse.report);
         if let Some(start) = coarse.start {
             attempts.run(start)?;
         }

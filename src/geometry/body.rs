@@ -156,6 +156,15 @@ impl Obstacle {
         &self.motion
     }
 
+    /// The same obstacle following `motion` instead (e.g. an updated estimate).
+    pub fn with_motion(&self, motion: Motion) -> Obstacle {
+        Obstacle {
+            name: self.name.clone(),
+            parts: self.parts.clone(),
+            motion,
+        }
+    }
+
     /// World placement of the obstacle frame at time `t` (s); see [`Motion::pose_at`].
     pub fn pose_at<S: Scalar>(&self, t: S) -> Pose<S> {
         self.motion.pose_at(t)

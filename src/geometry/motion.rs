@@ -140,6 +140,28 @@ impl Motion {
         }
     }
 
+    /// The same motion on a clock that starts `dt` seconds later: `shifted(dt).pose_at(t) ==
+    /// pose_at(t + dt)` (a re-plan at time `t0` sees the obstacles on its own clock,
+    /// [`crate::replan`]). A constant velocity starts from its pose at `dt`, waypoint times move
+    /// by `−dt`; a static motion is unchanged.
+    pub fn shifted(&self, dt: f64) -> Motion {
+        match self {
+            Motion::Static(pose) => Motion::Static(*pose),
+            Motion::ConstantVelocity {
+                linear, angular, ..
+            } => Motion::ConstantVelocity {
+                start: self.pose_at(dt),
+                linear: *linear,
+                angular: *angular,
+            },
+            Motion::Waypoints(w) => Motion::Waypoints(Waypoints {
+                times: w.times.iter().map(|t| t - dt).collect(),
+                poses: w.poses.clone(),
+                segments: w.segments.clone(),
+            }),
+        }
+    }
+
     /// When the motion comes to rest for good: the time (s) from which it stays at the pose it
     /// returns (0 for a motion at rest from the start; the last waypoint's time for waypoints,
     /// which hold their last pose), or `None` when it never stops.

@@ -44,7 +44,8 @@ pub use error::{EvalError, EvalKind, NlpBuildError};
 pub use evaluate::Workspace;
 pub use problem::{Group, Nlp, NlpBuilder};
 pub use solver::{
-    BackendStatus, CallbackTime, CancelToken, Control, IterationRecord, Multipliers, NlpSolution,
-    NlpSolver, NoMonitor, SolveError, SolveMonitor, SolveStatus, SolveTiming, StartPoint,
+    BackendStatus, CallbackTime, CancelToken, Control, Deadline, IterationRecord, Multipliers,
+    NlpSolution, NlpSolver, NoMonitor, SolveError, SolveMonitor, SolveStatus, SolveTiming,
+    StartPoint,
 };
 pub use warm_start::multipliers_by_name;

@@ -205,6 +205,28 @@ impl SolveMonitor for CancelToken {
     }
 }
 
+/// A wall-clock deadline; as a monitor it stops the solve at the first iteration after it
+/// (a time budget: [`crate::replan::ReplanSettings::budget_seconds`]).
+#[derive(Debug, Clone, Copy)]
+pub struct Deadline(pub std::time::Instant);
+
+impl Deadline {
+    /// `true` once the deadline has passed.
+    pub fn has_passed(&self) -> bool {
+        std::time::Instant::now() >= self.0
+    }
+}
+
+impl SolveMonitor for Deadline {
+    fn on_iteration(&mut self, _record: &IterationRecord) -> Control {
+        if self.has_passed() {
+            Control::Stop
+        } else {
+            Control::Continue
+        }
+    }
+}
+
 impl<F: FnMut(&IterationRecord) -> Control> SolveMonitor for F {
     fn on_iteration(&mut self, record: &IterationRecord) -> Control {
         self(record)

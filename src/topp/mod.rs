@@ -53,7 +53,9 @@ pub use grid::Grid;
 pub use limits::{CartesianSpeedLimit, Limits};
 pub use lowering::lower_limits;
 pub use problem::FreeSpaceProblem;
-pub use reachability::{reachability_profile, GreedyOptimality, ReachabilityProfile};
+pub use reachability::{
+    braking_profile, reachability_profile, BrakingInfeasible, GreedyOptimality, ReachabilityProfile,
+};
 pub use rows::{IntervalRow, LimitKind, LoweredLimits};
 pub use samples::{PathSamples, PointSample};
 pub use sampling::sample_path;

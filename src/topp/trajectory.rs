@@ -64,7 +64,26 @@ impl Timing {
     /// clamped to 0). The accelerations are recomputed from `b`, so that the motion is exactly
     /// consistent. Fails if an interval has zero speed at both ends (infinite time).
     pub fn new(grid: &Grid, b: &[f64]) -> Result<Self, ToppError> {
-        let n = grid.intervals();
+        Self::on_nodes(grid.nodes(), b)
+    }
+
+    /// The timing of node values `b` at increasing path parameters `s` (at least two, the
+    /// same number as `b`, anywhere in `[0, 1]`: a part of a path, such as a braking motion
+    /// that stops before the end, [`crate::replan`]); as [`Timing::new`] otherwise.
+    pub fn on_nodes(s: &[f64], b: &[f64]) -> Result<Self, ToppError> {
+        if s.len() < 2
+            || s.windows(2)
+                .any(|w| w[0].is_nan() || w[1].is_nan() || w[1] <= w[0])
+        {
+            return Err(ToppError::InvalidSetting {
+                field: "s".to_string(),
+                reason: format!(
+                    "{} path parameters; at least 2, strictly increasing, are needed",
+                    s.len()
+                ),
+            });
+        }
+        let n = s.len() - 1;
         if b.len() != n + 1 {
             return Err(ToppError::InvalidSetting {
                 field: "b".to_string(),
@@ -75,7 +94,7 @@ impl Timing {
         let mut t = vec![0.0; n + 1];
         let mut a = vec![0.0; n];
         for k in 0..n {
-            let ds = grid.step(k);
+            let ds = s[k + 1] - s[k];
             let speed = b[k].sqrt() + b[k + 1].sqrt();
             if speed.is_nan() || speed <= 0.0 || !speed.is_finite() {
                 return Err(ToppError::InvalidSetting {
@@ -88,7 +107,7 @@ impl Timing {
             t[k + 1] = t[k] + 2.0 * ds / speed;
         }
         Ok(Self {
-            s: grid.nodes().to_vec(),
+            s: s.to_vec(),
             b,
             a,
             t,

@@ -1,0 +1,396 @@
+//! The re-plan call: the rest of the path from the executed state, Algorithm I under a budget,
+//! and the certified stop when no certified motion to the end is found.
+
+use std::time::{Duration, Instant};
+
+use thiserror::Error;
+
+use crate::collision::{
+    scan_clearance, solve_collision_prepared, solve_collision_warm, ClearanceEvaluator,
+    CollisionError, CollisionScene,
+};
+use crate::nlp::{Deadline, NlpSolver, NoMonitor, SolveMonitor};
+use crate::path::GeometricPath;
+use crate::robot::RobotModel;
+use crate::topp::{
+    braking_profile, check_times, check_trajectory, controller_times, FreeSpaceProblem,
+    FreeSpaceSettings, GridSpec, Limits, Timing, ToppError,
+};
+
+use super::plan::{ExecutedState, Plan, ReplanStatus, UnsafeReport};
+use super::segment::PathSegment;
+use super::settings::ReplanSettings;
+
+/// Why a re-plan could not run (a motion that cannot be certified is a status of the plan,
+/// not an error).
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum ReplanError {
+    /// A setting is out of range; `field` names it.
+    #[error("invalid re-plan setting {field}: {reason}")]
+    InvalidSetting {
+        /// The field, e.g. `budget_seconds`.
+        field: String,
+        /// What is wrong and what to do.
+        reason: String,
+    },
+    /// The executed state is out of range; `field` names it.
+    #[error("invalid executed state {field}: {reason}")]
+    InvalidState {
+        /// `t`, `s` or `sdot`.
+        field: &'static str,
+        /// What is wrong and what to do.
+        reason: String,
+    },
+    /// The collision problem could not be set up or solved.
+    #[error(transparent)]
+    Collision(#[from] CollisionError),
+    /// The free-space part (sampling, limits, checks) failed.
+    #[error(transparent)]
+    FreeSpace(#[from] ToppError),
+}
+
+/// Re-plans the rest of one robot's path against updated obstacle predictions (see the module
+/// documentation of [`super`]). Holds the robot, the whole path, its limits, the settings and
+/// the collision solver, built once.
+pub struct Replanner<'a> {
+    model: &'a RobotModel,
+    path: &'a dyn GeometricPath,
+    limits: &'a Limits,
+    settings: ReplanSettings,
+    solver: Box<dyn NlpSolver>,
+}
+
+/// What the attempt to plan to the end gave.
+enum ToEnd {
+    /// A certified plan.
+    Plan(Box<Plan>),
+    /// None, and why (for the stop's message); the iterations spent.
+    None { why: String, iterations: usize },
+}
+
+impl<'a> Replanner<'a> {
+    /// A re-planner of `path` (the whole path, `s ∈ [0, 1]`) for `model` under `limits`.
+    ///
+    /// # Errors
+    /// Invalid settings or limits, a solver that cannot be built.
+    pub fn new(
+        model: &'a RobotModel,
+        path: &'a dyn GeometricPath,
+        limits: &'a Limits,
+        settings: ReplanSettings,
+    ) -> Result<Self, ReplanError> {
+        settings.validate()?;
+        limits.validate(model.dof())?;
+        let solver = settings
+            .collision
+            .backend
+            .solver()
+            .map_err(CollisionError::from)?;
+        Ok(Self {
+            model,
+            path,
+            limits,
+            settings,
+            solver,
+        })
+    }
+
+    /// The settings.
+    pub fn settings(&self) -> &ReplanSettings {
+        &self.settings
+    }
+
+    /// A certified motion from `state` against `scene` (obstacle motions on the obstacles'
+    /// clock, `ε` grown by the prediction's uncertainty where it is one), warm-started from
+    /// `previous` (the plan being executed, when there is one). Never hands out an uncertified
+    /// motion: a plan to the end ([`ReplanStatus::Replanned`]), else the certified stop
+    /// ([`ReplanStatus::Stopping`]), else [`ReplanStatus::Unsafe`] without motion.
+    ///
+    /// # Errors
+    /// An invalid state or scene, a path or robot that cannot be evaluated, a problem too large.
+    pub fn replan(
+        &self,
+        state: ExecutedState,
+        scene: &CollisionScene,
+        previous: Option<&Plan>,
+    ) -> Result<Plan, ReplanError> {
+        let started = Instant::now();
+        check_state(&state)?;
+        scene.check_for(self.model)?;
+        let segment = PathSegment::new(self.path, state.s);
+        let local = scene.shifted(state.t);
+        let mut free_space = self.settings.collision.free_space.clone();
+        free_space.grid = GridSpec::Uniform(self.intervals_from(state.s));
+        free_space.start_speed = state.sdot / segment.length();
+        let mut deadline = (self.settings.budget_seconds.is_finite())
+            .then(|| Deadline(started + Duration::from_secs_f64(self.settings.budget_seconds)));
+        let monitor: &mut dyn SolveMonitor = match deadline.as_mut() {
+            Some(d) => d,
+            None => &mut NoMonitor,
+        };
+        let problem = FreeSpaceProblem::new(self.model, &segment, self.limits, &free_space);
+        let to_end = match &problem {
+            Ok(problem) => {
+                self.plan_to_end(problem, &local, &state, previous, &segment, monitor)?
+            }
+            Err(e) if unreachable_end(e) => ToEnd::None {
+                why: e.to_string(),
+                iterations: 0,
+            },
+            Err(e) => return Err(e.clone().into()),
+        };
+        let (why, iterations) = match to_end {
+            ToEnd::Plan(mut plan) => {
+                plan.seconds = started.elapsed().as_secs_f64();
+                return Ok(*plan);
+            }
+            ToEnd::None { why, iterations } => (why, iterations),
+        };
+        // Where the end cannot be reached from this speed, the grid and rows of the same
+        // segment from rest give the braking.
+        let at_rest = FreeSpaceSettings {
+            start_speed: 0.0,
+            ..free_space.clone()
+        };
+        let rows_from_rest;
+        let rows = match &problem {
+            Ok(problem) => problem,
+            Err(_) => {
+                rows_from_rest =
+                    FreeSpaceProblem::new(self.model, &segment, self.limits, &at_rest)?;
+                &rows_from_rest
+            }
+        };
+        let mut stop = self.stop(rows, &segment, &local, &state)?;
+        stop.message = why;
+        stop.iterations = iterations;
+        stop.seconds = started.elapsed().as_secs_f64();
+        Ok(stop)
+    }
+
+    /// Intervals of a re-plan grid from `s₀`: the original spacing, at least the minimum.
+    fn intervals_from(&self, s0: f64) -> usize {
+        let n = self.settings.collision.free_space.grid.intervals() as f64;
+        ((n * (1.0 - s0) - 1e-9).ceil() as usize).max(self.settings.min_intervals)
+    }
+
+    /// Algorithm I on the segment, from the rest of `previous` first.
+    fn plan_to_end(
+        &self,
+        problem: &FreeSpaceProblem,
+        local: &CollisionScene,
+        state: &ExecutedState,
+        previous: Option<&Plan>,
+        segment: &PathSegment,
+        monitor: &mut dyn SolveMonitor,
+    ) -> Result<ToEnd, ReplanError> {
+        let free = match problem.solve() {
+            Ok(free) if free.status.is_success() => free,
+            Ok(free) => {
+                return Ok(ToEnd::None {
+                    why: format!("the free-space problem ended {:?}", free.status),
+                    iterations: 0,
+                })
+            }
+            Err(e) if unreachable_end(&e) => {
+                return Ok(ToEnd::None {
+                    why: e.to_string(),
+                    iterations: 0,
+                })
+            }
+            Err(e) => return Err(e.into()),
+        };
+        let mut settings = self.settings.collision.clone();
+        settings.free_space = problem.settings().clone();
+        let warm = previous
+            .filter(|p| p.status == ReplanStatus::Replanned)
+            .and_then(|p| segment.from_path_timing(p.timing.as_ref()?, state.t - p.start.t));
+        let solver = self.solver.as_ref();
+        let solution = match &warm {
+            Some(warm) => {
+                solve_collision_warm(solver, problem, &free, local, &settings, warm, monitor)?
+            }
+            None => solve_collision_prepared(solver, problem, &free, local, &settings, monitor)?,
+        };
+        if !solution.is_certified() {
+            return Ok(ToEnd::None {
+                why: format!(
+                    "no certified motion to the end ({:?}): {}",
+                    solution.status, solution.message
+                ),
+                iterations: solution.iterations,
+            });
+        }
+        Ok(ToEnd::Plan(Box::new(Plan {
+            status: ReplanStatus::Replanned,
+            start: *state,
+            certified_until: state.t + solution.duration,
+            timing: Some(segment.to_path_timing(&solution.timing)),
+            worst_margin: solution.worst_margin(),
+            iterations: solution.iterations,
+            seconds: 0.0,
+            message: solution.message,
+        })))
+    }
+
+    /// The hardest braking from `state` along the segment, then the rest for the horizon, both
+    /// checked (limits and clearances on the fine time grid); [`ReplanStatus::Unsafe`] when a
+    /// check fails.
+    fn stop(
+        &self,
+        problem: &FreeSpaceProblem,
+        segment: &PathSegment,
+        local: &CollisionScene,
+        state: &ExecutedState,
+    ) -> Result<Plan, ReplanError> {
+        let check = &self.settings.collision.free_space.check;
+        let tolerance = self.settings.collision.clearance_tolerance;
+        let unsafe_plan = |report: UnsafeReport| Plan {
+            status: ReplanStatus::Unsafe(report),
+            start: *state,
+            timing: None,
+            certified_until: state.t,
+            worst_margin: f64::NAN,
+            iterations: 0,
+            seconds: 0.0,
+            message: String::new(),
+        };
+        let b0 = (state.sdot / segment.length()).powi(2);
+        let braking = if b0 > 0.0 {
+            let grid = problem.grid();
+            let b = match braking_profile(grid, problem.lowered(), b0) {
+                Ok(b) => b,
+                Err(at) => {
+                    return Ok(unsafe_plan(UnsafeReport {
+                        pair: String::new(),
+                        t: state.t,
+                        s: segment.s_of(at.s),
+                        distance: f64::NAN,
+                        eps: f64::NAN,
+                        reason: format!(
+                            "the limits cannot brake from sdot = {:.4} 1/s at s = {:.4}: no \
+                             admissible speed after s = {:.4}",
+                            state.sdot,
+                            state.s,
+                            segment.s_of(at.s)
+                        ),
+                    }))
+                }
+            };
+            let timing = Timing::on_nodes(&grid.nodes()[..b.len()], &b)?;
+            let report = check_trajectory(self.model, segment, &timing, self.limits, check)?;
+            if !report.holds(self.settings.collision.free_space.tolerance) {
+                return Ok(unsafe_plan(UnsafeReport {
+                    pair: String::new(),
+                    t: state.t,
+                    s: state.s,
+                    distance: f64::NAN,
+                    eps: f64::NAN,
+                    reason: format!(
+                        "the braking exceeds a limit by {:.2e} (relative)",
+                        report.max_violation()
+                    ),
+                }));
+            }
+            Some(timing)
+        } else {
+            None
+        };
+        let mut worst = f64::INFINITY;
+        if let Some(timing) = &braking {
+            let times = check_times(timing, check);
+            let scan = scan_clearance(self.model, segment, timing, local, &times)?;
+            if let Some(c) = scan
+                .pairs
+                .iter()
+                .min_by(|a, b| (a.min_distance - a.eps).total_cmp(&(b.min_distance - b.eps)))
+            {
+                worst = c.min_distance - c.eps;
+                if worst < -tolerance {
+                    return Ok(unsafe_plan(UnsafeReport {
+                        pair: c.name.clone(),
+                        t: state.t + c.t,
+                        s: segment.s_of(c.s),
+                        distance: c.min_distance,
+                        eps: c.eps,
+                        reason: format!(
+                            "even the hardest braking comes {:.4} m from the obstacle (needs {} \
+                             m)",
+                            c.min_distance, c.eps
+                        ),
+                    }));
+                }
+            }
+        }
+        // The rest at the stop, on the controller grid of the horizon.
+        let (t_rest, sigma_rest) = braking
+            .as_ref()
+            .map_or((0.0, 0.0), |t| (t.duration(), t.s[t.s.len() - 1]));
+        let mut evaluator = ClearanceEvaluator::new(self.model, segment, local);
+        evaluator.place_at(sigma_rest)?;
+        let horizon = self.settings.rest_horizon;
+        for dt in controller_times(horizon, check.rate_hz) {
+            for (i, p) in local.pairs().iter().enumerate() {
+                let d = evaluator.pair_distance(i, t_rest + dt);
+                worst = worst.min(d - p.eps);
+                if d - p.eps < -tolerance {
+                    return Ok(unsafe_plan(UnsafeReport {
+                        pair: p.name.clone(),
+                        t: state.t + t_rest + dt,
+                        s: segment.s_of(sigma_rest),
+                        distance: d,
+                        eps: p.eps,
+                        reason: format!(
+                            "the obstacle reaches the robot at rest after braking: {d:.4} m \
+                             (needs {} m) {dt:.3} s after the stop",
+                            p.eps
+                        ),
+                    }));
+                }
+            }
+        }
+        Ok(Plan {
+            status: ReplanStatus::Stopping,
+            start: *state,
+            certified_until: state.t + t_rest + horizon,
+            timing: braking.map(|t| segment.to_path_timing(&t)),
+            worst_margin: worst,
+            iterations: 0,
+            seconds: 0.0,
+            message: String::new(),
+        })
+    }
+}
+
+/// The errors that say the end cannot be reached from the start speed within the limits
+/// (then the answer is the stop, not an error).
+fn unreachable_end(e: &ToppError) -> bool {
+    matches!(
+        e,
+        ToppError::BoundarySpeed { .. } | ToppError::NotControllable { .. }
+    )
+}
+
+fn check_state(state: &ExecutedState) -> Result<(), ReplanError> {
+    let invalid =
+        |field: &'static str, reason: String| Err(ReplanError::InvalidState { field, reason });
+    if !state.t.is_finite() {
+        return invalid("t", format!("{} s must be a finite time", state.t));
+    }
+    if !(state.s.is_finite() && (0.0..1.0).contains(&state.s)) {
+        return invalid(
+            "s",
+            format!(
+                "{} must lie in [0, 1): the rest of the path must not be empty",
+                state.s
+            ),
+        );
+    }
+    if !(state.sdot.is_finite() && state.sdot >= 0.0) {
+        return invalid(
+            "sdot",
+            format!("{} 1/s must be a finite path speed >= 0", state.sdot),
+        );
+    }
+    Ok(())
+}

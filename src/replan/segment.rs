@@ -1,0 +1,102 @@
+//! The rest of a path: `σ ∈ [0, 1]` ↦ `s = s₀ + σ (1 − s₀)`, a [`GeometricPath`] of its own, so
+//! that every step of the planner (grid, limits, Algorithm I) runs on it unchanged.
+
+use crate::path::{check_eval, GeometricPath, PathError, PathPoint};
+use crate::topp::Timing;
+
+/// The part `[s₀, 1]` of a path, reparametrised by `σ = (s − s₀) / (1 − s₀)`:
+/// `q̃(σ) = q(s)`, `q̃' = L q'`, `q̃'' = L² q''` with `L = 1 − s₀`, so a path speed `σ̇` is
+/// `ṡ / L` and `b̃ = b / L²`.
+pub struct PathSegment<'a> {
+    path: &'a dyn GeometricPath,
+    start: f64,
+    length: f64,
+}
+
+impl<'a> PathSegment<'a> {
+    /// The segment `[start, 1]` of `path`; `start` must lie in `[0, 1)` (the caller checks).
+    pub(crate) fn new(path: &'a dyn GeometricPath, start: f64) -> Self {
+        Self {
+            path,
+            start,
+            length: 1.0 - start,
+        }
+    }
+
+    /// `s` of the whole path at segment parameter `σ` (exactly 1 at `σ = 1`).
+    pub fn s_of(&self, sigma: f64) -> f64 {
+        if sigma >= 1.0 {
+            1.0
+        } else {
+            (self.start + sigma * self.length).min(1.0)
+        }
+    }
+
+    /// `σ` of the segment at path parameter `s` (`s ≥ s₀`).
+    pub fn sigma_of(&self, s: f64) -> f64 {
+        ((s - self.start) / self.length).clamp(0.0, 1.0)
+    }
+
+    /// `L = 1 − s₀`.
+    pub fn length(&self) -> f64 {
+        self.length
+    }
+
+    /// A timing of the segment (`σ` nodes) as a timing of the whole path (`s` nodes, the same
+    /// times): `s = s₀ + σ L`, `b = L² b̃`, `a = L ã`.
+    pub fn to_path_timing(&self, timing: &Timing) -> Timing {
+        let l = self.length;
+        Timing {
+            s: timing.s.iter().map(|&sigma| self.s_of(sigma)).collect(),
+            b: timing.b.iter().map(|b| b * l * l).collect(),
+            a: timing.a.iter().map(|a| a * l).collect(),
+            t: timing.t.clone(),
+        }
+    }
+
+    /// The part `s ≥ s₀` of a timing of the whole path after local time `t_from` (s), as a
+    /// timing of the segment that starts at time 0 (`None` when less than one interval is
+    /// left, or an interval rests at both ends). `s₀` must be the path parameter the timing
+    /// has at `t_from`.
+    pub fn from_path_timing(&self, timing: &Timing, t_from: f64) -> Option<Timing> {
+        let l = self.length;
+        let first = timing.s.partition_point(|&s| s <= self.start + 1e-12);
+        if first >= timing.s.len() {
+            return None;
+        }
+        let state = timing.state_at(t_from);
+        let delay = (timing.t[0] - t_from).max(0.0);
+        let mut sigma = vec![0.0];
+        let mut b = vec![state.sdot * state.sdot / (l * l)];
+        for k in first..timing.s.len() {
+            sigma.push(self.sigma_of(timing.s[k]));
+            b.push(timing.b[k] / (l * l));
+        }
+        let timing = Timing::on_nodes(&sigma, &b).ok()?;
+        if delay > 0.0 {
+            timing.delayed(delay).ok()
+        } else {
+            Some(timing)
+        }
+    }
+}
+
+impl GeometricPath for PathSegment<'_> {
+    fn dof(&self) -> usize {
+        self.path.dof()
+    }
+
+    fn evaluate_into(&self, sigma: f64, out: &mut PathPoint<f64>) -> Result<(), PathError> {
+        check_eval(sigma, self.dof(), out)?;
+        self.path.evaluate_into(self.s_of(sigma), out)?;
+        let l = self.length;
+        out.dq *= l;
+        out.ddq *= l * l;
+        Ok(())
+    }
+
+    fn joint_travel(&self, sigma_a: f64, sigma_b: f64) -> Option<Vec<f64>> {
+        self.path
+            .joint_travel(self.s_of(sigma_a), self.s_of(sigma_b))
+    }
+}

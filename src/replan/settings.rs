@@ -1,0 +1,74 @@
+//! Settings of the re-planner.
+
+use crate::collision::CollisionSettings;
+
+use super::replanner::ReplanError;
+
+/// How [`super::Replanner`] plans the rest of the path. Every field documents its default.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ReplanSettings {
+    /// Algorithm I's settings. Their grid gives the spacing of the re-plan grids (a re-plan from
+    /// `s₀` has `⌈N (1 − s₀)⌉` uniform intervals, at least [`Self::min_intervals`]); the start
+    /// speed is the executed state's. Default [`CollisionSettings::default`] (50 intervals, the
+    /// native solver with Ipopt as fallback).
+    pub collision: CollisionSettings,
+    /// The fewest intervals of a re-plan grid. Default 10.
+    pub min_intervals: usize,
+    /// Wall-time budget of one re-plan (s): the collision solve stops at its first iteration
+    /// after it, and the call answers with the best certified motion it has (a clear start of
+    /// Algorithm I, else the stop). Default `f64::INFINITY`.
+    pub budget_seconds: f64,
+    /// How long the robot must be able to wait at rest after braking (s): a stop is handed out
+    /// only when the predicted obstacles keep clear of the robot at rest for that long (the
+    /// next cycles re-plan long before it ends). Default 1.
+    pub rest_horizon: f64,
+}
+
+impl Default for ReplanSettings {
+    fn default() -> Self {
+        Self {
+            collision: CollisionSettings::default(),
+            min_intervals: 10,
+            budget_seconds: f64::INFINITY,
+            rest_horizon: 1.0,
+        }
+    }
+}
+
+impl ReplanSettings {
+    /// Checks every value no type rules out.
+    ///
+    /// # Errors
+    /// [`ReplanError::InvalidSetting`] naming the field, or the collision settings' error.
+    pub fn validate(&self) -> Result<(), ReplanError> {
+        self.collision.validate()?;
+        let invalid = |field: &str, reason: String| {
+            Err(ReplanError::InvalidSetting {
+                field: field.to_string(),
+                reason,
+            })
+        };
+        if self.min_intervals < 2 {
+            return invalid(
+                "min_intervals",
+                format!("{} must be at least 2", self.min_intervals),
+            );
+        }
+        if self.budget_seconds.is_nan() || self.budget_seconds <= 0.0 {
+            return invalid(
+                "budget_seconds",
+                format!(
+                    "{} must be a time > 0 s (infinity for no budget)",
+                    self.budget_seconds
+                ),
+            );
+        }
+        if !(self.rest_horizon.is_finite() && self.rest_horizon >= 0.0) {
+            return invalid(
+                "rest_horizon",
+                format!("{} must be a finite time >= 0 s", self.rest_horizon),
+            );
+        }
+        Ok(())
+    }
+}
