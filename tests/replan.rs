@@ -217,8 +217,13 @@ fn a_box_parked_ahead_makes_the_robot_stop_before_it() {
 fn the_estimator_recovers_a_constant_velocity_within_its_uncertainty() {
     let velocity = Vector3::new(0.65, 0.0, 0.0);
     let start = Vector3::new(0.2, 0.15, 0.3);
-    let mut estimator =
-        ConstantVelocityEstimator::new(10, 0.005, Vector3::new(0.5, 0.0, 0.0), 0.1).unwrap();
+    let mut estimator = ConstantVelocityEstimator::new(
+        10,
+        0.005,
+        Vector3::new(0.5, 0.0, 0.0),
+        Vector3::repeat(0.1),
+    )
+    .unwrap();
     let mut rng = 7_u64;
     let mut noise = || {
         // Box–Muller from a 64-bit LCG (seeded, reproducible).
@@ -237,7 +242,7 @@ fn the_estimator_recovers_a_constant_velocity_within_its_uncertainty() {
         estimator.add_measurement(t, z).unwrap();
     }
     let estimate = estimator.estimate().unwrap();
-    let std_v = estimate.covariance[(1, 1)].sqrt();
+    let std_v = estimate.covariance[0][(1, 1)].sqrt();
     assert!((estimate.velocity - velocity).amax() < 3.0 * std_v + 1e-12);
     // The predicted position 1 s ahead lies within the 3-sigma margin.
     let t = estimate.time + 1.0;

@@ -173,6 +173,59 @@ pub fn pair_distances_at(
     ClearanceEvaluator::new(model, path, scene).distances_at(timing, t, out)
 }
 
+/// The smallest distance of every pair while the robot rests at path parameter `s` and the
+/// obstacles move, over the times `times` (s, ascending): per pair its smallest distance, when
+/// and where (`s`). A sample is measured only where it could matter: a pair last measured `d`
+/// apart is at least `d − δ` apart later, `δ` the obstacle part's displacement between the two
+/// poses (the obstacle bound of `collision/displacement.rs`); while that bound keeps both the
+/// pair's `ε` and its
+/// smallest distance so far, the sample is skipped (so the result is that of measuring every
+/// sample wherever it is below `ε`).
+///
+/// # Errors
+/// As [`ClearanceEvaluator::place_at`].
+pub fn scan_at_rest(
+    model: &RobotModel,
+    path: &dyn GeometricPath,
+    scene: &CollisionScene,
+    s: f64,
+    times: &[f64],
+) -> Result<Vec<PairClearance>, CollisionError> {
+    let mut evaluator = ClearanceEvaluator::new(model, path, scene);
+    evaluator.place_at(s)?;
+    let bound = DisplacementBound::new(model, scene);
+    let mut result = Vec::with_capacity(scene.pairs().len());
+    for (i, p) in scene.pairs().iter().enumerate() {
+        let motion = scene.obstacles()[p.obstacle].motion();
+        let mut smallest = PairClearance {
+            pair: i,
+            name: p.name.clone(),
+            eps: p.eps,
+            min_distance: f64::INFINITY,
+            t: f64::NAN,
+            s,
+        };
+        let mut last: Option<(f64, Pose<f64>)> = None;
+        for &t in times {
+            let pose = motion.pose_at(t);
+            if let Some((d, at)) = &last {
+                let lower = d - bound.obstacle(i, at, &pose);
+                if lower >= p.eps.max(smallest.min_distance) + BOUND_SLACK {
+                    continue;
+                }
+            }
+            let d = evaluator.pair_distance_to(i, &pose);
+            if d < smallest.min_distance {
+                smallest.min_distance = d;
+                smallest.t = t;
+            }
+            last = Some((d, pose));
+        }
+        result.push(smallest);
+    }
+    Ok(result)
+}
+
 /// Every this many samples first: a first smallest distance per pair, against which the
 /// other samples are bounded.
 const COARSE_STRIDE: usize = 16;

@@ -60,7 +60,8 @@ pub use at_rest::{
     rest_check_points, rest_clearances, split_at_rest, unavoidable_pair, AtRestSplit, RestClearance,
 };
 pub use clearance::{
-    pair_distances_at, scan_clearance, ClearanceEvaluator, ClearanceScan, PairClearance,
+    pair_distances_at, scan_at_rest, scan_clearance, ClearanceEvaluator, ClearanceScan,
+    PairClearance,
 };
 pub use error::CollisionError;
 pub use intervals::{collision_ranges, CriticalRanges};

@@ -112,8 +112,9 @@ impl StartFamily {
     }
 
     /// The start of this family for the moving pairs of `scene`, when it has one shorter than
-    /// `max_duration` (s): `None` when the family does not clear (or only later). `free_scan`
-    /// is the clearance scan of `free` against `scene` on the fine grid.
+    /// `max_duration` (s): `None` when the family does not clear (or only later), and for the
+    /// slowdown and the delay when the problem starts moving (`ṡ₀ > 0`). `free_scan` is the
+    /// clearance scan of `free` against `scene` on the fine grid.
     pub fn start(
         self,
         problem: &FreeSpaceProblem,
@@ -124,6 +125,12 @@ impl StartFamily {
     ) -> Result<Option<StartTiming>, CollisionError> {
         let (model, path) = (problem.model(), problem.path());
         let check = &settings.free_space.check;
+        if problem.start_speed() > 0.0 && matches!(self, StartFamily::Slowdown | StartFamily::Delay)
+        {
+            // A motion that starts moving (a re-plan, [`crate::replan`]) can neither be slowed
+            // down as a whole (its start speed is given) nor wait at its start.
+            return Ok(None);
+        }
         let start =
             match self {
                 StartFamily::Slowdown => collision_free_start(model, path, scene, free, check)?

@@ -20,7 +20,7 @@ use super::rounds::{solve_rounds, RoundsOutcome};
 use super::scene::CollisionScene;
 use super::settings::CollisionSettings;
 use super::solution::{CollisionSolution, CollisionStatus, StrategyReport};
-use super::start::{StartFamily, StartTiming};
+use super::start::{PriorMotion, StartFamily, StartTiming};
 
 /// How the endings of Algorithm I's later steps become solutions.
 pub(crate) struct Answers<'c, 'a> {
@@ -71,7 +71,13 @@ pub(crate) fn solve_from_starts<'a>(
     if let Some(coarse) = coarse {
         attempts.strategies.extend(coarse.report);
         if let Some(start) = coarse.start {
+            let given = start.prior == Some(PriorMotion::Given);
             attempts.run(start)?;
+            if given && attempts.solve_certified() {
+                // A given motion (the previous plan of a re-plan) is close to the optimum:
+                // the rounds from it are the answer, without the other families' searches.
+                return attempts.finish();
+            }
         }
     }
     for family in StartFamily::of(settings) {

@@ -18,7 +18,8 @@ use super::{font, PlotError};
 /// One line of a plot.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Series {
-    /// Legend text.
+    /// Legend text; an empty name has no legend entry (e.g. many lines of one kind, one of
+    /// them named).
     pub name: String,
     /// Points `(x, y)` in data units, drawn in order.
     pub points: Vec<(f64, f64)>,
@@ -368,8 +369,13 @@ impl LinePlot {
         let x = px(LEFT + FRAME_WIDTH + self.legend_offset());
         let text_style = font(12.0 * scale).pos(Pos::new(HPos::Left, VPos::Center));
         let line_width = ((2.0 * scale).round() as u32).max(1);
-        for (i, series) in self.series.iter().enumerate() {
-            let y = px(TOP + 14.0 + 18.0 * i as f64);
+        let named = self
+            .series
+            .iter()
+            .enumerate()
+            .filter(|(_, s)| !s.name.is_empty());
+        for (row, (i, series)) in named.enumerate() {
+            let y = px(TOP + 14.0 + 18.0 * row as f64);
             let style = COLORS[i % COLORS.len()].stroke_width(line_width);
             let line = [(x, y), (x + px(20.0), y)];
             if series.dashed {

@@ -6,10 +6,10 @@
 //! measurement time) and each measurement is `z_i = p(t_i) + n_i` with independent Gaussian
 //! noise `n_i ~ N(0, σ²)`. The estimate is the least-squares fit over the last `W` measurements
 //! (a sliding window, so that a change of speed is forgotten after `W` samples) with a Gaussian
-//! prior `v ~ N(v₀, σ_v²)` on the velocity (the first estimate; it also makes one measurement
-//! enough): the normal equations `J x = r` of `x = (p_r, v)` with
-//! `J = Σ h_i h_iᵀ / σ² + diag(0, 1/σ_v²)`, `h_i = (1, t_i − t_r)`, and the posterior covariance
-//! `J⁻¹`. The predicted position at `t` has variance `h(t)ᵀ J⁻¹ h(t)` per axis, `h(t) =
+//! prior `v ~ N(v₀, σ_v²)` on the velocity (the first estimate, `σ_v` per axis: a box on a
+//! conveyor is known to move along it; the prior also makes one measurement enough): the normal
+//! equations `J x = r` of `x = (p_r, v)` with `J = Σ h_i h_iᵀ / σ² + diag(0, 1/σ_v²)`,
+//! `h_i = (1, t_i − t_r)`, and the posterior covariance `J⁻¹`. The predicted position at `t` has variance `h(t)ᵀ J⁻¹ h(t)` per axis, `h(t) =
 //! (1, t − t_r)`; [`Estimate::margin`] is `k` standard deviations of the predicted position's
 //! norm, `k √(Σ_axes h(t)ᵀ J_a⁻¹ h(t))`, the largest over a time span (at one of its ends: the
 //! variance is convex in `t`). Growing the obstacle by that margin
@@ -33,14 +33,14 @@ pub struct ConstantVelocityEstimator {
     window: usize,
     noise_std: f64,
     prior_velocity: Vector3<f64>,
-    prior_velocity_std: f64,
+    prior_velocity_std: Vector3<f64>,
     measurements: VecDeque<(f64, Vector3<f64>)>,
 }
 
 impl ConstantVelocityEstimator {
     /// An estimator over the last `window` measurements (at least 1) with measurement noise
     /// `noise_std` (m, > 0, per axis) and the prior velocity `prior_velocity` (m/s, world) of
-    /// standard deviation `prior_velocity_std` (m/s, > 0, per axis).
+    /// standard deviations `prior_velocity_std` (m/s, > 0, per world axis).
     ///
     /// # Errors
     /// [`ReplanError::InvalidSetting`] naming the argument.
@@ -48,7 +48,7 @@ impl ConstantVelocityEstimator {
         window: usize,
         noise_std: f64,
         prior_velocity: Vector3<f64>,
-        prior_velocity_std: f64,
+        prior_velocity_std: Vector3<f64>,
     ) -> Result<Self, ReplanError> {
         let invalid = |field: &str, reason: String| ReplanError::InvalidSetting {
             field: format!("estimator.{field}"),
@@ -57,10 +57,12 @@ impl ConstantVelocityEstimator {
         if window < 1 {
             return Err(invalid("window", "must be at least 1 measurement".into()));
         }
-        for (field, v) in [
-            ("noise_std", noise_std),
-            ("prior_velocity_std", prior_velocity_std),
-        ] {
+        let stds = std::iter::once(("noise_std", noise_std)).chain(
+            prior_velocity_std
+                .iter()
+                .map(|v| ("prior_velocity_std", *v)),
+        );
+        for (field, v) in stds {
             if !(v.is_finite() && v > 0.0) {
                 return Err(invalid(field, format!("{v} must be a finite number > 0")));
             }
@@ -113,27 +115,27 @@ impl ConstantVelocityEstimator {
     pub fn estimate(&self) -> Option<Estimate> {
         let &(t_r, _) = self.measurements.back()?;
         let w = 1.0 / (self.noise_std * self.noise_std);
-        let mut information = Matrix2::zeros();
+        let mut data = Matrix2::zeros();
         for &(t, _) in &self.measurements {
             let h = Vector2::new(1.0, t - t_r);
-            information += h * h.transpose() * w;
+            data += h * h.transpose() * w;
         }
-        information[(1, 1)] += 1.0 / (self.prior_velocity_std * self.prior_velocity_std);
-        // J is positive definite: one measurement fixes p_r, the prior fixes v.
-        let covariance = information
-            .try_inverse()
-            .expect("the information matrix is positive definite");
         let mut position = Vector3::zeros();
         let mut velocity = Vector3::zeros();
+        let mut covariance = [Matrix2::zeros(); 3];
         for axis in 0..3 {
-            let mut rhs = Vector2::new(
-                0.0,
-                self.prior_velocity[axis] / (self.prior_velocity_std * self.prior_velocity_std),
-            );
+            let prior = 1.0 / self.prior_velocity_std[axis].powi(2);
+            let mut information = data;
+            information[(1, 1)] += prior;
+            // J is positive definite: one measurement fixes p_r, the prior fixes v.
+            covariance[axis] = information
+                .try_inverse()
+                .expect("the information matrix is positive definite");
+            let mut rhs = Vector2::new(0.0, self.prior_velocity[axis] * prior);
             for &(t, z) in &self.measurements {
                 rhs += Vector2::new(1.0, t - t_r) * (z[axis] * w);
             }
-            let x = covariance * rhs;
+            let x = covariance[axis] * rhs;
             position[axis] = x[0];
             velocity[axis] = x[1];
         }
@@ -147,8 +149,7 @@ impl ConstantVelocityEstimator {
 }
 
 /// A constant-velocity estimate: position at [`Estimate::time`], velocity, and the posterior
-/// covariance of `(position, velocity)` per axis (the same for the three axes: same
-/// measurement times and noise).
+/// covariance of `(position, velocity)` per world axis.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Estimate {
     /// Time of the latest measurement (s).
@@ -157,8 +158,8 @@ pub struct Estimate {
     pub position: Vector3<f64>,
     /// Estimated velocity (m/s, world).
     pub velocity: Vector3<f64>,
-    /// Covariance of `(position, velocity)` of one axis (m², m²/s, m²/s²).
-    pub covariance: Matrix2<f64>,
+    /// Covariance of `(position, velocity)` per world axis (m², m²/s, m²/s²).
+    pub covariance: [Matrix2<f64>; 3],
 }
 
 impl Estimate {
@@ -168,10 +169,13 @@ impl Estimate {
     }
 
     /// Standard deviation of the norm of the predicted position error at `t` (m):
-    /// `√(3 h(t)ᵀ P h(t))`.
+    /// `√(Σ_axes h(t)ᵀ P_a h(t))`.
     pub fn position_std_at(&self, t: f64) -> f64 {
         let h = Vector2::new(1.0, t - self.time);
-        (3.0 * (h.transpose() * self.covariance * h)[(0, 0)])
+        self.covariance
+            .iter()
+            .map(|p| (h.transpose() * p * h)[(0, 0)])
+            .sum::<f64>()
             .max(0.0)
             .sqrt()
     }

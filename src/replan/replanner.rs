@@ -6,8 +6,8 @@ use std::time::{Duration, Instant};
 use thiserror::Error;
 
 use crate::collision::{
-    scan_clearance, solve_collision_prepared, solve_collision_warm, ClearanceEvaluator,
-    CollisionError, CollisionScene,
+    scan_at_rest, scan_clearance, solve_collision_prepared, solve_collision_warm, CollisionError,
+    CollisionScene,
 };
 use crate::nlp::{Deadline, NlpSolver, NoMonitor, SolveMonitor};
 use crate::path::GeometricPath;
@@ -255,30 +255,25 @@ impl<'a> Replanner<'a> {
             seconds: 0.0,
             message: String::new(),
         };
-        let b0 = (state.sdot / segment.length()).powi(2);
-        let braking = if b0 > 0.0 {
-            let grid = problem.grid();
-            let b = match braking_profile(grid, problem.lowered(), b0) {
-                Ok(b) => b,
-                Err(at) => {
+        let braking = if state.sdot > 0.0 {
+            let timing = match self.braking(problem, segment, state)? {
+                Ok(timing) => timing,
+                Err(s) => {
                     return Ok(unsafe_plan(UnsafeReport {
                         pair: String::new(),
                         t: state.t,
-                        s: segment.s_of(at.s),
+                        s,
                         distance: f64::NAN,
                         eps: f64::NAN,
                         reason: format!(
                             "the limits cannot brake from sdot = {:.4} 1/s at s = {:.4}: no \
-                             admissible speed after s = {:.4}",
-                            state.sdot,
-                            state.s,
-                            segment.s_of(at.s)
+                             admissible speed after s = {s:.4}",
+                            state.sdot, state.s
                         ),
                     }))
                 }
             };
-            let timing = Timing::on_nodes(&grid.nodes()[..b.len()], &b)?;
-            let report = check_trajectory(self.model, segment, &timing, self.limits, check)?;
+            let report = check_trajectory(self.model, self.path, &timing, self.limits, check)?;
             if !report.holds(self.settings.collision.free_space.tolerance) {
                 return Ok(unsafe_plan(UnsafeReport {
                     pair: String::new(),
@@ -299,7 +294,7 @@ impl<'a> Replanner<'a> {
         let mut worst = f64::INFINITY;
         if let Some(timing) = &braking {
             let times = check_times(timing, check);
-            let scan = scan_clearance(self.model, segment, timing, local, &times)?;
+            let scan = scan_clearance(self.model, self.path, timing, local, &times)?;
             if let Some(c) = scan
                 .pairs
                 .iter()
@@ -310,7 +305,7 @@ impl<'a> Replanner<'a> {
                     return Ok(unsafe_plan(UnsafeReport {
                         pair: c.name.clone(),
                         t: state.t + c.t,
-                        s: segment.s_of(c.s),
+                        s: c.s,
                         distance: c.min_distance,
                         eps: c.eps,
                         reason: format!(
@@ -323,44 +318,88 @@ impl<'a> Replanner<'a> {
             }
         }
         // The rest at the stop, on the controller grid of the horizon.
-        let (t_rest, sigma_rest) = braking
+        let (t_rest, s_rest) = braking
             .as_ref()
-            .map_or((0.0, 0.0), |t| (t.duration(), t.s[t.s.len() - 1]));
-        let mut evaluator = ClearanceEvaluator::new(self.model, segment, local);
-        evaluator.place_at(sigma_rest)?;
+            .map_or((0.0, state.s), |t| (t.duration(), t.s[t.s.len() - 1]));
         let horizon = self.settings.rest_horizon;
-        for dt in controller_times(horizon, check.rate_hz) {
-            for (i, p) in local.pairs().iter().enumerate() {
-                let d = evaluator.pair_distance(i, t_rest + dt);
-                worst = worst.min(d - p.eps);
-                if d - p.eps < -tolerance {
-                    return Ok(unsafe_plan(UnsafeReport {
-                        pair: p.name.clone(),
-                        t: state.t + t_rest + dt,
-                        s: segment.s_of(sigma_rest),
-                        distance: d,
-                        eps: p.eps,
-                        reason: format!(
-                            "the obstacle reaches the robot at rest after braking: {d:.4} m \
-                             (needs {} m) {dt:.3} s after the stop",
-                            p.eps
-                        ),
-                    }));
-                }
+        let times: Vec<f64> = controller_times(horizon, check.rate_hz)
+            .into_iter()
+            .map(|dt| t_rest + dt)
+            .collect();
+        let rest = scan_at_rest(self.model, self.path, local, s_rest, &times)?;
+        for c in &rest {
+            worst = worst.min(c.min_distance - c.eps);
+            if c.min_distance - c.eps < -tolerance {
+                return Ok(unsafe_plan(UnsafeReport {
+                    pair: c.name.clone(),
+                    t: state.t + c.t,
+                    s: s_rest,
+                    distance: c.min_distance,
+                    eps: c.eps,
+                    reason: format!(
+                        "the obstacle reaches the robot at rest after braking: {:.4} m (needs {} \
+                         m) {:.3} s after the stop",
+                        c.min_distance,
+                        c.eps,
+                        c.t - t_rest
+                    ),
+                }));
             }
         }
         Ok(Plan {
             status: ReplanStatus::Stopping,
             start: *state,
             certified_until: state.t + t_rest + horizon,
-            timing: braking.map(|t| segment.to_path_timing(&t)),
+            timing: braking,
             worst_margin: worst,
             iterations: 0,
             seconds: 0.0,
             message: String::new(),
         })
     }
+
+    /// The hardest braking from `state` (moving) as a timing of the whole path: first on the
+    /// re-plan grid of `problem` (its stop is within reach: a braking with constant deceleration
+    /// per interval), then on [`BRAKING_INTERVALS`] intervals between the start and that stop, so
+    /// that the robot stops where the limits let it, not at the next node of a coarse grid
+    /// (which a moving robot would then approach one re-plan after the other). `Err(s)` where
+    /// the limits allow no braking.
+    fn braking(
+        &self,
+        problem: &FreeSpaceProblem,
+        segment: &PathSegment,
+        state: &ExecutedState,
+    ) -> Result<Result<Timing, f64>, ReplanError> {
+        let grid = problem.grid();
+        let b0 = (state.sdot / segment.length()).powi(2);
+        let coarse = match braking_profile(grid, problem.lowered(), b0) {
+            Ok(b) => Timing::on_nodes(&grid.nodes()[..b.len()], &b)?,
+            Err(at) => return Ok(Err(segment.s_of(at.s))),
+        };
+        let coarse = segment.to_path_timing(&coarse);
+        let stop = coarse.s[coarse.s.len() - 1];
+        let part = PathSegment::between(self.path, state.s, stop);
+        let settings = FreeSpaceSettings {
+            grid: GridSpec::Uniform(BRAKING_INTERVALS),
+            start_speed: state.sdot / part.length(),
+            end_speed: 0.0,
+            ..self.settings.collision.free_space.clone()
+        };
+        let fine = FreeSpaceProblem::new(self.model, &part, self.limits, &settings)
+            .ok()
+            .and_then(|fine| {
+                let b = braking_profile(fine.grid(), fine.lowered(), settings.start_speed.powi(2))
+                    .ok()?;
+                Timing::on_nodes(&fine.grid().nodes()[..b.len()], &b).ok()
+            });
+        // Where the finer grid's rows rule the coarse braking out, the coarse one (itself
+        // within the limits of its grid, and checked on the fine time grid by the caller).
+        Ok(Ok(fine.map_or(coarse, |t| part.to_path_timing(&t))))
+    }
 }
+
+/// Intervals of the fine braking grid between the start and the coarse stop.
+const BRAKING_INTERVALS: usize = 50;
 
 /// The errors that say the end cannot be reached from the start speed within the limits
 /// (then the answer is the stop, not an error).

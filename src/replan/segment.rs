@@ -1,34 +1,41 @@
-//! The rest of a path: `σ ∈ [0, 1]` ↦ `s = s₀ + σ (1 − s₀)`, a [`GeometricPath`] of its own, so
-//! that every step of the planner (grid, limits, Algorithm I) runs on it unchanged.
+//! A part of a path: `σ ∈ [0, 1]` ↦ `s = s₀ + σ (s₁ − s₀)`, a [`GeometricPath`] of its own, so
+//! that every step of the planner (grid, limits, Algorithm I, the braking) runs on it unchanged.
 
 use crate::path::{check_eval, GeometricPath, PathError, PathPoint};
 use crate::topp::Timing;
 
-/// The part `[s₀, 1]` of a path, reparametrised by `σ = (s − s₀) / (1 − s₀)`:
-/// `q̃(σ) = q(s)`, `q̃' = L q'`, `q̃'' = L² q''` with `L = 1 − s₀`, so a path speed `σ̇` is
+/// The part `[s₀, s₁]` of a path, reparametrised by `σ = (s − s₀) / (s₁ − s₀)`:
+/// `q̃(σ) = q(s)`, `q̃' = L q'`, `q̃'' = L² q''` with `L = s₁ − s₀`, so a path speed `σ̇` is
 /// `ṡ / L` and `b̃ = b / L²`.
 pub struct PathSegment<'a> {
     path: &'a dyn GeometricPath,
     start: f64,
+    end: f64,
     length: f64,
 }
 
 impl<'a> PathSegment<'a> {
     /// The segment `[start, 1]` of `path`; `start` must lie in `[0, 1)` (the caller checks).
     pub(crate) fn new(path: &'a dyn GeometricPath, start: f64) -> Self {
+        Self::between(path, start, 1.0)
+    }
+
+    /// The segment `[start, end]` of `path`, `0 ≤ start < end ≤ 1` (the caller checks).
+    pub(crate) fn between(path: &'a dyn GeometricPath, start: f64, end: f64) -> Self {
         Self {
             path,
             start,
-            length: 1.0 - start,
+            end,
+            length: end - start,
         }
     }
 
-    /// `s` of the whole path at segment parameter `σ` (exactly 1 at `σ = 1`).
+    /// `s` of the whole path at segment parameter `σ` (exactly `s₁` at `σ = 1`).
     pub fn s_of(&self, sigma: f64) -> f64 {
         if sigma >= 1.0 {
-            1.0
+            self.end
         } else {
-            (self.start + sigma * self.length).min(1.0)
+            (self.start + sigma * self.length).min(self.end)
         }
     }
 
@@ -37,7 +44,7 @@ impl<'a> PathSegment<'a> {
         ((s - self.start) / self.length).clamp(0.0, 1.0)
     }
 
-    /// `L = 1 − s₀`.
+    /// `L = s₁ − s₀`.
     pub fn length(&self) -> f64 {
         self.length
     }
