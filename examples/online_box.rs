@@ -2,7 +2,7 @@
 //! and path, and a box whose true motion differs from what the robot first believes.
 //!
 //! `cargo run --release --example online_box -- [--scenario conveyor|stop] [--solver
-//! native|ipopt] [--out DIR] [--json PATH]`
+//! native|ipopt] [--budget MS] [--out DIR] [--json PATH]`
 //!
 //! - `conveyor` (default): the box really moves at 0.65 m/s, the first estimate says 0.5 m/s.
 //!   It starts at x = 0.05 m, 0.15 m upstream of Table I's start: with Table I's start the
@@ -16,7 +16,7 @@
 //! least squares over the last 10 measurements with the prior velocity 0.5 m/s, σ_v = 0.1 m/s)
 //! predicts its motion, and the box is grown by 3 σ of the predicted position at the current
 //! plan's arrival (at least 0.5 s ahead; [`Estimate::margin`]); the robot re-plans from the
-//! state its current plan has at the next cycle, under a budget of 40 ms, and the new plan
+//! state its current plan has at the next cycle, under a budget of 25 ms, and the new plan
 //! takes over then. The executed motion is the concatenation. Plan once: the plan of the first
 //! estimate, executed as it is.
 //!
@@ -77,7 +77,9 @@ const SIGMAS: f64 = 3.0;
 const HORIZON: f64 = 1.0;
 /// The shortest prediction horizon of the margin (s).
 const MIN_HORIZON: f64 = 0.5;
-/// Wall-time budget of one re-plan (s), below the cycle.
+/// Wall-time budget of one re-plan (s) by default (`--budget MS`), below the cycle: the
+/// collision solve stops at its first iteration after it, and the work after the solve
+/// (certification, or the stop's checks) comes on top.
 const BUDGET: f64 = 0.025;
 /// Where the box is at t = 0 (m).
 const BOX_START: [f64; 3] = [0.05, 0.15, 0.3];
@@ -91,6 +93,7 @@ const SEED: u64 = 2013;
 
 struct Args {
     scenario: String,
+    budget: f64,
     backend: CollisionBackend,
     solver_name: String,
     out: String,
@@ -98,12 +101,24 @@ struct Args {
 }
 
 fn parse_args() -> Result<Args, String> {
-    let usage =
-        "online_box [--scenario conveyor|stop] [--solver native|ipopt] [--out DIR] [--json PATH]";
-    let [scenario, solver, out, json] =
-        support::parse_flags(usage, &["--scenario", "--solver", "--out", "--json"])?
-            .try_into()
-            .expect("one value per flag");
+    let usage = "online_box [--scenario conveyor|stop] [--solver native|ipopt] [--budget MS] \
+                 [--out DIR] [--json PATH]";
+    let [scenario, solver, budget, out, json] = support::parse_flags(
+        usage,
+        &["--scenario", "--solver", "--budget", "--out", "--json"],
+    )?
+    .try_into()
+    .expect("one value per flag");
+    let budget = match budget {
+        None => BUDGET,
+        Some(ms) => {
+            let ms: f64 = support::parse_value("--budget", &ms, "a time in ms")?;
+            if ms.is_nan() || ms <= 0.0 {
+                return Err(format!("--budget: {ms} ms must be > 0 (inf for none)"));
+            }
+            1e-3 * ms
+        }
+    };
     let scenario = scenario.unwrap_or_else(|| "conveyor".to_string());
     if scenario != "conveyor" && scenario != "stop" {
         return Err(format!("--scenario: '{scenario}' is not conveyor or stop"));
@@ -116,6 +131,7 @@ fn parse_args() -> Result<Args, String> {
     };
     Ok(Args {
         scenario,
+        budget,
         backend,
         solver_name,
         out: out.unwrap_or_else(|| "out".to_string()),
@@ -254,7 +270,7 @@ fn run() -> Result<ExitCode, String> {
         .with_obstacle_estimate(0, truth_motion.clone(), 0.0)
         .map_err(|e| e.to_string())?;
     let mut settings = ReplanSettings {
-        budget_seconds: BUDGET,
+        budget_seconds: args.budget,
         ..ReplanSettings::default()
     };
     settings.collision.backend = args.backend.clone();
@@ -375,14 +391,20 @@ fn run() -> Result<ExitCode, String> {
     std::fs::create_dir_all(&args.out).map_err(|e| format!("cannot create {}: {e}", args.out))?;
     let name = format!("online_box_{}", args.scenario);
     write_executed_csv(&model, &path, &executed, &args.out, &name)?;
-    let svg = picture(&executed, &once, &clearance, &once_clearance, &cycles, eps)?;
+    let svg = picture(
+        (&executed, &once),
+        (&clearance, &once_clearance),
+        &cycles,
+        eps,
+        args.budget,
+    )?;
     support::write_output(&args.out, &format!("{name}.svg"), svg)?;
     if let Some(json) = &args.json {
         let value = serde_json::json!({
             "scenario": args.scenario,
             "solver": args.solver_name,
             "cycle_s": CYCLE,
-            "budget_s": BUDGET,
+            "budget_s": args.budget,
             "model": {
                 "true_speed": TRUE_SPEED,
                 "prior_speed": PRIOR_SPEED,
@@ -464,14 +486,16 @@ fn write_executed_csv(
     support::write_output(dir, &format!("{name}.csv"), text)
 }
 
+/// A point of a line plot `(t, value)`.
+type Point = (f64, f64);
+
 /// s(t) of every plan, the clearances to the true box, the solve time per cycle.
 fn picture(
-    executed: &Executed,
-    once: &Plan,
-    clearance: &[(f64, f64)],
-    once_clearance: &[(f64, f64)],
+    (executed, once): (&Executed, &Plan),
+    (clearance, once_clearance): (&[Point], &[Point]),
     cycles: &[Cycle],
     eps: f64,
+    budget: f64,
 ) -> Result<String, String> {
     let mut plans = LinePlot::new("Path position of every plan", "t [s]", "s");
     for (i, (from, plan)) in executed.pieces.iter().enumerate() {
@@ -513,7 +537,9 @@ fn picture(
             "solve time",
             cycles.iter().map(|c| (c.t + CYCLE, c.solve_ms)).collect(),
         ));
-    solves = solves.with_reference(1e3 * BUDGET, "budget");
+    if budget.is_finite() {
+        solves = solves.with_reference(1e3 * budget, "budget");
+    }
     let mut text = String::new();
     let svg = grid_of_plots(&[plans, distances, solves], 1, 1.0).map_err(|e| e.to_string())?;
     write!(text, "{svg}").map_err(|e| e.to_string())?;

@@ -127,9 +127,9 @@ fn a_replan_from_a_moving_state_continues_the_motion() {
 fn the_budget_holds() {
     let (model, limits, scene) = setup();
     let path = box_conveyor::path();
-    for budget in [0.002, 0.01] {
+    let replan = |budget_seconds: f64| {
         let settings = ReplanSettings {
-            budget_seconds: budget,
+            budget_seconds,
             ..ReplanSettings::default()
         };
         let replanner = Replanner::new(&model, &path, &limits, settings).unwrap();
@@ -137,24 +137,26 @@ fn the_budget_holds() {
         let plan = replanner
             .replan(ExecutedState::at_rest(0.0, 0.0), &scene, None)
             .unwrap();
-        let elapsed = started.elapsed().as_secs_f64();
-        assert!(
-            matches!(
-                plan.status,
-                ReplanStatus::Replanned | ReplanStatus::Stopping
-            ),
-            "{:?}",
-            plan.status
-        );
-        assert!(plan.worst_margin >= -1e-4);
-        // The solve stops at its first iteration after the budget; what follows it (the
-        // certification of the best motion or the stop's checks) is bounded work.
-        assert!(
-            elapsed <= budget + 0.02,
-            "budget {budget} s, took {elapsed} s ({:?})",
-            plan.status
-        );
-    }
+        (plan, started.elapsed().as_secs_f64())
+    };
+    let (full, full_seconds) = replan(f64::INFINITY);
+    assert_eq!(full.status, ReplanStatus::Replanned);
+    assert!(full.iterations > 10, "{}", full.iterations);
+    // A budget that has passed before the first iteration: the solve stops at its first
+    // iteration, no further round or start is tried, and the answer is still certified (here
+    // the stop at s = 0, or a clear start as it is).
+    let (cut, cut_seconds) = replan(1e-6);
+    assert!(
+        matches!(cut.status, ReplanStatus::Replanned | ReplanStatus::Stopping),
+        "{:?}",
+        cut.status
+    );
+    assert!(cut.iterations <= 2, "{} iterations", cut.iterations);
+    assert!(cut.worst_margin >= -1e-4);
+    assert!(
+        cut_seconds < full_seconds,
+        "{cut_seconds} s with the budget, {full_seconds} s without"
+    );
 }
 
 #[test]
@@ -251,4 +253,101 @@ fn the_estimator_recovers_a_constant_velocity_within_its_uncertainty() {
     assert!(estimate.margin(estimate.time, t, 3.0) < 0.1);
     // A time that does not increase is refused.
     assert!(estimator.add_measurement(0.5, start).is_err());
+}
+
+/// The true box of the stop scenario: from x = 0.05 m at 0.65 m/s, at rest at x = 0.45 m (in
+/// the robot's way) for 1.5 s, then on at 0.65 m/s.
+fn stopping_box() -> (Motion, Vec<(f64, Vector3<f64>)>) {
+    let start = Vector3::new(0.05, 0.15, 0.3);
+    let v = Vector3::new(0.65, 0.0, 0.0);
+    let t_stop = 0.4 / 0.65;
+    let at = start + v * t_stop;
+    let t_go = t_stop + 1.5;
+    let knots = vec![
+        (0.0, start),
+        (t_stop, at),
+        (t_go, at),
+        (t_go + 10.0, at + v * 10.0),
+    ];
+    let motion = Motion::waypoints(
+        knots.iter().map(|k| k.0).collect(),
+        knots.iter().map(|k| Pose::from_translation(k.1)).collect(),
+    )
+    .unwrap();
+    (motion, knots)
+}
+
+#[test]
+fn a_box_that_stops_in_the_way_makes_the_robot_brake_wait_and_resume() {
+    let (model, limits, scene) = setup();
+    let path = box_conveyor::path();
+    let (truth, knots) = stopping_box();
+    let true_scene = scene.with_obstacle_estimate(0, truth.clone(), 0.0).unwrap();
+    let replanner = Replanner::new(&model, &path, &limits, ReplanSettings::default()).unwrap();
+    // The prediction of each cycle: the box goes on at the speed it has now (exact
+    // measurements; the estimator's noise is the example's).
+    let predicted = |t: f64| {
+        let segment = knots.windows(2).find(|w| t < w[1].0).unwrap();
+        let v = (segment[1].1 - segment[0].1) / (segment[1].0 - segment[0].0);
+        let motion = Motion::constant_velocity(truth.pose_at(t), v, Vector3::zeros())
+            .unwrap()
+            .shifted(-t);
+        scene.with_obstacle_estimate(0, motion, 0.0).unwrap()
+    };
+    let cycle = 0.1;
+    let mut plan = replanner
+        .replan(ExecutedState::at_rest(0.0, 0.0), &predicted(0.0), None)
+        .unwrap();
+    let mut pieces = vec![(0.0, plan.clone())];
+    let mut statuses = Vec::new();
+    for c in 0..80 {
+        let t_next = (c + 1) as f64 * cycle;
+        let next = plan.state_at(t_next);
+        if next.s >= 1.0 {
+            break;
+        }
+        let state = ExecutedState {
+            t: t_next,
+            s: next.s,
+            sdot: next.sdot,
+        };
+        let new = replanner
+            .replan(state, &predicted(t_next - cycle), Some(&plan))
+            .unwrap();
+        assert!(
+            matches!(new.status, ReplanStatus::Replanned | ReplanStatus::Stopping),
+            "at {t_next} s: {:?} {}",
+            new.status,
+            new.message
+        );
+        statuses.push((t_next, new.status.clone(), next.sdot));
+        plan = new;
+        pieces.push((t_next, plan.clone()));
+    }
+    // It reaches the end.
+    let end = plan.end_time();
+    assert_eq!(plan.state_at(end + 1.0).s, 1.0);
+    // It braked while moving, waited at rest, and re-planned to the end afterwards.
+    let first_stop = statuses
+        .iter()
+        .position(|(_, status, sdot)| *status == ReplanStatus::Stopping && *sdot > 0.0)
+        .expect("a stop from a moving state");
+    let waits = statuses[first_stop..]
+        .iter()
+        .filter(|(_, status, sdot)| *status == ReplanStatus::Stopping && *sdot == 0.0)
+        .count();
+    assert!(waits >= 3, "{statuses:?}");
+    assert!(statuses[first_stop..]
+        .iter()
+        .any(|(_, status, _)| *status == ReplanStatus::Replanned));
+    // The executed motion keeps eps from the true box at 1 kHz.
+    let mut evaluator = toppath::collision::ClearanceEvaluator::new(&model, &path, &true_scene);
+    for i in 0..=(end * 1000.0) as usize {
+        let t = i as f64 * 1e-3;
+        let k = pieces.partition_point(|(from, _)| *from <= t).max(1) - 1;
+        let state = pieces[k].1.state_at(t);
+        evaluator.place_at(state.s).unwrap();
+        let d = evaluator.pair_distance(0, t);
+        assert!(d >= box_conveyor::EPS - 1e-4, "at {t} s: {d} m");
+    }
 }

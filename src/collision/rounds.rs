@@ -96,7 +96,11 @@ pub(crate) fn solve_rounds(
     // The last round's problem and multipliers: the next round's warm start (a backend uses
     // them where its warm-start option is on).
     let mut previous: Option<(CollisionNlp, Multipliers)> = None;
-    for _round in 0..settings.max_rounds {
+    for round in 0..settings.max_rounds {
+        if round > 0 && monitor.stop_requested() {
+            outcome.message = format!("not certified: stopped after {round} rounds (out of time)");
+            break;
+        }
         let constraints = state.constraints(&outcome.timing);
         let nlp = state.build(&outcome.timing, &constraints)?;
         let start = StartPoint {

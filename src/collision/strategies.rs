@@ -81,6 +81,10 @@ pub(crate) fn solve_from_starts<'a>(
         }
     }
     for family in StartFamily::of(settings) {
+        if attempts.best.is_some() && attempts.monitor.stop_requested() {
+            // Out of time (a re-plan's budget): the best ending so far.
+            return attempts.finish();
+        }
         let limit = attempts.limit();
         if let Some(start) = family.start(problem, moving, (free, free_scan), settings, limit)? {
             attempts.run(start)?;
@@ -101,7 +105,10 @@ pub(crate) fn solve_from_starts<'a>(
         )?;
         attempts.run(slowed.expect("the slow start has no duration limit"))?;
     }
-    if !attempts.solve_certified() && passes_first(problem, moving, free, free_scan)? {
+    if !attempts.solve_certified()
+        && !attempts.monitor.stop_requested()
+        && passes_first(problem, moving, free, free_scan)?
+    {
         attempts.run(StartTiming::free_space(free))?;
     }
     attempts.finish()

@@ -163,6 +163,13 @@ pub enum Control {
 pub trait SolveMonitor {
     /// Called once per iteration (also for iteration 0).
     fn on_iteration(&mut self, record: &IterationRecord) -> Control;
+
+    /// Whether the caller wants the work to stop between solves as well (a cancelled token, a
+    /// passed deadline): algorithms that run several solves (Algorithm I's starts and rounds)
+    /// ask before the next one. Default `false`.
+    fn stop_requested(&mut self) -> bool {
+        false
+    }
 }
 
 /// A monitor that does nothing.
@@ -203,6 +210,10 @@ impl SolveMonitor for CancelToken {
             Control::Continue
         }
     }
+
+    fn stop_requested(&mut self) -> bool {
+        self.is_cancelled()
+    }
 }
 
 /// A wall-clock deadline; as a monitor it stops the solve at the first iteration after it
@@ -224,6 +235,10 @@ impl SolveMonitor for Deadline {
         } else {
             Control::Continue
         }
+    }
+
+    fn stop_requested(&mut self) -> bool {
+        self.has_passed()
     }
 }
 
