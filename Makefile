@@ -88,8 +88,10 @@ python-test: python-deps
 
 # The C API end to end: the header is valid C99; the C++ example, built against the shared and
 # the static library, runs on box_conveyor.toml (tests/capi_cpp.rs compares its T with the Rust
-# API's) and on a free-space scenario; the README's C++ excerpt compiles and runs; valgrind
-# memcheck runs the example on box_conveyor.toml again (about 30 s of the 35 s). `--lib --tests` resolves
+# API's) and on a free-space scenario; the README's C++ excerpt compiles and runs; the re-plan
+# loop examples/cpp/replan.cpp runs on box_conveyor.toml to s = 1 (about 1 s); valgrind
+# memcheck runs the example on box_conveyor.toml again (about 30 s of the 35 s) and the re-plan
+# loop for 3 cycles (about 16 s). `--lib --tests` resolves
 # features as `cargo test` does (dev-dependencies included), so the library is the one
 # `cargo test` already built. The committed header's freshness is tests/capi_header.rs.
 capi: deps
@@ -103,8 +105,11 @@ capi: deps
 	$(CXX) $(CAPI_CXXFLAGS) -I$(CAPI_BUILD) examples/cpp/readme_quick_start.cpp -o $(CAPI_BUILD)/readme_quick_start $(CAPI_SHARED_LINK)
 	$(CAPI_BUILD)/readme_quick_start
 	$(CAPI_BUILD)/toppath_example_static scenarios/ur5_free_space.toml --intervals 20 --rows 2
+	$(CXX) $(CAPI_CXXFLAGS) examples/cpp/replan.cpp -o $(CAPI_BUILD)/toppath_replan $(CAPI_SHARED_LINK)
+	$(CAPI_BUILD)/toppath_replan scenarios/box_conveyor.toml
 	TOPPATH_CPP_EXAMPLE=$(CURDIR)/$(CAPI_BUILD)/toppath_example cargo test --test capi_cpp -- --ignored
 	$(VALGRIND) $(CAPI_BUILD)/toppath_example scenarios/box_conveyor.toml --rows 2
+	$(VALGRIND) $(CAPI_BUILD)/toppath_replan scenarios/box_conveyor.toml --cycles 3
 	$(MAKE) --no-print-directory capi-threads
 
 # The C API from 4 std::threads with their own handles (examples/cpp/threads.cpp, 2 solves each

@@ -48,7 +48,8 @@ enum ToppathCode
   TOPPATH_CODE_SIZE_MISMATCH = 4,
   /**
    * A call out of order: results read before a successful `toppath_solve`, after an option
-   * change discarded them, or after `toppath_solve` failed.
+   * change discarded them, or after `toppath_solve` failed; a re-plan or an obstacle
+   * estimate before a successful `toppath_solve`; a plan read before `toppath_replan`.
    */
   TOPPATH_CODE_NOT_SOLVED = 5,
   /**
@@ -76,7 +77,8 @@ enum ToppathCode
    */
   TOPPATH_CODE_SOLVER_FAILED = 10,
   /**
-   * The robot has no motion to read: its status is "cannot be avoided" or "skipped".
+   * The robot has no motion to read: its status is "cannot be avoided" or "skipped", or its
+   * only re-plans were unsafe (no plan to execute).
    */
   TOPPATH_CODE_NO_MOTION = 11,
   /**
@@ -160,6 +162,42 @@ typedef int32_t ToppathStatus;
 #endif // __cplusplus
 
 /**
+ * How a re-plan (`toppath_replan`) ended. Rust only writes it; `toppath_replan_status_name`
+ * takes it as an `int32_t`.
+ */
+enum ToppathReplanStatus
+#if defined(__cplusplus) || __STDC_VERSION__ >= 202311L
+  : int32_t
+#endif // defined(__cplusplus) || __STDC_VERSION__ >= 202311L
+ {
+  /**
+   * A certified motion from the executed state to the end of the path (`s = 1`, at rest);
+   * it becomes the robot's current plan.
+   */
+  TOPPATH_REPLAN_STATUS_REPLANNED = 0,
+  /**
+   * No certified motion to the end was found (none exists against the prediction, or none
+   * within the budget): the certified hardest braking to rest and a wait at rest (the
+   * stop is certified until `toppath_plan_certified_until`); it becomes the current plan,
+   * and the next re-plans resume when a motion to the end exists.
+   */
+  TOPPATH_REPLAN_STATUS_STOPPING = 1,
+  /**
+   * Even braking and waiting come too close to an obstacle (or braking exceeds a limit): no
+   * motion is handed out, the current plan stays the previous one, and
+   * `toppath_replan_unsafe_report` tells which pair, when and how close.
+   */
+  TOPPATH_REPLAN_STATUS_UNSAFE = 2,
+};
+#ifndef __cplusplus
+#if __STDC_VERSION__ >= 202311L
+typedef enum ToppathReplanStatus ToppathReplanStatus;
+#else
+typedef int32_t ToppathReplanStatus;
+#endif // __STDC_VERSION__ >= 202311L
+#endif // __cplusplus
+
+/**
  * The solver of the collision problems, for `toppath_set_solver` (which takes its value as
  * an `int32_t`).
  */
@@ -195,6 +233,31 @@ typedef int32_t ToppathSolver;
  * `toppath_problem_destroy`.
  */
 typedef struct ToppathProblem ToppathProblem;
+
+/**
+ * Where a re-plan found that even braking is unsafe (`toppath_replan_unsafe_report`): the
+ * closest approach of the braking motion, or of the rest after it, to an obstacle.
+ */
+typedef struct ToppathUnsafeReport {
+  /**
+   * When, on the scenario's clock (s).
+   */
+  double t;
+  /**
+   * Path parameter there (0 to 1).
+   */
+  double s;
+  /**
+   * The pair's distance there (m; negative: penetration depth); NaN when the limits rule
+   * out braking (no pair).
+   */
+  double distance;
+  /**
+   * The distance the pair must keep (m: the scenario's `eps` plus the estimate's margin);
+   * NaN when the limits rule out braking.
+   */
+  double eps;
+} ToppathUnsafeReport;
 
 #ifdef __cplusplus
 extern "C" {
@@ -538,6 +601,227 @@ ToppathCode toppath_result_json(const struct ToppathProblem *problem,
                                 size_t *length);
 
 /**
+ * From now on, re-plans predict that obstacle `obstacle_name` (the file's `obstacles[].name`)
+ * moves at the constant velocity `velocity` (m/s, world, 3 values) through `position` (m,
+ * world, 3 values: the obstacle frame's origin) at time `time` (s, the scenario's clock:
+ * `t = 0` at the start of the solved motion), keeping the orientation the scenario gives it
+ * at `time`; every pair with it must keep `eps + margin` (m; `margin >= 0` is added to the
+ * scenario's `eps` of the pair, not to an earlier estimate's). A new estimate of an obstacle
+ * replaces the old one; the estimates apply to `toppath_replan` only (`toppath_solve` solves
+ * the file's motions) and survive `toppath_solve` and the option setters.
+ *
+ * The obstacles that can be estimated are those with a shape of their own in the scenes of
+ * the last solve (not the obstacles that follow another robot's solved motion).
+ *
+ * Returns `TOPPATH_CODE_OK`; `TOPPATH_CODE_INVALID_ARGUMENT` (an unknown name: the message
+ * lists the scenario's obstacles; a non-finite value; a negative margin), and then nothing
+ * changes; `TOPPATH_CODE_NOT_SOLVED` (no successful `toppath_solve`);
+ * `TOPPATH_CODE_NULL_POINTER`, `TOPPATH_CODE_INVALID_UTF8`.
+ *
+ * # Safety
+ * `problem` is NULL or a live handle; `obstacle_name` is NULL or a NUL-terminated string;
+ * `position` and `velocity` are NULL or valid for reads of 3 `double`s.
+ */
+ToppathCode toppath_set_obstacle_estimate(struct ToppathProblem *problem,
+                                          const char *obstacle_name,
+                                          const double *position,
+                                          const double *velocity,
+                                          double time,
+                                          double margin);
+
+/**
+ * Re-plans robot `robot` from the executed state — time `t` (s, the scenario's clock), path
+ * parameter `s` (in `[0, 1)`) and path speed `sdot` (1/s, >= 0): where the robot will be
+ * when the new plan takes over — against its scene of the last solve with the obstacle
+ * estimates set so far, with the scenario's collision settings (grid spacing, solver,
+ * tolerances), under the wall-time budget `budget_seconds` (s, > 0; `INFINITY` for none),
+ * warm-started from the robot's current plan. Writes how it ended to `*status`. Blocks until
+ * done (at most about the budget: the collision solve stops at its first iteration after
+ * it, and the call answers with the best certified motion it has).
+ *
+ * `TOPPATH_REPLAN_STATUS_REPLANNED` and `TOPPATH_REPLAN_STATUS_STOPPING`: the new plan,
+ * certified against the prediction, becomes the robot's current plan (read by
+ * `toppath_plan_*`; its time starts at `t`). `TOPPATH_REPLAN_STATUS_UNSAFE`: no motion is
+ * handed out and the current plan stays the previous one (see
+ * `toppath_replan_unsafe_report`). A controller samples what the robot executes until `t`
+ * from the current plan *before* this call replaces it. Re-planning is supported for robots
+ * that avoid obstacles with shapes and motions of their own; a robot that avoids another
+ * robot's solved motion, or no obstacle at all, is refused.
+ *
+ * Returns `TOPPATH_CODE_OK` for every status; `TOPPATH_CODE_INVALID_ARGUMENT` (`t` not
+ * finite, `s` outside `[0, 1)`, `sdot` negative or not finite, `budget_seconds` not > 0, a
+ * robot that avoids another robot's motion or nothing), and then nothing changes;
+ * `TOPPATH_CODE_NOT_SOLVED` (no successful `toppath_solve`);
+ * `TOPPATH_CODE_INDEX_OUT_OF_RANGE`; `TOPPATH_CODE_INFEASIBLE`, `TOPPATH_CODE_SOLVER_FAILED`,
+ * `TOPPATH_CODE_EVALUATION` (the problem could not be set up or solved);
+ * `TOPPATH_CODE_NULL_POINTER`.
+ *
+ * # Safety
+ * `problem` is NULL or a live handle; `status` is NULL or valid for writes.
+ */
+ToppathCode toppath_replan(struct ToppathProblem *problem,
+                           size_t robot,
+                           double t,
+                           double s,
+                           double sdot,
+                           double budget_seconds,
+                           ToppathReplanStatus *status);
+
+/**
+ * Writes the time (s, scenario clock) at which robot `robot`'s current plan ends to
+ * `*end_time`: its arrival at `s = 1` (`TOPPATH_REPLAN_STATUS_REPLANNED`) or at rest
+ * (`TOPPATH_REPLAN_STATUS_STOPPING`).
+ *
+ * Returns `TOPPATH_CODE_OK`; `TOPPATH_CODE_NOT_SOLVED` (no re-plan of the robot since the
+ * last solve); `TOPPATH_CODE_NO_MOTION` (its only re-plans were unsafe);
+ * `TOPPATH_CODE_INDEX_OUT_OF_RANGE`, `TOPPATH_CODE_NULL_POINTER`.
+ *
+ * # Safety
+ * `problem` is NULL or a live handle; `end_time` is NULL or valid for writes.
+ */
+ToppathCode toppath_plan_end_time(const struct ToppathProblem *problem,
+                                  size_t robot,
+                                  double *end_time);
+
+/**
+ * Writes until when (s, scenario clock) robot `robot`'s current plan is certified against the
+ * prediction to `*certified_until`: its arrival for a plan to the end, the end of the wait at
+ * rest (1 s after the stop) for a stop.
+ *
+ * Returns as `toppath_plan_end_time`.
+ *
+ * # Safety
+ * `problem` is NULL or a live handle; `certified_until` is NULL or valid for writes.
+ */
+ToppathCode toppath_plan_certified_until(const struct ToppathProblem *problem,
+                                         size_t robot,
+                                         double *certified_until);
+
+/**
+ * Writes the smallest margin `distance - (eps + margin)` (m) of robot `robot`'s current plan
+ * over its pairs, on the fine time grid against the prediction, to `*worst_margin`
+ * (`+INFINITY` without pairs).
+ *
+ * Returns as `toppath_plan_end_time`.
+ *
+ * # Safety
+ * `problem` is NULL or a live handle; `worst_margin` is NULL or valid for writes.
+ */
+ToppathCode toppath_plan_worst_margin(const struct ToppathProblem *problem,
+                                      size_t robot,
+                                      double *worst_margin);
+
+/**
+ * Evaluates robot `robot`'s current plan at time `t` (s, scenario clock, not before the
+ * plan's start; after its end the robot rests where the plan ends): `*s` (path parameter),
+ * `*sdot` (1/s), `*sddot` (1/s²), and `joints` values each of `q` (rad or m), `qdot` (rad/s
+ * or m/s), `qddot` (rad/s² or m/s²) and `tau` (N m or N, from inverse dynamics), as
+ * `toppath_sample` computes them. `joints` must equal `toppath_robot_dof`. Any output may be
+ * NULL to skip it.
+ *
+ * Returns `TOPPATH_CODE_OK`; `TOPPATH_CODE_INVALID_ARGUMENT` (`t` not finite or before the
+ * plan's start); `TOPPATH_CODE_SIZE_MISMATCH` (`joints` is not the robot's dof);
+ * `TOPPATH_CODE_EVALUATION` (the path cannot be evaluated there); nothing is written on
+ * failure; and as `toppath_plan_end_time`.
+ *
+ * # Safety
+ * `problem` is NULL or a live handle; `s`, `sdot` and `sddot` are NULL or valid for writes of
+ * one `double`; `q`, `qdot`, `qddot` and `tau` are NULL or valid for writes of `joints`
+ * `double`s; no two overlap.
+ */
+ToppathCode toppath_plan_sample(const struct ToppathProblem *problem,
+                                size_t robot,
+                                double t,
+                                size_t joints,
+                                double *s,
+                                double *sdot,
+                                double *sddot,
+                                double *q,
+                                double *qdot,
+                                double *qddot,
+                                double *tau);
+
+/**
+ * Writes the solver iterations of robot `robot`'s latest re-plan (the collision solves'; 0
+ * when the free-space motion was clear or no solve ran) to `*iterations`; the latest re-plan
+ * is the last `toppath_replan` of the robot, unsafe or not.
+ *
+ * Returns `TOPPATH_CODE_OK`; `TOPPATH_CODE_NOT_SOLVED` (no re-plan of the robot since the
+ * last solve); `TOPPATH_CODE_INDEX_OUT_OF_RANGE`, `TOPPATH_CODE_NULL_POINTER`.
+ *
+ * # Safety
+ * `problem` is NULL or a live handle; `iterations` is NULL or valid for writes.
+ */
+ToppathCode toppath_replan_iterations(const struct ToppathProblem *problem,
+                                      size_t robot,
+                                      size_t *iterations);
+
+/**
+ * Writes the wall time (s) of robot `robot`'s latest re-plan (the whole `toppath_replan`
+ * call but the argument checks) to `*seconds`.
+ *
+ * Returns as `toppath_replan_iterations`.
+ *
+ * # Safety
+ * `problem` is NULL or a live handle; `seconds` is NULL or valid for writes.
+ */
+ToppathCode toppath_replan_seconds(const struct ToppathProblem *problem,
+                                   size_t robot,
+                                   double *seconds);
+
+/**
+ * Copies what happened in robot `robot`'s latest re-plan (UTF-8, for logs) into `buffer`, as
+ * `toppath_robot_name` does: the collision solve's message for
+ * `TOPPATH_REPLAN_STATUS_REPLANNED`; why no motion to the end was found for
+ * `TOPPATH_REPLAN_STATUS_STOPPING`; for `TOPPATH_REPLAN_STATUS_UNSAFE` why even braking is
+ * unsafe, then that.
+ *
+ * Returns `TOPPATH_CODE_OK`, `TOPPATH_CODE_BUFFER_TOO_SMALL`, and as
+ * `toppath_replan_iterations`.
+ *
+ * # Safety
+ * `problem` is NULL or a live handle; `buffer` is NULL or valid for writes of `buffer_len`
+ * bytes; `length` is NULL or valid for writes.
+ */
+ToppathCode toppath_replan_message(const struct ToppathProblem *problem,
+                                   size_t robot,
+                                   char *buffer,
+                                   size_t buffer_len,
+                                   size_t *length);
+
+/**
+ * Writes where robot `robot`'s latest re-plan found that even braking is unsafe to `*report`
+ * (time, path parameter, distance and the distance to keep; the pair's name is
+ * `toppath_replan_unsafe_pair`, the reason `toppath_replan_message`).
+ *
+ * Returns `TOPPATH_CODE_OK`; `TOPPATH_CODE_INVALID_ARGUMENT` (the latest re-plan is not
+ * `TOPPATH_REPLAN_STATUS_UNSAFE`); and as `toppath_replan_iterations`.
+ *
+ * # Safety
+ * `problem` is NULL or a live handle; `report` is NULL or valid for writes.
+ */
+ToppathCode toppath_replan_unsafe_report(const struct ToppathProblem *problem,
+                                         size_t robot,
+                                         struct ToppathUnsafeReport *report);
+
+/**
+ * Copies the name of the pair (`body[part] – obstacle[part]`, UTF-8) that robot `robot`'s
+ * latest, unsafe, re-plan found too close into `buffer`, as `toppath_robot_name` does; empty
+ * when the limits rule out braking.
+ *
+ * Returns as `toppath_replan_unsafe_report`, and `TOPPATH_CODE_BUFFER_TOO_SMALL`.
+ *
+ * # Safety
+ * `problem` is NULL or a live handle; `buffer` is NULL or valid for writes of `buffer_len`
+ * bytes; `length` is NULL or valid for writes.
+ */
+ToppathCode toppath_replan_unsafe_pair(const struct ToppathProblem *problem,
+                                       size_t robot,
+                                       char *buffer,
+                                       size_t buffer_len,
+                                       size_t *length);
+
+/**
  * Copies this thread's last error message (UTF-8, `"function: reason"`; empty when no call
  * failed on this thread since the last `toppath_clear_last_error`) into `buffer` like
  * `snprintf`: at most `buffer_len - 1` bytes, cut at a character boundary, then a NUL.
@@ -571,6 +855,12 @@ const char *toppath_code_name(int32_t code);
  * that is not a status. The string is static.
  */
 const char *toppath_status_name(int32_t status);
+
+/**
+ * The C name of re-plan status `status` (e.g. `"TOPPATH_REPLAN_STATUS_REPLANNED"`),
+ * `"unknown"` for a value that is not one. The string is static.
+ */
+const char *toppath_replan_status_name(int32_t status);
 
 /**
  * The version of the library, e.g. `"0.1.0"`. The string is static.

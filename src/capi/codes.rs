@@ -25,7 +25,8 @@ pub enum ToppathCode {
     /// joints, or `samples * joints` overflows `size_t`.
     SizeMismatch = 4,
     /// A call out of order: results read before a successful `toppath_solve`, after an option
-    /// change discarded them, or after `toppath_solve` failed.
+    /// change discarded them, or after `toppath_solve` failed; a re-plan or an obstacle
+    /// estimate before a successful `toppath_solve`; a plan read before `toppath_replan`.
     NotSolved = 5,
     /// A robot index is not below the number of robots (`toppath_robot_count`).
     IndexOutOfRange = 6,
@@ -41,7 +42,8 @@ pub enum ToppathCode {
     Infeasible = 9,
     /// A solver could not run (options rejected, callback failure).
     SolverFailed = 10,
-    /// The robot has no motion to read: its status is "cannot be avoided" or "skipped".
+    /// The robot has no motion to read: its status is "cannot be avoided" or "skipped", or its
+    /// only re-plans were unsafe (no plan to execute).
     NoMotion = 11,
     /// The motion could not be evaluated at a sample time (the path failed there).
     Evaluation = 12,
@@ -190,10 +192,60 @@ mod tests {
             assert_eq!(*s as i32, i as i32);
             assert_eq!(ToppathStatus::from_i32(i as i32), Some(*s));
         }
+        for (i, s) in ALL_REPLAN_STATUSES.iter().enumerate() {
+            assert_eq!(*s as i32, i as i32);
+            assert_eq!(ToppathReplanStatus::from_i32(i as i32), Some(*s));
+        }
         assert_eq!(ToppathCode::from_i32(-1), None);
         assert_eq!(ToppathStatus::from_i32(7), None);
+        assert_eq!(ToppathReplanStatus::from_i32(3), None);
     }
 }
+
+/// How a re-plan (`toppath_replan`) ended. Rust only writes it; `toppath_replan_status_name`
+/// takes it as an `int32_t`.
+#[repr(i32)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum ToppathReplanStatus {
+    /// A certified motion from the executed state to the end of the path (`s = 1`, at rest);
+    /// it becomes the robot's current plan.
+    Replanned = 0,
+    /// No certified motion to the end was found (none exists against the prediction, or none
+    /// within the budget): the certified hardest braking to rest and a wait at rest (the
+    /// stop is certified until `toppath_plan_certified_until`); it becomes the current plan,
+    /// and the next re-plans resume when a motion to the end exists.
+    Stopping = 1,
+    /// Even braking and waiting come too close to an obstacle (or braking exceeds a limit): no
+    /// motion is handed out, the current plan stays the previous one, and
+    /// `toppath_replan_unsafe_report` tells which pair, when and how close.
+    Unsafe = 2,
+}
+
+impl ToppathReplanStatus {
+    /// The C name of the status, e.g. `TOPPATH_REPLAN_STATUS_REPLANNED`.
+    pub fn name(self) -> &'static CStr {
+        match self {
+            ToppathReplanStatus::Replanned => c"TOPPATH_REPLAN_STATUS_REPLANNED",
+            ToppathReplanStatus::Stopping => c"TOPPATH_REPLAN_STATUS_STOPPING",
+            ToppathReplanStatus::Unsafe => c"TOPPATH_REPLAN_STATUS_UNSAFE",
+        }
+    }
+
+    /// The status of integer `value`, if it is one.
+    pub fn from_i32(value: i32) -> Option<ToppathReplanStatus> {
+        ALL_REPLAN_STATUSES
+            .iter()
+            .copied()
+            .find(|s| *s as i32 == value)
+    }
+}
+
+/// Every re-plan status, in numerical order.
+pub(crate) const ALL_REPLAN_STATUSES: [ToppathReplanStatus; 3] = [
+    ToppathReplanStatus::Replanned,
+    ToppathReplanStatus::Stopping,
+    ToppathReplanStatus::Unsafe,
+];
 
 /// The solver of the collision problems, for `toppath_set_solver` (which takes its value as
 /// an `int32_t`).

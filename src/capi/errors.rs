@@ -3,7 +3,7 @@
 use std::ffi::{c_char, CStr};
 
 use super::last_error;
-use super::{ToppathCode, ToppathStatus};
+use super::{ToppathCode, ToppathReplanStatus, ToppathStatus};
 
 /// Copies this thread's last error message (UTF-8, `"function: reason"`; empty when no call
 /// failed on this thread since the last `toppath_clear_last_error`) into `buffer` like
@@ -65,6 +65,17 @@ pub extern "C" fn toppath_code_name(code: i32) -> *const c_char {
 #[no_mangle]
 pub extern "C" fn toppath_status_name(status: i32) -> *const c_char {
     let name = || ToppathStatus::from_i32(status).map_or(c"unknown", ToppathStatus::name);
+    std::panic::catch_unwind(name)
+        .unwrap_or(c"unknown")
+        .as_ptr()
+}
+
+/// The C name of re-plan status `status` (e.g. `"TOPPATH_REPLAN_STATUS_REPLANNED"`),
+/// `"unknown"` for a value that is not one. The string is static.
+#[no_mangle]
+pub extern "C" fn toppath_replan_status_name(status: i32) -> *const c_char {
+    let name =
+        || ToppathReplanStatus::from_i32(status).map_or(c"unknown", ToppathReplanStatus::name);
     std::panic::catch_unwind(name)
         .unwrap_or(c"unknown")
         .as_ptr()

@@ -20,6 +20,26 @@
 //!
 //! Robots are addressed by index, in file order, `0 <= robot < toppath_robot_count`.
 //!
+//! # Online re-planning
+//! After a successful solve, a controller re-plans a robot every cycle ([`crate::replan`]):
+//!
+//! 1. `toppath_set_obstacle_estimate`: an obstacle's predicted constant-velocity motion (a
+//!    position at a time and a velocity) and the margin its pairs keep on top of `eps`;
+//! 2. `toppath_replan` from the state the robot will have when the new plan takes over
+//!    (time, `s`, `sdot`), under a wall-time budget: a status `ToppathReplanStatus`
+//!    (`REPLANNED`: a certified motion to the end; `STOPPING`: the certified braking to rest;
+//!    `UNSAFE`: no motion, with `toppath_replan_unsafe_report`); the robot's current plan
+//!    in the handle is the warm start and is replaced by a certified new plan;
+//! 3. the current plan: `toppath_plan_sample` at a time (path and joint state),
+//!    `toppath_plan_end_time`, `toppath_plan_certified_until`, `toppath_plan_worst_margin`;
+//!    the latest re-plan: `toppath_replan_iterations`, `toppath_replan_seconds`,
+//!    `toppath_replan_message`.
+//!
+//! Times are on the scenario's clock (`t = 0` at the start of the solved motion, the clock
+//! of the obstacles' motions). The re-plans start from the robot's scene of the solve, so
+//! `toppath_solve` comes first; it and the option setters discard the plans (the estimates
+//! stay). A robot that avoids another robot's solved motion cannot be re-planned.
+//!
 //! # Return codes and errors
 //! Every function that can fail returns a `ToppathCode` (`int32_t`): `TOPPATH_CODE_OK` (0) or
 //! a failure code, and writes its outputs only on success (documented exceptions:
@@ -54,6 +74,7 @@
 
 mod codes;
 mod last_error;
+mod online;
 mod problem;
 
 // The groups of exported functions, declared in the header's order (cbindgen keeps the order
@@ -66,16 +87,19 @@ mod solve;
 
 mod results;
 
+mod replan;
+
 mod errors;
 
 use std::ffi::{c_char, CStr};
 
-pub use codes::{ToppathCode, ToppathSolver, ToppathStatus};
+pub use codes::{ToppathCode, ToppathReplanStatus, ToppathSolver, ToppathStatus};
 pub use errors::*;
 pub use handle::*;
 use last_error::CapiError;
 pub use options::*;
 use problem::Problem;
+pub use replan::*;
 pub use results::*;
 pub use solve::*;
 

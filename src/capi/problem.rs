@@ -6,9 +6,11 @@
 
 use std::path::Path;
 
-use super::codes::{ToppathCode, ToppathStatus};
+use super::codes::{ToppathCode, ToppathReplanStatus, ToppathStatus};
 use super::last_error::CapiError;
+use super::online::{EstimateArgs, Online};
 use crate::nlp::SolveStatus;
+use crate::replan::{ExecutedState, Plan};
 use crate::scenario::{
     ErrorClass, RobotResult, RobotStatus, Scenario, ScenarioError, ScenarioPath, ScenarioResult,
 };
@@ -55,6 +57,8 @@ pub(crate) struct Problem {
     /// The scenario with the options set so far.
     scenario: Scenario,
     state: SolveState,
+    /// The obstacle estimates and the plans of online re-planning.
+    online: Online,
 }
 
 impl Problem {
@@ -75,11 +79,13 @@ impl Problem {
         Problem {
             scenario,
             state: SolveState::NotSolved,
+            online: Online::default(),
         }
     }
 
     /// Sets `option` through the scenario's validated setter; discards the results of an
-    /// earlier solve. On error (`InvalidArgument`, the setter's message) nothing changes.
+    /// earlier solve and the re-plans (the obstacle estimates stay). On error
+    /// (`InvalidArgument`, the setter's message) nothing changes.
     pub fn set_option(&mut self, option: ScenarioOption) -> Result<(), CapiError> {
         let s = &mut self.scenario;
         match option {
@@ -102,13 +108,16 @@ impl Problem {
         }
         .map_err(|e| CapiError::new(ToppathCode::InvalidArgument, e.to_string()))?;
         self.state = SolveState::NotSolved;
+        self.online.discard_plans();
         Ok(())
     }
 
     /// Solves every robot ([`Scenario::solve`], without progress reports). `Ok` when every
     /// robot got a status (certified or not); the error of the scenario otherwise. Either way
-    /// [`Problem::status`] tells how it ended.
+    /// [`Problem::status`] tells how it ended. Discards the re-plans (the obstacle estimates
+    /// stay).
     pub fn solve(&mut self) -> Result<(), CapiError> {
+        self.online.discard_plans();
         match self.scenario.solve(&mut |_| {}) {
             Ok(result) => {
                 self.state = SolveState::Solved(result);
@@ -259,6 +268,64 @@ impl Problem {
         }
         Ok(())
     }
+}
+
+impl Problem {
+    /// Keeps the constant-velocity estimate `args` of a scenario obstacle for the re-plans
+    /// (see [`Online::set_estimate`]); needs a solve (the obstacles are those of its scenes).
+    pub fn set_obstacle_estimate(&mut self, args: &EstimateArgs) -> Result<(), CapiError> {
+        let result = match &self.state {
+            SolveState::Solved(result) => result,
+            _ => return Err(needs_solve("set an obstacle estimate")),
+        };
+        self.online.set_estimate(result, args)
+    }
+
+    /// Re-plans robot `robot` from `state` against its solved scene with the estimates, under
+    /// `budget_seconds` (see [`Online::replan`]).
+    pub fn replan(
+        &mut self,
+        robot: usize,
+        state: ExecutedState,
+        budget_seconds: f64,
+    ) -> Result<ToppathReplanStatus, CapiError> {
+        let robot = self.check_index(robot)?;
+        let result = match &self.state {
+            SolveState::Solved(result) => result,
+            _ => return Err(needs_solve("re-plan")),
+        };
+        self.online
+            .replan(&self.scenario, result, robot, state, budget_seconds)
+    }
+
+    /// The plan robot `robot` executes (its latest certified re-plan).
+    pub fn current_plan(&self, robot: usize) -> Result<&Plan, CapiError> {
+        let robot = self.check_index(robot)?;
+        self.online.current(robot)
+    }
+
+    /// The outcome of robot `robot`'s latest re-plan (certified or unsafe).
+    pub fn last_replan(&self, robot: usize) -> Result<&Plan, CapiError> {
+        let robot = self.check_index(robot)?;
+        self.online.last(robot)
+    }
+
+    /// Robot `robot`'s current plan at time `t` (s, not before the plan's start).
+    pub fn plan_sample(&self, robot: usize, t: f64) -> Result<JointState, CapiError> {
+        let robot = self.check_index(robot)?;
+        self.online.sample(self.result()?, robot, t)
+    }
+}
+
+/// `NotSolved` for an online call (`what`) before a successful solve.
+fn needs_solve(what: &str) -> CapiError {
+    CapiError::new(
+        ToppathCode::NotSolved,
+        format!(
+            "cannot {what} before a successful toppath_solve: the re-plans start from the \
+             solved scenario's scenes (setting an option discards the solve)"
+        ),
+    )
 }
 
 /// The sample times of `r` at `rate_hz`, after checking the rate.
