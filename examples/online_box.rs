@@ -2,7 +2,7 @@
 //! and path, and a box whose true motion differs from what the robot first believes.
 //!
 //! `cargo run --release --example online_box -- [--scenario conveyor|stop] [--solver
-//! native|ipopt] [--budget MS] [--out DIR] [--json PATH]`
+//! native|ipopt|both] [--budget MS] [--out DIR] [--json PATH]`
 //!
 //! - `conveyor` (default): the box really moves at 0.65 m/s, the first estimate says 0.5 m/s.
 //!   It starts at x = 0.05 m, 0.15 m upstream of Table I's start: with Table I's start the
@@ -46,7 +46,7 @@ use toppath::replan::{
 };
 use toppath::robot::RobotModel;
 use toppath::spatial::Pose;
-use toppath::topp::{write_csv_states, MotionEvaluator, PathState};
+use toppath::topp::{write_csv_states, Limits, MotionEvaluator, PathState};
 
 #[path = "support/mod.rs"]
 mod support;
@@ -94,14 +94,14 @@ const SEED: u64 = 2013;
 struct Args {
     scenario: String,
     budget: f64,
-    backend: CollisionBackend,
-    solver_name: String,
+    /// The solvers to run, by name (`--solver both`: native, then Ipopt).
+    backends: Vec<(String, CollisionBackend)>,
     out: String,
     json: Option<String>,
 }
 
 fn parse_args() -> Result<Args, String> {
-    let usage = "online_box [--scenario conveyor|stop] [--solver native|ipopt] [--budget MS] \
+    let usage = "online_box [--scenario conveyor|stop] [--solver native|ipopt|both] [--budget MS] \
                  [--out DIR] [--json PATH]";
     let [scenario, solver, budget, out, json] = support::parse_flags(
         usage,
@@ -123,17 +123,18 @@ fn parse_args() -> Result<Args, String> {
     if scenario != "conveyor" && scenario != "stop" {
         return Err(format!("--scenario: '{scenario}' is not conveyor or stop"));
     }
-    let solver_name = solver.unwrap_or_else(|| "native".to_string());
-    let backend = match solver_name.as_str() {
-        "native" => CollisionBackend::native_then_ipopt(),
-        "ipopt" => CollisionBackend::ipopt(),
-        other => return Err(format!("--solver: '{other}' is not native or ipopt")),
+    let native = ("native".to_string(), CollisionBackend::native_then_ipopt());
+    let ipopt = ("ipopt".to_string(), CollisionBackend::ipopt());
+    let backends = match solver.as_deref().unwrap_or("native") {
+        "native" => vec![native],
+        "ipopt" => vec![ipopt],
+        "both" => vec![native, ipopt],
+        other => return Err(format!("--solver: '{other}' is not native, ipopt or both")),
     };
     Ok(Args {
         scenario,
         budget,
-        backend,
-        solver_name,
+        backends,
         out: out.unwrap_or_else(|| "out".to_string()),
         json,
     })
@@ -189,6 +190,9 @@ impl Noise {
         Vector3::new(self.gaussian(std), self.gaussian(std), self.gaussian(std))
     }
 }
+
+/// A point of a line plot `(t, value)`.
+type Point = (f64, f64);
 
 /// One re-plan cycle, for the table and the JSON.
 #[derive(serde::Serialize)]
@@ -259,22 +263,38 @@ fn true_clearance(
         .collect()
 }
 
-fn run() -> Result<ExitCode, String> {
-    let args = parse_args()?;
-    let model = box_conveyor::robot().map_err(|e| e.to_string())?;
-    let path = box_conveyor::path();
-    let limits = box_conveyor::limits(&model);
-    let base_scene = box_conveyor::scene(&model).map_err(|e| e.to_string())?;
-    let truth_motion = true_motion(&args.scenario)?;
-    let truth = base_scene
-        .with_obstacle_estimate(0, truth_motion.clone(), 0.0)
-        .map_err(|e| e.to_string())?;
+/// The robot, its path and limits, the scene of the tube and the box, and the box's truth.
+struct Setup {
+    model: RobotModel,
+    path: JointLine,
+    limits: Limits,
+    base_scene: CollisionScene,
+    truth_motion: Motion,
+    truth: CollisionScene,
+}
+
+/// One closed-loop run: its cycles, the executed motion and the plan of the first estimate.
+struct Run {
+    cycles: Vec<Cycle>,
+    executed: Executed,
+    once: Plan,
+    all_replanned_or_stopping: bool,
+}
+
+/// The closed loop with `backend` under `budget` (s).
+fn simulate(
+    setup: &Setup,
+    backend: &CollisionBackend,
+    budget: f64,
+    verbose: bool,
+) -> Result<Run, String> {
     let mut settings = ReplanSettings {
-        budget_seconds: args.budget,
+        budget_seconds: budget,
         ..ReplanSettings::default()
     };
-    settings.collision.backend = args.backend.clone();
-    let replanner = Replanner::new(&model, &path, &limits, settings).map_err(|e| e.to_string())?;
+    settings.collision.backend = backend.clone();
+    let replanner = Replanner::new(&setup.model, &setup.path, &setup.limits, settings)
+        .map_err(|e| e.to_string())?;
     let mut estimator = ConstantVelocityEstimator::new(
         WINDOW,
         NOISE_STD,
@@ -283,8 +303,10 @@ fn run() -> Result<ExitCode, String> {
     )
     .map_err(|e| e.to_string())?;
     let mut noise = Noise(SEED);
-    let measure =
-        |t: f64, noise: &mut Noise| truth_motion.pose_at(t).translation + noise.vector(NOISE_STD);
+    let measure = |t: f64, noise: &mut Noise| {
+        setup.truth_motion.pose_at(t).translation + noise.vector(NOISE_STD)
+    };
+    let base_scene = &setup.base_scene;
 
     // The first plan, from the first measurement, before the robot starts.
     estimator
@@ -293,19 +315,15 @@ fn run() -> Result<ExitCode, String> {
     let first = estimator.estimate().expect("one measurement");
     let start = ExecutedState::at_rest(0.0, 0.0);
     // Plan once: the first estimate taken as exact (no margin).
-    let (once_scene, _) = predicted(
-        &base_scene,
-        &Estimate {
-            covariance: [nalgebra::Matrix2::zeros(); 3],
-            ..first
-        },
-        0.0,
-        0.0,
-    )?;
+    let exact = Estimate {
+        covariance: [nalgebra::Matrix2::zeros(); 3],
+        ..first
+    };
+    let (once_scene, _) = predicted(base_scene, &exact, 0.0, 0.0)?;
     let once = replanner
         .replan(start, &once_scene, None)
         .map_err(|e| e.to_string())?;
-    let (scene, margin) = predicted(&base_scene, &first, 0.0, once.end_time())?;
+    let (scene, margin) = predicted(base_scene, &first, 0.0, once.end_time())?;
     let plan = replanner
         .replan(start, &scene, None)
         .map_err(|e| e.to_string())?;
@@ -313,12 +331,14 @@ fn run() -> Result<ExitCode, String> {
     let mut executed = Executed {
         pieces: vec![(0.0, plan)],
     };
-    println!(
-        "{:>6} {:>6} {:>7} {:>8} {:>8}  {:<10} {:>5} {:>8}",
-        "t [s]", "s", "sdot", "v [m/s]", "grow [m]", "status", "iter", "solve ms"
-    );
-    print_cycle(&cycles[0]);
-    let mut all_good = cycles[0].status != "Unsafe";
+    if verbose {
+        println!(
+            "{:>6} {:>6} {:>7} {:>8} {:>8}  {:<10} {:>5} {:>8}",
+            "t [s]", "s", "sdot", "v [m/s]", "grow [m]", "status", "iter", "solve ms"
+        );
+        print_cycle(&cycles[0]);
+    }
+    let mut all_replanned_or_stopping = cycles[0].status != "Unsafe";
     for c in 0..MAX_CYCLES {
         let t = c as f64 * CYCLE;
         if c > 0 {
@@ -338,90 +358,181 @@ fn run() -> Result<ExitCode, String> {
             sdot: next.sdot,
         };
         let estimate = estimator.estimate().expect("measurements");
-        let (scene, margin) = predicted(&base_scene, &estimate, t_next, current.end_time())?;
+        let (scene, margin) = predicted(base_scene, &estimate, t_next, current.end_time())?;
         let plan = replanner
             .replan(state, &scene, Some(current))
             .map_err(|e| e.to_string())?;
         let cycle = cycle_of(t, &state, &estimate, margin, &plan);
-        print_cycle(&cycle);
+        if verbose {
+            print_cycle(&cycle);
+        }
         cycles.push(cycle);
         if let ReplanStatus::Unsafe(report) = &plan.status {
             // No motion is handed out: the controller keeps the current plan (and would
             // raise an alarm).
             println!("  unsafe: {report:?}");
-            all_good = false;
+            all_replanned_or_stopping = false;
             continue;
         }
         executed.pieces.push((t_next, plan));
     }
+    Ok(Run {
+        cycles,
+        executed,
+        once,
+        all_replanned_or_stopping,
+    })
+}
+
+/// The figures of a run that the summary, the JSON and the exit code need.
+struct Summary {
+    executed_t: f64,
+    reached_end: bool,
+    clearance: Vec<Point>,
+    once_clearance: Vec<Point>,
+    min_true: f64,
+    once_min_true: f64,
+    median_ms: f64,
+    max_ms: f64,
+    iterations: usize,
+}
+
+fn summarise(setup: &Setup, run: &Run) -> Result<Summary, String> {
+    let (executed, once) = (&run.executed, &run.once);
     let executed_t = executed.end_time();
     let reached_end = executed.state_at(executed_t + 1.0).s >= 1.0;
-    let clearance = true_clearance(&model, &path, &truth, executed_t, &|t| executed.state_at(t))?;
-    let once_clearance = true_clearance(&model, &path, &truth, once.end_time(), &|t| {
-        once.state_at(t)
-    })?;
-    let min_of = |points: &[(f64, f64)]| points.iter().map(|p| p.1).fold(f64::INFINITY, f64::min);
-    let (min_true, once_min_true) = (min_of(&clearance), min_of(&once_clearance));
+    let (model, path, truth) = (&setup.model, &setup.path, &setup.truth);
+    let clearance = true_clearance(model, path, truth, executed_t, &|t| executed.state_at(t))?;
+    let once_clearance =
+        true_clearance(model, path, truth, once.end_time(), &|t| once.state_at(t))?;
+    let min_of = |points: &[Point]| points.iter().map(|p| p.1).fold(f64::INFINITY, f64::min);
+    let solve_ms: Vec<f64> = run.cycles.iter().map(|c| c.solve_ms).collect();
+    Ok(Summary {
+        executed_t,
+        reached_end,
+        min_true: min_of(&clearance),
+        once_min_true: min_of(&once_clearance),
+        clearance,
+        once_clearance,
+        median_ms: support::median(solve_ms.clone()),
+        max_ms: solve_ms.iter().copied().fold(0.0, f64::max),
+        iterations: run.cycles.iter().map(|c| c.iterations).sum(),
+    })
+}
+
+fn run() -> Result<ExitCode, String> {
+    let args = parse_args()?;
+    let model = box_conveyor::robot().map_err(|e| e.to_string())?;
+    let base_scene = box_conveyor::scene(&model).map_err(|e| e.to_string())?;
+    let truth_motion = true_motion(&args.scenario)?;
+    let truth = base_scene
+        .with_obstacle_estimate(0, truth_motion.clone(), 0.0)
+        .map_err(|e| e.to_string())?;
+    let setup = Setup {
+        limits: box_conveyor::limits(&model),
+        path: box_conveyor::path(),
+        model,
+        base_scene,
+        truth_motion,
+        truth,
+    };
     let eps = box_conveyor::EPS;
-    let solve_ms: Vec<f64> = cycles.iter().map(|c| c.solve_ms).collect();
-    let median = support::median(solve_ms.clone());
-    let max = solve_ms.iter().copied().fold(0.0, f64::max);
+    let mut runs = Vec::new();
+    for (name, backend) in &args.backends {
+        let run = simulate(&setup, backend, args.budget, args.backends.len() == 1)?;
+        let summary = summarise(&setup, &run)?;
+        runs.push((name.clone(), run, summary));
+    }
     println!(
-        "\n{} cycles, solver {}: re-plan median {median:.2} ms, max {max:.2} ms",
-        cycles.len(),
-        args.solver_name
+        "\n{:<7} {:>6} {:>9} {:>8} {:>10} {:>11} {:>9} {:>16}",
+        "solver", "cycles", "Stopping", "Unsafe", "median ms", "max ms", "iter", "T, min dist [m]"
     );
+    for (name, run, summary) in &runs {
+        let count = |status: &str| run.cycles.iter().filter(|c| c.status == status).count();
+        println!(
+            "{name:<7} {:>6} {:>9} {:>8} {:>10.2} {:>11.2} {:>9} {:>7.4}, {:.4}",
+            run.cycles.len(),
+            count("Stopping"),
+            count("Unsafe"),
+            summary.median_ms,
+            summary.max_ms,
+            summary.iterations,
+            summary.executed_t,
+            summary.min_true
+        );
+    }
+    let (name, run, summary) = &runs[0];
     println!(
-        "executed: T = {executed_t:.4} s, reaches s = 1: {reached_end}, smallest distance to the \
-         true box {min_true:.4} m (eps = {eps} m)"
+        "executed ({name}): T = {:.4} s, reaches s = 1: {}, smallest distance to the true box \
+         {:.4} m (eps = {eps} m)",
+        summary.executed_t, summary.reached_end, summary.min_true
     );
     println!(
         "plan once (first estimate {PRIOR_SPEED} m/s taken as exact): T = {:.4} s, smallest \
-         distance to the true box {once_min_true:.4} m{}",
-        once.end_time(),
-        if once_min_true < eps - 1e-4 {
+         distance to the true box {:.4} m{}",
+        run.once.end_time(),
+        summary.once_min_true,
+        if summary.once_min_true < eps - 1e-4 {
             " (collides)"
         } else {
             ""
         }
     );
-    let safe = min_true >= eps - 1e-4;
-    all_good &= safe && reached_end;
+    let all_good = runs.iter().all(|(_, run, summary)| {
+        run.all_replanned_or_stopping && summary.reached_end && summary.min_true >= eps - 1e-4
+    });
 
     std::fs::create_dir_all(&args.out).map_err(|e| format!("cannot create {}: {e}", args.out))?;
-    let name = format!("online_box_{}", args.scenario);
-    write_executed_csv(&model, &path, &executed, &args.out, &name)?;
+    let file = format!("online_box_{}", args.scenario);
+    write_executed_csv(&setup.model, &setup.path, &run.executed, &args.out, &file)?;
     let svg = picture(
-        (&executed, &once),
-        (&clearance, &once_clearance),
-        &cycles,
+        (&run.executed, &run.once),
+        (&summary.clearance, &summary.once_clearance),
+        &run.cycles,
         eps,
         args.budget,
     )?;
-    support::write_output(&args.out, &format!("{name}.svg"), svg)?;
+    support::write_output(&args.out, &format!("{file}.svg"), svg)?;
     if let Some(json) = &args.json {
+        let solvers: Vec<_> = runs
+            .iter()
+            .map(|(name, run, summary)| {
+                serde_json::json!({
+                    "solver": name,
+                    "cycles": run.cycles,
+                    "solve_ms_median": summary.median_ms,
+                    "solve_ms_max": summary.max_ms,
+                    "executed_T": summary.executed_t,
+                    "reached_end": summary.reached_end,
+                    "min_clearance_true": summary.min_true,
+                })
+            })
+            .collect();
         let value = serde_json::json!({
             "scenario": args.scenario,
-            "solver": args.solver_name,
+            "solver": name,
             "cycle_s": CYCLE,
             "budget_s": args.budget,
             "model": {
                 "true_speed": TRUE_SPEED,
                 "prior_speed": PRIOR_SPEED,
                 "prior_speed_std": PRIOR_STD,
+                "prior_speed_std_across": PRIOR_STD_ACROSS,
                 "noise_std": NOISE_STD,
                 "window": WINDOW,
                 "sigmas": SIGMAS,
+                "horizon_s": HORIZON,
             },
-            "cycles": cycles,
-            "solve_ms_median": median,
-            "solve_ms_max": max,
-            "executed_T": executed_t,
-            "reached_end": reached_end,
+            "cycles": run.cycles,
+            "solve_ms_median": summary.median_ms,
+            "solve_ms_max": summary.max_ms,
+            "executed_T": summary.executed_t,
+            "reached_end": summary.reached_end,
             "eps": eps,
-            "min_clearance_true": min_true,
-            "plan_once_T": once.end_time(),
-            "plan_once_min_clearance_true": once_min_true,
+            "min_clearance_true": summary.min_true,
+            "plan_once_T": run.once.end_time(),
+            "plan_once_min_clearance_true": summary.once_min_true,
+            "solvers": solvers,
         });
         let text = serde_json::to_string_pretty(&value).map_err(|e| e.to_string())?;
         std::fs::write(json, text).map_err(|e| format!("cannot write {json}: {e}"))?;
@@ -485,9 +596,6 @@ fn write_executed_csv(
     let text = String::from_utf8(text).map_err(|e| e.to_string())?;
     support::write_output(dir, &format!("{name}.csv"), text)
 }
-
-/// A point of a line plot `(t, value)`.
-type Point = (f64, f64);
 
 /// s(t) of every plan, the clearances to the true box, the solve time per cycle.
 fn picture(
