@@ -234,9 +234,14 @@ fn predicted(
 ) -> Result<(CollisionScene, f64), String> {
     let until = horizon_end.clamp(from + MIN_HORIZON, from + HORIZON);
     let margin = estimate.margin(from, until, SIGMAS);
-    let motion = estimate
-        .motion(Matrix3::identity())
-        .map_err(|e| e.to_string())?;
+    // A box whose speed the estimate cannot tell from 0 is predicted at rest where it is.
+    let motion = if estimate.at_rest(SIGMAS) {
+        Motion::Static(Pose::from_translation(estimate.position_at(from)))
+    } else {
+        estimate
+            .motion(Matrix3::identity())
+            .map_err(|e| e.to_string())?
+    };
     let scene = scene
         .with_obstacle_estimate(0, motion, margin)
         .map_err(|e| e.to_string())?;

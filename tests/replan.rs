@@ -42,6 +42,7 @@ fn offline_plan(model: &RobotModel, limits: &Limits, scene: &CollisionScene) -> 
         iterations: solution.iterations,
         seconds: solution.total_seconds,
         message: String::new(),
+        constrained: solution.constrained.clone(),
     }
 }
 

@@ -14,7 +14,7 @@ use super::intervals::CriticalRanges;
 use super::rounds::RoundsOutcome;
 use super::scene::CollisionScene;
 use super::settings::CollisionSettings;
-use super::solution::{CollisionSolution, CollisionStatus, StartPause};
+use super::solution::{CollisionSolution, CollisionStatus, ConstrainedPoint, StartPause};
 
 /// What every ending of Algorithm I shares: the problem, the scene and its split, the
 /// free-space solution and the start.
@@ -60,6 +60,14 @@ impl Certifier<'_> {
             )?,
         };
         let (status, message) = self.judge(outcome.status, outcome.message, &check, &clearances);
+        let constrained = outcome
+            .constrained
+            .iter()
+            .map(|&(pair, s)| ConstrainedPoint {
+                pair: self.split.moving[pair],
+                s,
+            })
+            .collect();
         Ok(CollisionSolution {
             status,
             message,
@@ -79,6 +87,7 @@ impl Certifier<'_> {
             start_pause: self.start_pause,
             strategies: Vec::new(),
             intervals: self.intervals.clone(),
+            constrained,
         })
     }
 

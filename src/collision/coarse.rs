@@ -27,6 +27,9 @@ pub(crate) struct CoarseStart {
     /// The coarse solve's report (`None` for a given motion, which took no solve).
     pub report: Option<StrategyReport>,
     pub start: Option<StartTiming>,
+    /// Where a given motion's solve constrained the moving pairs, `(pair, s)` (empty for a
+    /// coarse grid's motion).
+    pub seed: Vec<(usize, f64)>,
 }
 
 /// The coarse solve on `settings.coarse_grid` uniform intervals and the start of the fine rounds
@@ -74,6 +77,7 @@ pub(crate) fn coarse_start(
         return Ok(Some(CoarseStart {
             report: Some(report),
             start: None,
+            seed: Vec::new(),
         }));
     }
     let start = prior_start(
@@ -86,6 +90,7 @@ pub(crate) fn coarse_start(
     Ok(Some(CoarseStart {
         report: Some(report),
         start: Some(start),
+        seed: Vec::new(),
     }))
 }
 

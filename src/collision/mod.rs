@@ -67,7 +67,9 @@ pub use error::CollisionError;
 pub use intervals::{collision_ranges, CriticalRanges};
 pub use scene::{CollisionScene, PairSpec};
 pub use settings::{CollisionBackend, CollisionSettings, CollisionStart};
-pub use solution::{CollisionSolution, CollisionStatus, RoundReport, StartPause, StrategyReport};
+pub use solution::{
+    CollisionSolution, CollisionStatus, ConstrainedPoint, RoundReport, StartPause, StrategyReport,
+};
 pub use solve::{
     solve_collision, solve_collision_prepared, solve_collision_warm, solve_collision_with,
 };

@@ -20,7 +20,7 @@ use super::settings::CollisionSettings;
 use super::solution::{CollisionStatus, RoundReport};
 use super::tightening::{constraint_key, tighten, ConstraintKey, InteriorConstraint};
 use super::transcription::{
-    build_collision_nlp, ActiveConstraint, CollisionNlp, CollisionProblemData,
+    build_collision_nlp, ActiveConstraint, CollisionNlp, CollisionProblemData, InteriorPoint,
 };
 
 /// How the rounds ended: the status, the final timing and, when the last round scanned it, its
@@ -33,10 +33,16 @@ pub(crate) struct RoundsOutcome {
     pub iterations: usize,
     pub solve_seconds: f64,
     pub rounds: Vec<RoundReport>,
+    /// Where the last round constrained each pair: `(pair, s)` of its nodes and interior
+    /// points (pairs of the scene the rounds ran on).
+    pub constrained: Vec<(usize, f64)>,
 }
 
 /// A round improves the worst margin by more than this (m), or it makes no progress.
 const PROGRESS: f64 = 1e-6;
+
+/// A seed closer than this to a node (as a fraction of the interval) constrains the node.
+const SEED_AT_NODE: f64 = 0.05;
 
 /// After this many rounds in a row without progress, the rounds from this start end.
 const STALLED_ROUNDS: usize = 2;
@@ -66,21 +72,36 @@ struct RoundState<'a> {
 }
 
 /// Runs the rounds on the moving pairs of `scene` from `start`, constraining each pair at the
-/// nodes inside its `intervals` first.
+/// nodes inside its `intervals` first, and at the places `seed` (pair, path parameter `s`)
+/// where a previous solve of a neighbouring problem constrained it (a re-plan's previous plan:
+/// the node, or both nodes of the interval and an interior point at `s`).
 ///
 /// # Errors
 /// [`CollisionError::Solver`] when the solver cannot run, evaluation and NLP build errors.
 pub(crate) fn solve_rounds(
     solver: &dyn NlpSolver,
     problem: &FreeSpaceProblem,
-    scene: &CollisionScene,
-    settings: &CollisionSettings,
+    (scene, settings): (&CollisionScene, &CollisionSettings),
     start: Timing,
-    intervals: &[CriticalRanges],
+    (intervals, seed): (&[CriticalRanges], &[(usize, f64)]),
     monitor: &mut dyn SolveMonitor,
 ) -> Result<RoundsOutcome, CollisionError> {
     let start_delay = start.start_delay() > 0.0;
     let mut state = RoundState::new(problem, scene, settings, intervals, start_delay)?;
+    state.seed(seed)?;
+    let mut outcome = rounds(&mut state, solver, start, monitor)?;
+    outcome.constrained = state.constrained_points();
+    Ok(outcome)
+}
+
+/// The rounds of [`solve_rounds`] on its prepared state.
+fn rounds(
+    state: &mut RoundState,
+    solver: &dyn NlpSolver,
+    start: Timing,
+    monitor: &mut dyn SolveMonitor,
+) -> Result<RoundsOutcome, CollisionError> {
+    let (problem, scene, settings) = (state.problem, state.scene, state.settings);
     // The best worst margin so far and the rounds since it last improved.
     let (mut best_margin, mut stalled) = (f64::NEG_INFINITY, 0);
     let start_duration = start.duration();
@@ -92,6 +113,7 @@ pub(crate) fn solve_rounds(
         iterations: 0,
         solve_seconds: 0.0,
         rounds: Vec::new(),
+        constrained: Vec::new(),
     };
     // The last round's problem and multipliers: the next round's warm start (a backend uses
     // them where its warm-start option is on).
@@ -348,6 +370,52 @@ impl<'a> RoundState<'a> {
 
     /// Tightens where `scan` falls short ([`tighten`]) and places the new interior points;
     /// `false` when nothing falls short.
+    /// Constrains each `(pair, s)` of `seed`: the node at `s`, or both nodes of the interval
+    /// that holds `s` and an interior point there.
+    fn seed(&mut self, seed: &[(usize, f64)]) -> Result<(), CollisionError> {
+        if seed.is_empty() {
+            return Ok(());
+        }
+        let grid = self.problem.grid();
+        let mut evaluator =
+            ClearanceEvaluator::new(self.problem.model(), self.problem.path(), self.scene);
+        for &(pair, s) in seed {
+            if pair >= self.active.len() || !(0.0..=1.0).contains(&s) {
+                continue;
+            }
+            let k = grid.interval_of(s);
+            let ds = grid.step(k);
+            let theta = (s - grid.nodes()[k]) / ds;
+            if theta <= SEED_AT_NODE {
+                self.active[pair][k] = true;
+            } else if theta >= 1.0 - SEED_AT_NODE {
+                self.active[pair][k + 1] = true;
+            } else {
+                self.active[pair][k] = true;
+                self.active[pair][k + 1] = true;
+                let poses = evaluator.place_at(s)?.to_vec();
+                self.interior.push(InteriorConstraint {
+                    pair,
+                    interval: k,
+                    point: InteriorPoint { theta, ds },
+                    poses,
+                    extra_eps: 0.0,
+                });
+            }
+        }
+        Ok(())
+    }
+
+    /// The interior points `(pair, s)` (the nodes follow from the collision intervals, which
+    /// the next solve searches again).
+    fn constrained_points(&self) -> Vec<(usize, f64)> {
+        let nodes = self.problem.grid().nodes();
+        self.interior
+            .iter()
+            .map(|c| (c.pair, nodes[c.interval] + c.point.theta * c.point.ds))
+            .collect()
+    }
+
     fn tighten(&mut self, scan: &ClearanceScan) -> Result<bool, CollisionError> {
         let grid = self.problem.grid();
         let tightening = tighten(

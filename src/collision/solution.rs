@@ -108,6 +108,20 @@ pub struct CollisionSolution {
     /// intervals; no range for a pair at rest, [`CriticalRanges::at_rest`]; empty when the
     /// search did not run).
     pub intervals: Vec<CriticalRanges>,
+    /// Where the last round of the returned motion's solve constrained each moving pair (empty
+    /// when no solve produced it). Not in result.json.
+    #[serde(skip)]
+    pub constrained: Vec<ConstrainedPoint>,
+}
+
+/// A place where a collision solve constrained a pair: a node or an interior point of its last
+/// round. A re-plan starts its rounds with the same places constrained ([`crate::replan`]).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct ConstrainedPoint {
+    /// Index into the scene's pairs.
+    pub pair: usize,
+    /// Path parameter.
+    pub s: f64,
 }
 
 /// A pause on the way: the motion brakes to a crawl on the grid interval that starts at `s`

@@ -29,7 +29,7 @@ use super::intervals::CriticalRanges;
 use super::rounds::RoundsOutcome;
 use super::scene::CollisionScene;
 use super::settings::CollisionSettings;
-use super::solution::{CollisionSolution, CollisionStatus};
+use super::solution::{CollisionSolution, CollisionStatus, ConstrainedPoint};
 use super::start::{PriorMotion, StartTiming};
 use super::strategies::{solve_from_starts, Answers};
 use super::unavoidable::unavoidable_moving_pair;
@@ -106,8 +106,11 @@ pub fn solve_collision_prepared(
 /// Algorithm I on a prepared problem whose rounds start first from `warm`, a motion of the same
 /// path known before the solve (any grid on `[0, 1]`, e.g. the previous plan of a re-plan,
 /// [`crate::replan`]), put on the problem's grid (`b` interpolated linearly in `s`) instead
-/// of a coarse grid's motion. Where `warm` keeps every clearance it is a candidate answer as it
-/// is; the other starts of Algorithm I are tried after it as in [`solve_collision_prepared`].
+/// of a coarse grid's motion, with the pairs also constrained at `constrained` (where the solve
+/// of `warm` constrained them, [`CollisionSolution::constrained`], in this problem's `s`).
+/// Where `warm` keeps every clearance it is a candidate answer as it is; when the rounds from it
+/// certify a motion, that is the answer, else the other starts of Algorithm I are tried as in
+/// [`solve_collision_prepared`].
 ///
 /// # Errors
 /// As [`solve_collision_prepared`].
@@ -117,11 +120,22 @@ pub fn solve_collision_warm(
     free: &FreeSpaceSolution,
     scene: &CollisionScene,
     settings: &CollisionSettings,
-    warm: &Timing,
+    (warm, constrained): (&Timing, &[ConstrainedPoint]),
     monitor: &mut dyn SolveMonitor,
 ) -> Result<CollisionSolution, CollisionError> {
     check_inputs(problem, free, scene, settings)?;
+    let warm = Warm {
+        timing: warm,
+        constrained,
+    };
     algorithm_one(solver, problem, free, scene, settings, Some(warm), monitor)
+}
+
+/// A motion known before the solve and where its solve constrained the pairs.
+#[derive(Clone, Copy)]
+struct Warm<'w> {
+    timing: &'w Timing,
+    constrained: &'w [ConstrainedPoint],
 }
 
 /// Algorithm I's steps on checked inputs.
@@ -131,7 +145,7 @@ fn algorithm_one(
     free: &FreeSpaceSolution,
     scene: &CollisionScene,
     settings: &CollisionSettings,
-    warm: Option<&Timing>,
+    warm: Option<Warm>,
     monitor: &mut dyn SolveMonitor,
 ) -> Result<CollisionSolution, CollisionError> {
     let started = Instant::now();
@@ -189,15 +203,24 @@ fn algorithm_one(
     // Steps 4–7, from the given motion first, else from the certified motion of a coarse grid
     // on a fine one.
     let prior = match warm {
-        Some(motion) => Some(CoarseStart {
+        Some(warm) => Some(CoarseStart {
             report: None,
             start: Some(prior_start(
                 problem,
                 moving,
                 settings,
-                motion,
+                warm.timing,
                 PriorMotion::Given,
             )?),
+            // The places of moving pairs, as indices of the moving scene.
+            seed: warm
+                .constrained
+                .iter()
+                .filter_map(|c| {
+                    let pair = split.moving.binary_search(&c.pair).ok()?;
+                    Some((pair, c.s))
+                })
+                .collect(),
         }),
         None => coarse_start(solver, problem, (scene, moving), settings, monitor)?,
     };
@@ -299,6 +322,7 @@ fn free_space_answer(
         iterations: 0,
         solve_seconds: 0.0,
         rounds: Vec::new(),
+        constrained: Vec::new(),
     };
     let candidate = certifier.certify(outcome, Some(&free.check))?;
     let tolerance = certifier.settings.clearance_tolerance;
@@ -334,5 +358,6 @@ fn cannot_be_avoided(
         start_pause: None,
         strategies: Vec::new(),
         intervals: Vec::new(),
+        constrained: Vec::new(),
     }
 }

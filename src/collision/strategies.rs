@@ -67,6 +67,7 @@ pub(crate) fn solve_from_starts<'a>(
         best: None,
         strategies: Vec::new(),
         starts: Vec::new(),
+        seed: coarse.as_ref().map_or(Vec::new(), |c| c.seed.clone()),
     };
     if let Some(coarse) = coarse {
         attempts.strategies.extend(coarse.report);
@@ -128,6 +129,9 @@ struct Attempts<'r, 'a> {
     strategies: Vec<StrategyReport>,
     /// Every start the rounds ran from.
     starts: Vec<StartTiming>,
+    /// Where a given motion's solve constrained the moving pairs (`(pair, s)`), for the rounds
+    /// from that motion.
+    seed: Vec<(usize, f64)>,
 }
 
 impl Attempts<'_, '_> {
@@ -177,13 +181,17 @@ impl Attempts<'_, '_> {
     /// The rounds from `start`, certified.
     fn run(&mut self, start: StartTiming) -> Result<(), CollisionError> {
         let intervals = self.intervals(&start)?;
+        let seed: &[(usize, f64)] = if start.prior == Some(PriorMotion::Given) {
+            &self.seed
+        } else {
+            &[]
+        };
         let outcome = solve_rounds(
             self.solver,
             self.problem,
-            self.moving,
-            self.settings,
+            (self.moving, self.settings),
             start.timing.clone(),
-            &intervals,
+            (&intervals, seed),
             self.monitor,
         )?;
         let solution = safe_is_certified(
@@ -269,6 +277,7 @@ fn unsolved(start: &StartTiming) -> RoundsOutcome {
         iterations: 0,
         solve_seconds: 0.0,
         rounds: Vec::new(),
+        constrained: Vec::new(),
     }
 }
 

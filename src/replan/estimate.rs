@@ -186,6 +186,15 @@ impl Estimate {
         sigmas * self.position_std_at(t_from).max(self.position_std_at(t_to))
     }
 
+    /// Whether the estimate cannot tell the obstacle from one at rest: every velocity
+    /// component within `sigmas` of its standard deviations of zero. An obstacle predicted at
+    /// rest ([`Motion::Static`] at [`Estimate::position_at`]) is decided before any NLP
+    /// ([`crate::collision::rest_clearances`]), and a margin of as many standard deviations
+    /// covers the creep the estimate allows over its horizon.
+    pub fn at_rest(&self, sigmas: f64) -> bool {
+        (0..3).all(|a| self.velocity[a].abs() <= sigmas * self.covariance[a][(1, 1)].sqrt())
+    }
+
     /// The predicted motion of a frame with orientation `rotation` (constant; the estimate
     /// has no angular velocity), on the obstacles' clock.
     ///

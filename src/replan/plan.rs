@@ -1,5 +1,6 @@
 //! What a re-plan hands out: the state it starts from, its status and the certified motion.
 
+use crate::collision::ConstrainedPoint;
 use crate::topp::{PathState, Timing};
 
 /// The state a re-plan starts from: where the executed motion will be when the new plan takes
@@ -76,6 +77,9 @@ pub struct Plan {
     /// What happened, for logs (the collision solve's status and message when it did not
     /// certify a motion to the end).
     pub message: String,
+    /// Where the collision solve of a plan to the end constrained each pair (the whole path's
+    /// `s`; empty otherwise): the next re-plan constrains the same places from its first round.
+    pub constrained: Vec<ConstrainedPoint>,
 }
 
 impl Plan {

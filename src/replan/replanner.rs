@@ -7,7 +7,7 @@ use thiserror::Error;
 
 use crate::collision::{
     scan_at_rest, scan_clearance, solve_collision_prepared, solve_collision_warm, CollisionError,
-    CollisionScene,
+    CollisionScene, ConstrainedPoint,
 };
 use crate::nlp::{Deadline, NlpSolver, NoMonitor, SolveMonitor};
 use crate::path::GeometricPath;
@@ -206,11 +206,22 @@ impl<'a> Replanner<'a> {
             .filter(|p| p.status == ReplanStatus::Replanned)
             .and_then(|p| segment.from_path_timing(p.timing.as_ref()?, state.t - p.start.t));
         let solver = self.solver.as_ref();
-        let solution = match &warm {
-            Some(warm) => {
+        let solution = match (&warm, previous) {
+            (Some(warm), Some(previous)) => {
+                // The places the previous plan's solve constrained, on the segment.
+                let constrained: Vec<ConstrainedPoint> = previous
+                    .constrained
+                    .iter()
+                    .filter(|c| c.s >= state.s)
+                    .map(|c| ConstrainedPoint {
+                        pair: c.pair,
+                        s: segment.sigma_of(c.s),
+                    })
+                    .collect();
+                let warm = (warm, constrained.as_slice());
                 solve_collision_warm(solver, problem, &free, local, &settings, warm, monitor)?
             }
-            None => solve_collision_prepared(solver, problem, &free, local, &settings, monitor)?,
+            _ => solve_collision_prepared(solver, problem, &free, local, &settings, monitor)?,
         };
         if !solution.is_certified() {
             return Ok(ToEnd::None {
@@ -229,6 +240,14 @@ impl<'a> Replanner<'a> {
             worst_margin: solution.worst_margin(),
             iterations: solution.iterations,
             seconds: 0.0,
+            constrained: solution
+                .constrained
+                .iter()
+                .map(|c| ConstrainedPoint {
+                    pair: c.pair,
+                    s: segment.s_of(c.s),
+                })
+                .collect(),
             message: solution.message,
         })))
     }
@@ -254,6 +273,7 @@ impl<'a> Replanner<'a> {
             iterations: 0,
             seconds: 0.0,
             message: String::new(),
+            constrained: Vec::new(),
         };
         let braking = if state.sdot > 0.0 {
             let timing = match self.braking(problem, segment, state)? {
@@ -355,15 +375,17 @@ impl<'a> Replanner<'a> {
             iterations: 0,
             seconds: 0.0,
             message: String::new(),
+            constrained: Vec::new(),
         })
     }
 
     /// The hardest braking from `state` (moving) as a timing of the whole path: first on the
     /// re-plan grid of `problem` (its stop is within reach: a braking with constant deceleration
-    /// per interval), then on [`BRAKING_INTERVALS`] intervals between the start and that stop, so
-    /// that the robot stops where the limits let it, not at the next node of a coarse grid
-    /// (which a moving robot would then approach one re-plan after the other). `Err(s)` where
-    /// the limits allow no braking.
+    /// per interval), then, while it stops within two intervals, on [`BRAKING_INTERVALS`]
+    /// intervals between the start and that stop (up to [`BRAKING_REFINEMENTS`] times), so that
+    /// the robot stops where the limits let it, not at the next node of a coarse grid (which a
+    /// moving robot would then creep towards one re-plan after the other). `Err(s)` where the
+    /// limits allow no braking.
     fn braking(
         &self,
         problem: &FreeSpaceProblem,
@@ -376,8 +398,27 @@ impl<'a> Replanner<'a> {
             Ok(b) => Timing::on_nodes(&grid.nodes()[..b.len()], &b)?,
             Err(at) => return Ok(Err(segment.s_of(at.s))),
         };
-        let coarse = segment.to_path_timing(&coarse);
-        let stop = coarse.s[coarse.s.len() - 1];
+        let mut braking = segment.to_path_timing(&coarse);
+        // Refine while the stop is within the first nodes of its grid (a slow robot stops long
+        // before the next node of a coarse grid).
+        for _ in 0..BRAKING_REFINEMENTS {
+            if braking.intervals() > 2 {
+                break;
+            }
+            match self.finer_braking(state, braking.s[braking.s.len() - 1]) {
+                Some(finer) => braking = finer,
+                // Where the finer grid's rows rule the braking out, the coarser one (within the
+                // limits of its grid, and checked on the fine time grid by the caller).
+                None => break,
+            }
+        }
+        Ok(Ok(braking))
+    }
+
+    /// The hardest braking from `state` on [`BRAKING_INTERVALS`] intervals between its `s` and
+    /// `stop` (where a coarser braking stops), as a timing of the whole path; `None` when that
+    /// grid's rows do not let it stop by `stop`.
+    fn finer_braking(&self, state: &ExecutedState, stop: f64) -> Option<Timing> {
         let part = PathSegment::between(self.path, state.s, stop);
         let settings = FreeSpaceSettings {
             grid: GridSpec::Uniform(BRAKING_INTERVALS),
@@ -385,20 +426,17 @@ impl<'a> Replanner<'a> {
             end_speed: 0.0,
             ..self.settings.collision.free_space.clone()
         };
-        let fine = FreeSpaceProblem::new(self.model, &part, self.limits, &settings)
-            .ok()
-            .and_then(|fine| {
-                let b = braking_profile(fine.grid(), fine.lowered(), settings.start_speed.powi(2))
-                    .ok()?;
-                Timing::on_nodes(&fine.grid().nodes()[..b.len()], &b).ok()
-            });
-        // Where the finer grid's rows rule the coarse braking out, the coarse one (itself
-        // within the limits of its grid, and checked on the fine time grid by the caller).
-        Ok(Ok(fine.map_or(coarse, |t| part.to_path_timing(&t))))
+        let fine = FreeSpaceProblem::new(self.model, &part, self.limits, &settings).ok()?;
+        let b = braking_profile(fine.grid(), fine.lowered(), settings.start_speed.powi(2)).ok()?;
+        let timing = Timing::on_nodes(&fine.grid().nodes()[..b.len()], &b).ok()?;
+        Some(part.to_path_timing(&timing))
     }
 }
 
-/// Intervals of the fine braking grid between the start and the coarse stop.
+/// The most refinements of the braking grid.
+const BRAKING_REFINEMENTS: usize = 4;
+
+/// Intervals of each finer braking grid between the start and the coarser stop.
 const BRAKING_INTERVALS: usize = 50;
 
 /// The errors that say the end cannot be reached from the start speed within the limits
