@@ -122,8 +122,10 @@ impl<'a> Replanner<'a> {
         let mut free_space = self.settings.collision.free_space.clone();
         free_space.grid = GridSpec::Uniform(self.intervals_from(state.s));
         free_space.start_speed = state.sdot / segment.length();
+        let solve_budget =
+            (self.settings.budget_seconds - self.settings.stop_reserve_seconds).max(0.0);
         let mut deadline = (self.settings.budget_seconds.is_finite())
-            .then(|| Deadline(started + Duration::from_secs_f64(self.settings.budget_seconds)));
+            .then(|| Deadline(started + Duration::from_secs_f64(solve_budget)));
         let monitor: &mut dyn SolveMonitor = match deadline.as_mut() {
             Some(d) => d,
             None => &mut NoMonitor,
@@ -146,6 +148,12 @@ impl<'a> Replanner<'a> {
             }
             ToEnd::None { why, iterations } => (why, iterations),
         };
+        if let Some(mut plan) = self.previous_if_clear(previous, &state, &segment, &local)? {
+            plan.message = format!("the previous plan, still clear ({why})");
+            plan.iterations = iterations;
+            plan.seconds = started.elapsed().as_secs_f64();
+            return Ok(plan);
+        }
         // Where the end cannot be reached from this speed, the grid and rows of the same
         // segment from rest give the braking.
         let at_rest = FreeSpaceSettings {
@@ -166,6 +174,55 @@ impl<'a> Replanner<'a> {
         stop.iterations = iterations;
         stop.seconds = started.elapsed().as_secs_f64();
         Ok(stop)
+    }
+
+    /// The rest of `previous` (a plan to the end that `state` lies on) when it keeps every
+    /// clearance of the new prediction `local` on the fine time grid: still a certified motion
+    /// to the end (its limits were checked when it was planned), the answer when no new one was
+    /// found (within the budget, or on a rest of the path too short to plan on).
+    fn previous_if_clear(
+        &self,
+        previous: Option<&Plan>,
+        state: &ExecutedState,
+        segment: &PathSegment,
+        local: &CollisionScene,
+    ) -> Result<Option<Plan>, ReplanError> {
+        let Some(previous) = previous.filter(|p| p.status == ReplanStatus::Replanned) else {
+            return Ok(None);
+        };
+        let Some(timing) = previous.timing.as_ref() else {
+            return Ok(None);
+        };
+        let on_it = previous.state_at(state.t);
+        if (on_it.s - state.s).abs() > 1e-12 || (on_it.sdot - state.sdot).abs() > 1e-9 {
+            return Ok(None);
+        }
+        let Some(rest) = segment.from_path_timing(timing, state.t - previous.start.t) else {
+            return Ok(None);
+        };
+        let check = &self.settings.collision.free_space.check;
+        let scan = scan_clearance(
+            self.model,
+            segment,
+            &rest,
+            local,
+            &check_times(&rest, check),
+        )?;
+        let worst = scan.worst_margin();
+        if worst < -self.settings.collision.clearance_tolerance {
+            return Ok(None);
+        }
+        Ok(Some(Plan {
+            status: ReplanStatus::Replanned,
+            start: *state,
+            certified_until: state.t + rest.duration(),
+            timing: Some(segment.to_path_timing(&rest)),
+            worst_margin: worst,
+            iterations: 0,
+            seconds: 0.0,
+            message: String::new(),
+            constrained: previous.constrained.clone(),
+        }))
     }
 
     /// Intervals of a re-plan grid from `s₀`: the original spacing, at least the minimum.

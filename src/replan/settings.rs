@@ -18,6 +18,11 @@ pub struct ReplanSettings {
     /// after it, and the call answers with the best certified motion it has (a clear start of
     /// Algorithm I, else the stop). Default `f64::INFINITY`.
     pub budget_seconds: f64,
+    /// Of the budget, the time kept for the stop (s): the collision solve's deadline is
+    /// `budget_seconds − stop_reserve_seconds` after the call began, so that a call that ends
+    /// with the stop (the braking, its checks and the rest's, about 3 ms on box_conveyor)
+    /// still ends near its budget. Default 0.005.
+    pub stop_reserve_seconds: f64,
     /// How long the robot must be able to wait at rest after braking (s): a stop is handed out
     /// only when the predicted obstacles keep clear of the robot at rest for that long (the
     /// next cycles re-plan long before it ends). Default 1.
@@ -30,6 +35,7 @@ impl Default for ReplanSettings {
             collision: CollisionSettings::default(),
             min_intervals: 10,
             budget_seconds: f64::INFINITY,
+            stop_reserve_seconds: 0.005,
             rest_horizon: 1.0,
         }
     }
@@ -61,6 +67,12 @@ impl ReplanSettings {
                     "{} must be a time > 0 s (infinity for no budget)",
                     self.budget_seconds
                 ),
+            );
+        }
+        if !(self.stop_reserve_seconds.is_finite() && self.stop_reserve_seconds >= 0.0) {
+            return invalid(
+                "stop_reserve_seconds",
+                format!("{} must be a finite time >= 0 s", self.stop_reserve_seconds),
             );
         }
         if !(self.rest_horizon.is_finite() && self.rest_horizon >= 0.0) {
