@@ -57,6 +57,7 @@ demo: deps
 	cargo run --release --example two_robots -- --out out --json out/two_robots.json
 	cargo run --release --example hs071
 	cargo run --release --example free_space -- --n 400 --json out/free_space.json --csv out/free_space.csv
+	cargo run --release --example online_box -- --solver both --out out --json out/online_box.json
 
 test: deps
 	cargo fmt --all -- --check
