@@ -642,3 +642,39 @@ fn speed_bound_of_dense_waypoints_takes_the_overlapping_segments() {
         );
     }
 }
+
+/// `shifted(dt).pose_at(t) == pose_at(t + dt)` for every kind of motion (a re-plan's clock).
+#[test]
+fn a_shifted_motion_is_the_same_motion_on_a_later_clock() {
+    let start = Pose::new(
+        *Rotation3::from_euler_angles(0.3, -0.2, 0.9).matrix(),
+        Vector3::new(0.2, 0.15, 0.3),
+    );
+    let turning = Motion::constant_velocity(
+        start,
+        Vector3::new(0.5, -0.1, 0.0),
+        Vector3::new(0.0, 0.4, 0.7),
+    )
+    .unwrap();
+    let end = Pose::new(
+        *Rotation3::from_euler_angles(-0.5, 0.1, 0.2).matrix(),
+        Vector3::new(0.9, 0.0, 0.4),
+    );
+    let waypoints = Motion::waypoints(vec![0.0, 0.7, 1.5], vec![start, end, start]).unwrap();
+    for motion in [Motion::Static(start), turning, waypoints] {
+        for dt in [0.0, 0.35, 1.2] {
+            let shifted = motion.shifted(dt);
+            for t in [-0.5, 0.0, 0.2, 0.9, 2.0] {
+                let (a, b) = (shifted.pose_at(t), motion.pose_at(t + dt));
+                assert!(
+                    (a.translation - b.translation).norm() < 1e-12,
+                    "{motion:?} {dt} {t}"
+                );
+                assert!(
+                    (a.rotation - b.rotation).norm() < 1e-12,
+                    "{motion:?} {dt} {t}"
+                );
+            }
+        }
+    }
+}

@@ -352,3 +352,61 @@ fn a_box_that_stops_in_the_way_makes_the_robot_brake_wait_and_resume() {
         assert!(d >= box_conveyor::EPS - 1e-4, "at {t} s: {d} m");
     }
 }
+
+#[test]
+fn bad_states_and_settings_name_the_field() {
+    let (model, limits, scene) = setup();
+    let path = box_conveyor::path();
+    let replanner = Replanner::new(&model, &path, &limits, ReplanSettings::default()).unwrap();
+    for (state, field) in [
+        (ExecutedState::at_rest(f64::NAN, 0.0), "t"),
+        (ExecutedState::at_rest(0.0, 1.0), "s"),
+        (ExecutedState::at_rest(0.0, -0.1), "s"),
+        (
+            ExecutedState {
+                t: 0.0,
+                s: 0.5,
+                sdot: -1.0,
+            },
+            "sdot",
+        ),
+    ] {
+        let error = replanner
+            .replan(state, &scene, None)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            error.contains(&format!("invalid executed state {field}:")),
+            "{error}"
+        );
+    }
+    for (settings, field) in [
+        (
+            ReplanSettings {
+                budget_seconds: 0.0,
+                ..ReplanSettings::default()
+            },
+            "budget_seconds",
+        ),
+        (
+            ReplanSettings {
+                min_intervals: 1,
+                ..ReplanSettings::default()
+            },
+            "min_intervals",
+        ),
+        (
+            ReplanSettings {
+                rest_horizon: f64::INFINITY,
+                ..ReplanSettings::default()
+            },
+            "rest_horizon",
+        ),
+    ] {
+        let error = Replanner::new(&model, &path, &limits, settings)
+            .err()
+            .expect("refused")
+            .to_string();
+        assert!(error.contains(field), "{error}");
+    }
+}

@@ -107,3 +107,46 @@ impl GeometricPath for PathSegment<'_> {
             .joint_travel(self.s_of(sigma_a), self.s_of(sigma_b))
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::path::{EndCondition, JointSpline, Parametrisation};
+
+    #[test]
+    fn a_segment_is_the_path_reparametrised_and_its_timings_map_back() {
+        let waypoints: Vec<nalgebra::DVector<f64>> =
+            [[0.0, 0.3], [0.5, -0.2], [0.9, 0.4], [1.2, 0.0]]
+                .iter()
+                .map(|w| nalgebra::DVector::from_row_slice(w))
+                .collect();
+        let path =
+            JointSpline::through(&waypoints, Parametrisation::Uniform, EndCondition::Natural)
+                .unwrap();
+        let part = PathSegment::between(&path, 0.3, 0.8);
+        for sigma in [0.0, 0.25, 0.6, 1.0] {
+            let s = 0.3 + 0.5 * sigma;
+            let (a, b) = (part.evaluate(sigma).unwrap(), path.evaluate(s).unwrap());
+            assert!((a.q - &b.q).norm() < 1e-15);
+            assert!((a.dq - b.dq * 0.5).norm() < 1e-15);
+            assert!((a.ddq - b.ddq * 0.25).norm() < 1e-14);
+        }
+        assert_eq!(part.s_of(1.0), 0.8);
+        // A timing of the segment and the same timing of the path have the same states.
+        let grid = crate::topp::Grid::uniform(4).unwrap();
+        let on_part = Timing::new(&grid, &[0.4, 1.0, 2.0, 1.0, 0.0]).unwrap();
+        let on_path = part.to_path_timing(&on_part);
+        for t in [0.0, 0.3, 0.7, on_part.duration()] {
+            let (a, b) = (on_part.state_at(t), on_path.state_at(t));
+            assert!((part.s_of(a.s) - b.s).abs() < 1e-12);
+            assert!((a.sdot * 0.5 - b.sdot).abs() < 1e-12);
+        }
+        // And back, from a time inside it: the rest starts where the path timing is then.
+        let rest = PathSegment::new(&path, on_path.state_at(0.3).s);
+        let back = rest.from_path_timing(&on_path, 0.3).unwrap();
+        let start = on_path.state_at(0.3);
+        assert!((back.b[0].sqrt() * rest.length() - start.sdot).abs() < 1e-12);
+        let later = on_path.state_at(0.5);
+        assert!((rest.s_of(back.state_at(0.2).s) - later.s).abs() < 1e-9);
+    }
+}

@@ -532,6 +532,24 @@ mod tests {
     }
 
     #[test]
+    fn the_hardest_braking_of_a_double_integrator_stops_at_b0_over_2a() {
+        // |s̈| ≤ 1 from b_0 = 0.5: b = 0.5 − 2 s, at rest at s = 0.25 (a node of the grid).
+        let (grid, lowered) = double_integrator(100, 1.0, 10.0);
+        let b = braking_profile(&grid, &lowered, 0.5).unwrap();
+        assert_eq!(b.len(), 26);
+        for (k, &bk) in b.iter().enumerate() {
+            let exact = (0.5 - 2.0 * grid.nodes()[k]).max(0.0);
+            assert!((bk - exact).abs() < 1e-12, "b[{k}] = {bk}");
+        }
+        // Too fast to stop before the end of the path.
+        let at = braking_profile(&grid, &lowered, 3.0).unwrap_err();
+        assert_eq!(at.node, 100);
+        // Above the node bound: no admissible speed after the first node.
+        let (grid, lowered) = double_integrator(10, 1.0, 0.1);
+        assert_eq!(braking_profile(&grid, &lowered, 1.0).unwrap_err().node, 0);
+    }
+
+    #[test]
     fn speed_cap_makes_a_trapezoid() {
         let (grid, lowered) = double_integrator(100, 1.0, 0.5);
         let p = reachability_profile(&grid, &lowered, 0.0, 0.0).unwrap();
