@@ -22,6 +22,37 @@
 //!    next cycle resumes when a plan to the end exists. When even braking and waiting collide
 //!    (or braking cannot keep the limits), [`ReplanStatus::Unsafe`] says which pair, when and
 //!    how close, and no motion is handed out.
+//!
+//! # Example
+//! ```
+//! use nalgebra::{Matrix3, Vector3};
+//! use toppath::experiments::box_conveyor;
+//! use toppath::replan::{ConstantVelocityEstimator, ExecutedState, ReplanSettings, ReplanStatus,
+//!     Replanner};
+//!
+//! let model = box_conveyor::robot().unwrap();
+//! let (path, limits) = (box_conveyor::path(), box_conveyor::limits(&model));
+//! let scene = box_conveyor::scene(&model).unwrap();
+//! let settings = ReplanSettings { budget_seconds: 0.05, ..ReplanSettings::default() };
+//! let replanner = Replanner::new(&model, &path, &limits, settings).unwrap();
+//! // Two measurements of the box, 50 ms apart, and the first estimate 0.5 m/s.
+//! let mut estimator = ConstantVelocityEstimator::new(
+//!     10, 0.005, Vector3::new(0.5, 0.0, 0.0), Vector3::new(0.1, 0.01, 0.01)).unwrap();
+//! estimator.add_measurement(0.0, Vector3::new(0.2, 0.15, 0.3)).unwrap();
+//! estimator.add_measurement(0.05, Vector3::new(0.232, 0.15, 0.3)).unwrap();
+//! let estimate = estimator.estimate().unwrap();
+//! // The box grown by 3 sigma of its predicted position 1 s ahead.
+//! let margin = estimate.margin(0.05, 1.05, 3.0);
+//! let predicted = scene
+//!     .with_obstacle_estimate(0, estimate.motion(Matrix3::identity()).unwrap(), margin)
+//!     .unwrap();
+//! // The robot is at rest at s = 0 at t = 0.05 s.
+//! let plan = replanner.replan(ExecutedState::at_rest(0.05, 0.0), &predicted, None).unwrap();
+//! assert!(plan.is_certified());
+//! if plan.status == ReplanStatus::Replanned {
+//!     assert_eq!(plan.state_at(plan.end_time()).s, 1.0);
+//! }
+//! ```
 
 mod estimate;
 mod plan;
