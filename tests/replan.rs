@@ -43,6 +43,7 @@ fn offline_plan(model: &RobotModel, limits: &Limits, scene: &CollisionScene) -> 
         seconds: solution.total_seconds,
         message: String::new(),
         constrained: solution.constrained.clone(),
+        multipliers: solution.multipliers.clone(),
     }
 }
 
@@ -409,4 +410,46 @@ fn bad_states_and_settings_name_the_field() {
             .to_string();
         assert!(error.contains(field), "{error}");
     }
+}
+
+#[test]
+fn the_previous_plans_multipliers_warm_start_the_native_solver_where_asked() {
+    let (model, limits, scene) = setup();
+    let path = box_conveyor::path();
+    let offline = offline_plan(&model, &limits, &scene);
+    assert!(offline.multipliers.is_some());
+    let mut warm = ReplanSettings::default();
+    match &mut warm.collision.backend {
+        toppath::collision::CollisionBackend::NativeThenIpopt(native, _) => {
+            native.warm_start = true;
+            native.warm_start_push = 1e-2;
+        }
+        other => panic!("default backend {other:?}"),
+    }
+    let cold = Replanner::new(&model, &path, &limits, ReplanSettings::default()).unwrap();
+    let warm = Replanner::new(&model, &path, &limits, warm).unwrap();
+    // Early enough that the rest of the path needs a collision solve.
+    let t0 = 0.1 * offline.end_time();
+    let at = offline.state_at(t0);
+    let state = ExecutedState {
+        t: t0,
+        s: at.s,
+        sdot: at.sdot,
+    };
+    let (a, b) = (
+        cold.replan(state, &scene, Some(&offline)).unwrap(),
+        warm.replan(state, &scene, Some(&offline)).unwrap(),
+    );
+    assert_eq!(a.status, ReplanStatus::Replanned, "{}", a.message);
+    assert_eq!(b.status, ReplanStatus::Replanned, "{}", b.message);
+    assert!(a.iterations > 0 && b.iterations > 0);
+    // Without the multipliers the warm-start option is a cold start, iteration for iteration.
+    assert_ne!(a.iterations, b.iterations, "the multipliers were not used");
+    assert!(b.multipliers.is_some());
+    assert!(
+        (a.end_time() - b.end_time()).abs() <= 1e-6 * a.end_time(),
+        "cold {} warm {}",
+        a.end_time(),
+        b.end_time()
+    );
 }

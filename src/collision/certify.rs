@@ -88,6 +88,7 @@ impl Certifier<'_> {
             strategies: Vec::new(),
             intervals: self.intervals.clone(),
             constrained,
+            multipliers: outcome.multipliers,
         })
     }
 

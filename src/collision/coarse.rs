@@ -15,6 +15,7 @@ use crate::topp::{check_times, FreeSpaceProblem, GridSpec, Timing};
 
 use super::clearance::scan_clearance;
 use super::error::CollisionError;
+use super::rounds::Seed;
 use super::scene::CollisionScene;
 use super::settings::CollisionSettings;
 use super::solution::StrategyReport;
@@ -27,9 +28,8 @@ pub(crate) struct CoarseStart {
     /// The coarse solve's report (`None` for a given motion, which took no solve).
     pub report: Option<StrategyReport>,
     pub start: Option<StartTiming>,
-    /// Where a given motion's solve constrained the moving pairs, `(pair, s)` (empty for a
-    /// coarse grid's motion).
-    pub seed: Vec<(usize, f64)>,
+    /// What a given motion's solve leaves its rounds (nothing for a coarse grid's motion).
+    pub seed: Seed,
 }
 
 /// The coarse solve on `settings.coarse_grid` uniform intervals and the start of the fine rounds
@@ -77,7 +77,7 @@ pub(crate) fn coarse_start(
         return Ok(Some(CoarseStart {
             report: Some(report),
             start: None,
-            seed: Vec::new(),
+            seed: Seed::default(),
         }));
     }
     let start = prior_start(
@@ -90,7 +90,7 @@ pub(crate) fn coarse_start(
     Ok(Some(CoarseStart {
         report: Some(report),
         start: Some(start),
-        seed: Vec::new(),
+        seed: Seed::default(),
     }))
 }
 

@@ -72,6 +72,7 @@ pub use solution::{
 };
 pub use solve::{
     solve_collision, solve_collision_prepared, solve_collision_warm, solve_collision_with,
+    WarmStart,
 };
 pub use start::{collision_free_delay, collision_free_pause, collision_free_start};
 pub use work::{TooMuchWork, WorkEstimate, WorkLimit};

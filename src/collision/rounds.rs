@@ -7,7 +7,8 @@ use std::sync::Arc;
 
 use crate::geometry::separating_duals_placed;
 use crate::nlp::{
-    multipliers_by_name, Multipliers, NlpSolver, SolveMonitor, SolveStatus, StartPoint,
+    multipliers_by_name, Multipliers, NamedMultipliers, NlpSolver, SolveMonitor, SolveStatus,
+    StartPoint,
 };
 use crate::spatial::Pose;
 use crate::topp::{check_times, FreeSpaceProblem, Timing, ToppError};
@@ -36,6 +37,16 @@ pub(crate) struct RoundsOutcome {
     /// Where the last round constrained each pair: `(pair, s)` of its nodes and interior
     /// points (pairs of the scene the rounds ran on).
     pub constrained: Vec<(usize, f64)>,
+    /// The last round's multipliers by name.
+    pub multipliers: Option<NamedMultipliers>,
+}
+
+/// What a neighbouring problem's solve (a re-plan's previous plan) gives the rounds from its
+/// motion: where it constrained the pairs (`(pair, s)`), and its multipliers by name.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct Seed {
+    pub points: Vec<(usize, f64)>,
+    pub multipliers: Option<NamedMultipliers>,
 }
 
 /// A round improves the worst margin by more than this (m), or it makes no progress.
@@ -83,13 +94,14 @@ pub(crate) fn solve_rounds(
     problem: &FreeSpaceProblem,
     (scene, settings): (&CollisionScene, &CollisionSettings),
     start: Timing,
-    (intervals, seed): (&[CriticalRanges], &[(usize, f64)]),
+    (intervals, seed): (&[CriticalRanges], &Seed),
     monitor: &mut dyn SolveMonitor,
 ) -> Result<RoundsOutcome, CollisionError> {
     let start_delay = start.start_delay() > 0.0;
     let mut state = RoundState::new(problem, scene, settings, intervals, start_delay)?;
-    state.seed(seed)?;
-    let mut outcome = rounds(&mut state, solver, start, monitor)?;
+    state.seed(&seed.points)?;
+    let initial = seed.multipliers.as_ref();
+    let mut outcome = rounds(&mut state, solver, (start, initial), monitor)?;
     outcome.constrained = state.constrained_points();
     Ok(outcome)
 }
@@ -98,7 +110,7 @@ pub(crate) fn solve_rounds(
 fn rounds(
     state: &mut RoundState,
     solver: &dyn NlpSolver,
-    start: Timing,
+    (start, initial): (Timing, Option<&NamedMultipliers>),
     monitor: &mut dyn SolveMonitor,
 ) -> Result<RoundsOutcome, CollisionError> {
     let (problem, scene, settings) = (state.problem, state.scene, state.settings);
@@ -114,6 +126,7 @@ fn rounds(
         solve_seconds: 0.0,
         rounds: Vec::new(),
         constrained: Vec::new(),
+        multipliers: None,
     };
     // The last round's problem and multipliers: the next round's warm start (a backend uses
     // them where its warm-start option is on).
@@ -127,9 +140,10 @@ fn rounds(
         let nlp = state.build(&outcome.timing, &constraints)?;
         let start = StartPoint {
             x: None,
-            multipliers: previous
-                .as_ref()
-                .map(|(from, m)| multipliers_by_name(&from.nlp, m, &nlp.nlp)),
+            multipliers: match &previous {
+                Some((from, m)) => Some(multipliers_by_name(&from.nlp, m, &nlp.nlp)),
+                None => initial.map(|m| m.for_nlp(&nlp.nlp)),
+            },
         };
         let solution = solver.solve_monitored(&nlp.nlp, &start, monitor)?;
         outcome.iterations += solution.iterations;
@@ -176,6 +190,7 @@ fn rounds(
         }
         state.record_duals(&constraints, &nlp, &solution.x);
         let multipliers = solution.multipliers.clone();
+        outcome.multipliers = Some(NamedMultipliers::of(&nlp.nlp, &multipliers));
         let times = check_times(&timing, &settings.free_space.check);
         let scan = scan_clearance(problem.model(), problem.path(), &timing, scene, &times)?;
         report.worst_margin = scan.worst_margin();

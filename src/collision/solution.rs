@@ -1,6 +1,6 @@
 //! The result of a collision solve: status, timing, per-round reports and the certification.
 
-use crate::nlp::SolveStatus;
+use crate::nlp::{NamedMultipliers, SolveStatus};
 use crate::topp::{CheckReport, Timing};
 
 use super::clearance::PairClearance;
@@ -112,6 +112,10 @@ pub struct CollisionSolution {
     /// when no solve produced it). Not in result.json.
     #[serde(skip)]
     pub constrained: Vec<ConstrainedPoint>,
+    /// The last round's multipliers by group name, for a neighbouring problem's warm start
+    /// ([`super::WarmStart`]; `None` when no solve produced the motion). Not in result.json.
+    #[serde(skip)]
+    pub multipliers: Option<NamedMultipliers>,
 }
 
 /// A place where a collision solve constrained a pair: a node or an interior point of its last

@@ -15,7 +15,7 @@
 
 use std::time::Instant;
 
-use crate::nlp::{NlpSolver, NoMonitor, SolveMonitor};
+use crate::nlp::{NamedMultipliers, NlpSolver, NoMonitor, SolveMonitor};
 use crate::path::GeometricPath;
 use crate::robot::RobotModel;
 use crate::topp::{check_times, FreeSpaceProblem, FreeSpaceSolution, Limits, Timing};
@@ -26,7 +26,7 @@ use super::clearance::{scan_clearance, ClearanceScan};
 use super::coarse::{coarse_start, prior_start, CoarseStart};
 use super::error::CollisionError;
 use super::intervals::CriticalRanges;
-use super::rounds::RoundsOutcome;
+use super::rounds::{RoundsOutcome, Seed};
 use super::scene::CollisionScene;
 use super::settings::CollisionSettings;
 use super::solution::{CollisionSolution, CollisionStatus, ConstrainedPoint};
@@ -106,8 +106,8 @@ pub fn solve_collision_prepared(
 /// Algorithm I on a prepared problem whose rounds start first from `warm`, a motion of the same
 /// path known before the solve (any grid on `[0, 1]`, e.g. the previous plan of a re-plan,
 /// [`crate::replan`]), put on the problem's grid (`b` interpolated linearly in `s`) instead
-/// of a coarse grid's motion, with the pairs also constrained at `constrained` (where the solve
-/// of `warm` constrained them, [`CollisionSolution::constrained`], in this problem's `s`).
+/// of a coarse grid's motion, with the pairs also constrained where the solve of the motion
+/// constrained them, and its multipliers as the first round's (see [`WarmStart`]).
 /// Where `warm` keeps every clearance it is a candidate answer as it is; when the rounds from it
 /// certify a motion, that is the answer, else the other starts of Algorithm I are tried as in
 /// [`solve_collision_prepared`].
@@ -120,22 +120,25 @@ pub fn solve_collision_warm(
     free: &FreeSpaceSolution,
     scene: &CollisionScene,
     settings: &CollisionSettings,
-    (warm, constrained): (&Timing, &[ConstrainedPoint]),
+    warm: WarmStart,
     monitor: &mut dyn SolveMonitor,
 ) -> Result<CollisionSolution, CollisionError> {
     check_inputs(problem, free, scene, settings)?;
-    let warm = Warm {
-        timing: warm,
-        constrained,
-    };
     algorithm_one(solver, problem, free, scene, settings, Some(warm), monitor)
 }
 
-/// A motion known before the solve and where its solve constrained the pairs.
-#[derive(Clone, Copy)]
-struct Warm<'w> {
-    timing: &'w Timing,
-    constrained: &'w [ConstrainedPoint],
+/// What [`solve_collision_warm`] starts from: a motion known before the solve, and what its own
+/// solve left (the places it constrained, its multipliers).
+#[derive(Debug, Clone, Copy)]
+pub struct WarmStart<'w> {
+    /// The motion (a timing of the problem's path, any grid on `[0, 1]`).
+    pub timing: &'w Timing,
+    /// Where its solve constrained the pairs ([`CollisionSolution::constrained`], in the
+    /// problem's `s`).
+    pub constrained: &'w [ConstrainedPoint],
+    /// Its solve's last multipliers by group name ([`CollisionSolution::multipliers`]); the
+    /// first round starts from them where the solver's warm-start option is on.
+    pub multipliers: Option<&'w NamedMultipliers>,
 }
 
 /// Algorithm I's steps on checked inputs.
@@ -145,7 +148,7 @@ fn algorithm_one(
     free: &FreeSpaceSolution,
     scene: &CollisionScene,
     settings: &CollisionSettings,
-    warm: Option<Warm>,
+    warm: Option<WarmStart>,
     monitor: &mut dyn SolveMonitor,
 ) -> Result<CollisionSolution, CollisionError> {
     let started = Instant::now();
@@ -212,15 +215,18 @@ fn algorithm_one(
                 warm.timing,
                 PriorMotion::Given,
             )?),
-            // The places of moving pairs, as indices of the moving scene.
-            seed: warm
-                .constrained
-                .iter()
-                .filter_map(|c| {
-                    let pair = split.moving.binary_search(&c.pair).ok()?;
-                    Some((pair, c.s))
-                })
-                .collect(),
+            seed: Seed {
+                // The places of moving pairs, as indices of the moving scene.
+                points: warm
+                    .constrained
+                    .iter()
+                    .filter_map(|c| {
+                        let pair = split.moving.binary_search(&c.pair).ok()?;
+                        Some((pair, c.s))
+                    })
+                    .collect(),
+                multipliers: warm.multipliers.cloned(),
+            },
         }),
         None => coarse_start(solver, problem, (scene, moving), settings, monitor)?,
     };
@@ -323,6 +329,7 @@ fn free_space_answer(
         solve_seconds: 0.0,
         rounds: Vec::new(),
         constrained: Vec::new(),
+        multipliers: None,
     };
     let candidate = certifier.certify(outcome, Some(&free.check))?;
     let tolerance = certifier.settings.clearance_tolerance;
@@ -359,5 +366,6 @@ fn cannot_be_avoided(
         strategies: Vec::new(),
         intervals: Vec::new(),
         constrained: Vec::new(),
+        multipliers: None,
     }
 }

@@ -16,7 +16,7 @@ use super::clearance::{ClearanceEvaluator, ClearanceScan};
 use super::coarse::CoarseStart;
 use super::error::CollisionError;
 use super::intervals::{collision_ranges, everywhere, CriticalRanges};
-use super::rounds::{solve_rounds, RoundsOutcome};
+use super::rounds::{solve_rounds, RoundsOutcome, Seed};
 use super::scene::CollisionScene;
 use super::settings::CollisionSettings;
 use super::solution::{CollisionSolution, CollisionStatus, StrategyReport};
@@ -67,7 +67,9 @@ pub(crate) fn solve_from_starts<'a>(
         best: None,
         strategies: Vec::new(),
         starts: Vec::new(),
-        seed: coarse.as_ref().map_or(Vec::new(), |c| c.seed.clone()),
+        seed: coarse
+            .as_ref()
+            .map_or_else(Seed::default, |c| c.seed.clone()),
     };
     if let Some(coarse) = coarse {
         attempts.strategies.extend(coarse.report);
@@ -129,9 +131,8 @@ struct Attempts<'r, 'a> {
     strategies: Vec<StrategyReport>,
     /// Every start the rounds ran from.
     starts: Vec<StartTiming>,
-    /// Where a given motion's solve constrained the moving pairs (`(pair, s)`), for the rounds
-    /// from that motion.
-    seed: Vec<(usize, f64)>,
+    /// What a given motion's solve leaves the rounds from that motion.
+    seed: Seed,
 }
 
 impl Attempts<'_, '_> {
@@ -181,10 +182,11 @@ impl Attempts<'_, '_> {
     /// The rounds from `start`, certified.
     fn run(&mut self, start: StartTiming) -> Result<(), CollisionError> {
         let intervals = self.intervals(&start)?;
-        let seed: &[(usize, f64)] = if start.prior == Some(PriorMotion::Given) {
+        let none = Seed::default();
+        let seed = if start.prior == Some(PriorMotion::Given) {
             &self.seed
         } else {
-            &[]
+            &none
         };
         let outcome = solve_rounds(
             self.solver,
@@ -278,6 +280,7 @@ fn unsolved(start: &StartTiming) -> RoundsOutcome {
         solve_seconds: 0.0,
         rounds: Vec::new(),
         constrained: Vec::new(),
+        multipliers: None,
     }
 }
 

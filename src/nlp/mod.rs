@@ -48,4 +48,4 @@ pub use solver::{
     NlpSolution, NlpSolver, NoMonitor, SolveError, SolveMonitor, SolveStatus, SolveTiming,
     StartPoint,
 };
-pub use warm_start::multipliers_by_name;
+pub use warm_start::{multipliers_by_name, NamedMultipliers};

@@ -10,45 +10,72 @@ use super::solver::Multipliers;
 /// and member index (variable groups for the bound multipliers, constraint groups for the
 /// constraint multipliers; a group counts only where its length is the same in both). What
 /// has no match (e.g. the rows and dual variables of a constraint `to` adds) starts at zero.
-/// Multipliers of other lengths than `from`'s are read as far as they go.
+/// A group whose multipliers `multipliers` does not hold in full counts as absent.
 pub fn multipliers_by_name(from: &Nlp, multipliers: &Multipliers, to: &Nlp) -> Multipliers {
-    let mut out = Multipliers {
-        constraints: vec![0.0; to.num_constraints()],
-        lower_bounds: vec![0.0; to.num_variables()],
-        upper_bounds: vec![0.0; to.num_variables()],
-    };
-    copy_by_group(
-        from.constraint_groups(),
-        to.constraint_groups(),
-        &mut [(&multipliers.constraints, &mut out.constraints)],
-    );
-    copy_by_group(
-        from.variable_groups(),
-        to.variable_groups(),
-        &mut [
-            (&multipliers.lower_bounds, &mut out.lower_bounds),
-            (&multipliers.upper_bounds, &mut out.upper_bounds),
-        ],
-    );
-    out
+    NamedMultipliers::of(from, multipliers).for_nlp(to)
 }
 
-fn copy_by_group(from: &[Group], to: &[Group], pairs: &mut [(&Vec<f64>, &mut Vec<f64>)]) {
-    let by_name: HashMap<&str, &Group> = from.iter().map(|g| (g.name.as_str(), g)).collect();
-    for target in to {
-        let Some(source) = by_name.get(target.name.as_str()) else {
-            continue;
+/// Multipliers by group name, detached from their NLP: carried to a later NLP built from the
+/// same named groups (the next re-plan's, [`crate::replan`]) without keeping the NLP.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct NamedMultipliers {
+    /// Per constraint group: its multipliers.
+    constraints: HashMap<String, Vec<f64>>,
+    /// Per variable group: the lower and the upper bound multipliers.
+    bounds: HashMap<String, (Vec<f64>, Vec<f64>)>,
+}
+
+impl NamedMultipliers {
+    /// The multipliers of a solution of `nlp` by group name (a group whose multipliers are not
+    /// all there keeps those that are, and then matches no group of its length).
+    pub fn of(nlp: &Nlp, multipliers: &Multipliers) -> Self {
+        let take = |values: &[f64], g: &Group| -> Vec<f64> {
+            g.indices().filter_map(|i| values.get(i).copied()).collect()
         };
-        if source.len != target.len {
-            continue;
+        Self {
+            constraints: nlp
+                .constraint_groups()
+                .iter()
+                .map(|g| (g.name.clone(), take(&multipliers.constraints, g)))
+                .collect(),
+            bounds: nlp
+                .variable_groups()
+                .iter()
+                .map(|g| {
+                    let lower = take(&multipliers.lower_bounds, g);
+                    (g.name.clone(), (lower, take(&multipliers.upper_bounds, g)))
+                })
+                .collect(),
         }
-        for (values, out) in pairs.iter_mut() {
-            for (i, o) in target.indices().zip(source.indices()) {
-                if let (Some(slot), Some(&v)) = (out.get_mut(i), values.get(o)) {
-                    *slot = v;
+    }
+
+    /// The multipliers of `to`: each group's where a group of that name and length was kept,
+    /// zero elsewhere.
+    pub fn for_nlp(&self, to: &Nlp) -> Multipliers {
+        let mut out = Multipliers {
+            constraints: vec![0.0; to.num_constraints()],
+            lower_bounds: vec![0.0; to.num_variables()],
+            upper_bounds: vec![0.0; to.num_variables()],
+        };
+        let fill = |out: &mut Vec<f64>, g: &Group, values: &[f64]| {
+            if values.len() == g.len {
+                for (i, &v) in g.indices().zip(values) {
+                    out[i] = v;
                 }
             }
+        };
+        for g in to.constraint_groups() {
+            if let Some(values) = self.constraints.get(&g.name) {
+                fill(&mut out.constraints, g, values);
+            }
         }
+        for g in to.variable_groups() {
+            if let Some((lower, upper)) = self.bounds.get(&g.name) {
+                fill(&mut out.lower_bounds, g, lower);
+                fill(&mut out.upper_bounds, g, upper);
+            }
+        }
+        out
     }
 }
 

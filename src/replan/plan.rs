@@ -1,6 +1,7 @@
 //! What a re-plan hands out: the state it starts from, its status and the certified motion.
 
 use crate::collision::ConstrainedPoint;
+use crate::nlp::NamedMultipliers;
 use crate::topp::{PathState, Timing};
 
 /// The state a re-plan starts from: where the executed motion will be when the new plan takes
@@ -80,6 +81,10 @@ pub struct Plan {
     /// Where the collision solve of a plan to the end constrained each pair (the whole path's
     /// `s`; empty otherwise): the next re-plan constrains the same places from its first round.
     pub constrained: Vec<ConstrainedPoint>,
+    /// The last multipliers of that solve by group name (the next re-plan's first round starts
+    /// from them where the solver's warm-start option is on). Not serialised.
+    #[serde(skip)]
+    pub multipliers: Option<NamedMultipliers>,
 }
 
 impl Plan {

@@ -7,7 +7,7 @@ use thiserror::Error;
 
 use crate::collision::{
     scan_at_rest, scan_clearance, solve_collision_prepared, solve_collision_warm, CollisionError,
-    CollisionScene, ConstrainedPoint,
+    CollisionScene, ConstrainedPoint, WarmStart,
 };
 use crate::nlp::{Deadline, NlpSolver, NoMonitor, SolveMonitor};
 use crate::path::GeometricPath;
@@ -222,6 +222,7 @@ impl<'a> Replanner<'a> {
             seconds: 0.0,
             message: String::new(),
             constrained: previous.constrained.clone(),
+            multipliers: previous.multipliers.clone(),
         }))
     }
 
@@ -275,7 +276,11 @@ impl<'a> Replanner<'a> {
                         s: segment.sigma_of(c.s),
                     })
                     .collect();
-                let warm = (warm, constrained.as_slice());
+                let warm = WarmStart {
+                    timing: warm,
+                    constrained: &constrained,
+                    multipliers: previous.multipliers.as_ref(),
+                };
                 solve_collision_warm(solver, problem, &free, local, &settings, warm, monitor)?
             }
             _ => solve_collision_prepared(solver, problem, &free, local, &settings, monitor)?,
@@ -306,6 +311,7 @@ impl<'a> Replanner<'a> {
                 })
                 .collect(),
             message: solution.message,
+            multipliers: solution.multipliers,
         })))
     }
 
@@ -331,6 +337,7 @@ impl<'a> Replanner<'a> {
             seconds: 0.0,
             message: String::new(),
             constrained: Vec::new(),
+            multipliers: None,
         };
         let braking = if state.sdot > 0.0 {
             let timing = match self.braking(problem, segment, state)? {
@@ -433,6 +440,7 @@ impl<'a> Replanner<'a> {
             seconds: 0.0,
             message: String::new(),
             constrained: Vec::new(),
+            multipliers: None,
         })
     }
 
