@@ -2,7 +2,7 @@
 //! and path, and a box whose true motion differs from what the robot first believes.
 //!
 //! `cargo run --release --example online_box -- [--scenario conveyor|stop] [--solver
-//! native|ipopt|both] [--budget MS] [--out DIR] [--json PATH]`
+//! native|ipopt|both] [--budget MS] [--warm-start off|PUSH] [--out DIR] [--json PATH]`
 //!
 //! - `conveyor` (default): the box really moves at 0.65 m/s, the first estimate says 0.5 m/s.
 //!   It starts at x = 0.05 m, 0.15 m upstream of Table I's start: with Table I's start the
@@ -102,10 +102,17 @@ struct Args {
 
 fn parse_args() -> Result<Args, String> {
     let usage = "online_box [--scenario conveyor|stop] [--solver native|ipopt|both] [--budget MS] \
-                 [--out DIR] [--json PATH]";
-    let [scenario, solver, budget, out, json] = support::parse_flags(
+                 [--warm-start off|PUSH] [--out DIR] [--json PATH]";
+    let [scenario, solver, budget, warm, out, json] = support::parse_flags(
         usage,
-        &["--scenario", "--solver", "--budget", "--out", "--json"],
+        &[
+            "--scenario",
+            "--solver",
+            "--budget",
+            "--warm-start",
+            "--out",
+            "--json",
+        ],
     )?
     .try_into()
     .expect("one value per flag");
@@ -123,7 +130,20 @@ fn parse_args() -> Result<Args, String> {
     if scenario != "conveyor" && scenario != "stop" {
         return Err(format!("--scenario: '{scenario}' is not conveyor or stop"));
     }
-    let native = ("native".to_string(), CollisionBackend::native_then_ipopt());
+    // The re-planner's default: the native solver warm-started from the previous solve's
+    // multipliers; `--warm-start off` or another push changes it.
+    let mut native = (
+        "native".to_string(),
+        ReplanSettings::default().collision.backend,
+    );
+    if let (Some(push), CollisionBackend::NativeThenIpopt(options, _)) = (warm, &mut native.1) {
+        if push == "off" {
+            options.warm_start = false;
+        } else {
+            options.warm_start_push =
+                support::parse_value("--warm-start", &push, "off or a relative push")?;
+        }
+    }
     let ipopt = ("ipopt".to_string(), CollisionBackend::ipopt());
     let backends = match solver.as_deref().unwrap_or("native") {
         "native" => vec![native],

@@ -418,9 +418,11 @@ fn the_previous_plans_multipliers_warm_start_the_native_solver_where_asked() {
     let path = box_conveyor::path();
     let offline = offline_plan(&model, &limits, &scene);
     assert!(offline.multipliers.is_some());
+    // The native solver's warm-start option (off by default) uses them.
     let mut warm = ReplanSettings::default();
     match &mut warm.collision.backend {
         toppath::collision::CollisionBackend::NativeThenIpopt(native, _) => {
+            assert!(!native.warm_start);
             native.warm_start = true;
             native.warm_start_push = 1e-2;
         }

@@ -237,9 +237,8 @@ impl Online {
         let r: &RobotResult = &result.robots[robot];
         let path: &dyn GeometricPath = &**r.path();
         let settings = ReplanSettings {
-            collision: scenario.collision_settings().clone(),
             budget_seconds,
-            ..ReplanSettings::default()
+            ..ReplanSettings::from_collision(scenario.collision_settings().clone())
         };
         let limits = scenario.robots()[robot].limits();
         let replanner = Replanner::new(r.model(), path, limits, settings).map_err(replan_error)?;

@@ -31,17 +31,28 @@ pub struct ReplanSettings {
 
 impl Default for ReplanSettings {
     fn default() -> Self {
+        Self::from_collision(CollisionSettings::default())
+    }
+}
+
+impl ReplanSettings {
+    /// The re-plan settings over Algorithm I's `collision`, other fields default. The native
+    /// solver's warm start from the previous solve's multipliers
+    /// (`InteriorPointOptions::warm_start`, which [`super::Plan::multipliers`] feeds) stays as
+    /// `collision` has it, off by default. On `examples/online_box.rs` it made the re-plan median
+    /// 9.2–9.7 ms instead of 9.9–11.8 ms, with 17 % fewer iterations. But the same option also
+    /// warm-starts Algorithm I's later rounds from the earlier ones. From rest on box_conveyor
+    /// with γ_t = 1 that ended 0.11 % above the optimum (BENCHMARKS.md §14).
+    pub fn from_collision(collision: CollisionSettings) -> Self {
         Self {
-            collision: CollisionSettings::default(),
+            collision,
             min_intervals: 10,
             budget_seconds: f64::INFINITY,
             stop_reserve_seconds: 0.005,
             rest_horizon: 1.0,
         }
     }
-}
 
-impl ReplanSettings {
     /// Checks every value no type rules out.
     ///
     /// # Errors
