@@ -130,8 +130,8 @@ fn parse_args() -> Result<Args, String> {
     if scenario != "conveyor" && scenario != "stop" {
         return Err(format!("--scenario: '{scenario}' is not conveyor or stop"));
     }
-    // The re-planner's default: the native solver warm-started from the previous solve's
-    // multipliers; `--warm-start off` or another push changes it.
+    // The re-planner's default: the native solver (then Ipopt) warm-started from the previous
+    // solve's multipliers; `--warm-start off` or another push changes it.
     let mut native = (
         "native".to_string(),
         ReplanSettings::default().collision.backend,

@@ -413,23 +413,22 @@ fn bad_states_and_settings_name_the_field() {
 }
 
 #[test]
-fn the_previous_plans_multipliers_warm_start_the_native_solver_where_asked() {
+fn the_previous_plans_multipliers_warm_start_the_native_solver() {
     let (model, limits, scene) = setup();
     let path = box_conveyor::path();
     let offline = offline_plan(&model, &limits, &scene);
     assert!(offline.multipliers.is_some());
-    // The native solver's warm-start option (off by default) uses them.
-    let mut warm = ReplanSettings::default();
-    match &mut warm.collision.backend {
+    // The re-planner's default warm-starts the native solver; the cold one turns it off.
+    let mut cold = ReplanSettings::default();
+    match &mut cold.collision.backend {
         toppath::collision::CollisionBackend::NativeThenIpopt(native, _) => {
-            assert!(!native.warm_start);
-            native.warm_start = true;
-            native.warm_start_push = 1e-2;
+            assert!(native.warm_start);
+            native.warm_start = false;
         }
         other => panic!("default backend {other:?}"),
     }
-    let cold = Replanner::new(&model, &path, &limits, ReplanSettings::default()).unwrap();
-    let warm = Replanner::new(&model, &path, &limits, warm).unwrap();
+    let cold = Replanner::new(&model, &path, &limits, cold).unwrap();
+    let warm = Replanner::new(&model, &path, &limits, ReplanSettings::default()).unwrap();
     // Early enough that the rest of the path needs a collision solve.
     let t0 = 0.1 * offline.end_time();
     let at = offline.state_at(t0);

@@ -6,10 +6,7 @@ use std::collections::HashMap;
 use std::sync::Arc;
 
 use crate::geometry::separating_duals_placed;
-use crate::nlp::{
-    multipliers_by_name, Multipliers, NamedMultipliers, NlpSolver, SolveMonitor, SolveStatus,
-    StartPoint,
-};
+use crate::nlp::{NamedMultipliers, NlpSolver, SolveMonitor, SolveStatus, StartPoint};
 use crate::spatial::Pose;
 use crate::topp::{check_times, FreeSpaceProblem, Timing, ToppError};
 
@@ -128,9 +125,6 @@ fn rounds(
         constrained: Vec::new(),
         multipliers: None,
     };
-    // The last round's problem and multipliers: the next round's warm start (a backend uses
-    // them where its warm-start option is on).
-    let mut previous: Option<(CollisionNlp, Multipliers)> = None;
     for round in 0..settings.max_rounds {
         if round > 0 && monitor.stop_requested() {
             outcome.message = format!("not certified: stopped after {round} rounds (out of time)");
@@ -138,12 +132,16 @@ fn rounds(
         }
         let constraints = state.constraints(&outcome.timing);
         let nlp = state.build(&outcome.timing, &constraints)?;
+        // The first round starts from a neighbouring problem's multipliers when there are any
+        // (a backend uses them where its warm-start option is on); later rounds start cold:
+        // their constraints differ from the last round's, and the last round's multipliers sent
+        // the native method to worse optima and erratic iteration counts (BENCHMARKS.md §13,
+        // §14).
         let start = StartPoint {
             x: None,
-            multipliers: match &previous {
-                Some((from, m)) => Some(multipliers_by_name(&from.nlp, m, &nlp.nlp)),
-                None => initial.map(|m| m.for_nlp(&nlp.nlp)),
-            },
+            multipliers: (round == 0)
+                .then(|| initial.map(|m| m.for_nlp(&nlp.nlp)))
+                .flatten(),
         };
         let solution = solver.solve_monitored(&nlp.nlp, &start, monitor)?;
         outcome.iterations += solution.iterations;
@@ -215,7 +213,6 @@ fn rounds(
             outcome.message = String::new();
             return Ok(outcome);
         }
-        previous = Some((nlp, multipliers));
         // Rounds that make no progress end this start: the next one is tried instead.
         if margin > best_margin + PROGRESS {
             (best_margin, stalled) = (margin, 0);

@@ -1,6 +1,6 @@
 //! Settings of the re-planner.
 
-use crate::collision::CollisionSettings;
+use crate::collision::{CollisionBackend, CollisionSettings};
 
 use super::replanner::ReplanError;
 
@@ -10,7 +10,8 @@ pub struct ReplanSettings {
     /// Algorithm I's settings. Their grid gives the spacing of the re-plan grids (a re-plan from
     /// `s₀` has `⌈N (1 − s₀)⌉` uniform intervals, at least [`Self::min_intervals`]); the start
     /// speed is the executed state's. Default [`CollisionSettings::default`] (50 intervals, the
-    /// native solver with Ipopt as fallback).
+    /// native solver with Ipopt as fallback) with the native solver's warm start on
+    /// ([`ReplanSettings::from_collision`]).
     pub collision: CollisionSettings,
     /// The fewest intervals of a re-plan grid. Default 10.
     pub min_intervals: usize,
@@ -36,14 +37,25 @@ impl Default for ReplanSettings {
 }
 
 impl ReplanSettings {
-    /// The re-plan settings over Algorithm I's `collision`, other fields default. The native
-    /// solver's warm start from the previous solve's multipliers
-    /// (`InteriorPointOptions::warm_start`, which [`super::Plan::multipliers`] feeds) stays as
-    /// `collision` has it, off by default. On `examples/online_box.rs` it made the re-plan median
-    /// 9.2–9.7 ms instead of 9.9–11.8 ms, with 17 % fewer iterations. But the same option also
-    /// warm-starts Algorithm I's later rounds from the earlier ones. From rest on box_conveyor
-    /// with γ_t = 1 that ended 0.11 % above the optimum (BENCHMARKS.md §14).
-    pub fn from_collision(collision: CollisionSettings) -> Self {
+    /// The re-plan settings over Algorithm I's `collision` (other fields default), with the
+    /// native solver, where it runs, warm-started from the previous solve's multipliers
+    /// (`InteriorPointOptions::warm_start`, `warm_start_push = 0.1`; [`super::Plan::multipliers`]
+    /// feeds them to the first round of the solve from the previous plan; later rounds start
+    /// cold). On `examples/online_box.rs` without a budget: 419 iterations over 32 cycles
+    /// instead of 507, the same executed T; with the 25 ms budget, the largest cycle 22.8–23.7 ms
+    /// instead of 24.0–24.3 ms (conveyor) and 27.3–32.8 ms instead of 28.7–40.6 ms (stop), four
+    /// interleaved runs each (BENCHMARKS.md §14).
+    pub fn from_collision(mut collision: CollisionSettings) -> Self {
+        let native = match &mut collision.backend {
+            CollisionBackend::Native(native) | CollisionBackend::NativeThenIpopt(native, _) => {
+                Some(native)
+            }
+            CollisionBackend::Ipopt(_) => None,
+        };
+        if let Some(native) = native {
+            native.warm_start = true;
+            native.warm_start_push = 0.1;
+        }
         Self {
             collision,
             min_intervals: 10,
