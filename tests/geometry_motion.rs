@@ -7,9 +7,9 @@
 //! Second derivatives are compared with central differences of the AD first derivatives (a
 //! second difference of values with h = 1e-6 would carry round-off of ε/h² ≈ 1e-4).
 //!
-//! Two tests are ignored: they state properties the crate does not meet yet (rotations
-//! re-orthonormalised on storage; a NaN time giving a NaN pose), see their docs; run them with
-//! `cargo test --test geometry_motion -- --ignored`.
+//! Two tests hold properties that the crate once missed (rotations re-orthonormalised on
+//! storage; a NaN time giving a NaN pose); their docs say what went wrong and how it is fixed.
+//! `Motion::shifted` is checked for every kind of motion.
 
 mod common;
 
@@ -297,7 +297,7 @@ fn waypoint_motion_hits_every_waypoint_and_is_constant_outside() {
     }
     // An almost orthonormal rotation (within the accepted 1e-6) is accepted, stored close to the
     // input and no less orthonormal than it (that it is re-orthonormalised exactly, as documented,
-    // is `waypoint_rotations_are_reorthonormalised_on_storage`, ignored: a src bug).
+    // is `waypoint_rotations_are_reorthonormalised_on_storage`).
     let mut r = poses[1].rotation;
     r[(0, 1)] += 1e-8;
     let input_error = (r.transpose() * r - Matrix3::identity()).norm();
@@ -317,9 +317,8 @@ fn waypoint_motion_hits_every_waypoint_and_is_constant_outside() {
 /// wraps its (non-unit) result with `new_unchecked`, so the stored rotation keeps an
 /// orthonormality error of about 0.13 times the input's: 2e-9 for a 1e-8 perturbation, 1e-7 at
 /// the accepted limit 1e-6, and world normals `R n` of obstacles at such waypoints are not unit
-/// (|n| − 1 ≈ 3e-8). Fix: normalise the quaternion
-/// (`UnitQuaternion::new_normalize(q.into_inner())`) or take the nearest rotation
-/// (`UnitQuaternion::from_matrix`).
+/// (|n| − 1 ≈ 3e-8). Fixed: `check_pose` normalises the quaternion
+/// (`UnitQuaternion::new_normalize(q.into_inner())`).
 #[test]
 fn waypoint_rotations_are_reorthonormalised_on_storage() {
     let base = rotation(Vector3::new(0.3, 1.0, -0.2), 1.1);
@@ -540,11 +539,10 @@ fn invalid_constant_velocities_are_rejected() {
     );
 }
 
-/// `Waypoints::pose_at` at a NaN time: no comparison holds, `partition_point` returns 0 and the
-/// segment index `0 − 1` overflows (a panic at src/geometry/motion.rs:233 in builds with
-/// overflow checks, an out-of-bounds index otherwise), while `ConstantVelocity` propagates the
-/// NaN into the pose. A NaN time can reach it from an NLP iterate; the NLP layer then reports a
-/// callback panic instead of a non-finite value. Fix: return a NaN pose when `t.value()` is NaN.
+/// `Waypoints::pose_at` at a NaN time: no comparison holds, so `partition_point` would return 0
+/// and the segment index `0 − 1` would overflow, while `ConstantVelocity` propagates the NaN into
+/// the pose. A NaN time can reach it from an NLP iterate, and the NLP layer would then report a
+/// callback panic instead of a non-finite value. Fixed: a NaN time gives a NaN pose.
 #[test]
 fn waypoint_pose_at_nan_time_propagates_nan() {
     let (times, poses) = waypoints();
