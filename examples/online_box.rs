@@ -211,6 +211,17 @@ impl Noise {
     }
 }
 
+/// `(t, s)` of `state_at` every 10 ms (at least 2 samples) from `from` to `end` (s).
+fn path_position(from: f64, end: f64, state_at: &dyn Fn(f64) -> PathState) -> Vec<Point> {
+    let samples = ((end - from) / 0.01).ceil().max(1.0) as usize;
+    (0..=samples)
+        .map(|j| {
+            let t = from + (end - from) * j as f64 / samples as f64;
+            (t, state_at(t).s)
+        })
+        .collect()
+}
+
 /// A point of a line plot `(t, value)`.
 type Point = (f64, f64);
 
@@ -632,35 +643,19 @@ fn picture(
 ) -> Result<String, String> {
     let mut plans = LinePlot::new("Path position of every plan", "t [s]", "s");
     for (i, (from, plan)) in executed.pieces.iter().enumerate() {
-        let end = plan.end_time();
-        let samples = ((end - from) / 0.01).ceil().max(1.0) as usize;
-        let points = (0..=samples)
-            .map(|j| {
-                let t = from + (end - from) * j as f64 / samples as f64;
-                (t, plan.state_at(t).s)
-            })
-            .collect();
         let name = if i == 0 {
             "plans (each from its take-over)"
         } else {
             ""
         };
+        let points = path_position(*from, plan.end_time(), &|t| plan.state_at(t));
         plans = plans.with(Series::dashed(name, points));
     }
-    let executed_points = (0..=((executed.end_time() / 0.01).ceil() as usize))
-        .map(|j| {
-            let t = (j as f64 * 0.01).min(executed.end_time());
-            (t, executed.state_at(t).s)
-        })
-        .collect();
-    plans = plans.with(Series::line("executed", executed_points));
-    let once_points = (0..=((once.end_time() / 0.01).ceil() as usize))
-        .map(|j| {
-            let t = (j as f64 * 0.01).min(once.end_time());
-            (t, once.state_at(t).s)
-        })
-        .collect();
-    plans = plans.with(Series::line("plan once", once_points));
+    let executed_points = path_position(0.0, executed.end_time(), &|t| executed.state_at(t));
+    let once_points = path_position(0.0, once.end_time(), &|t| once.state_at(t));
+    plans = plans
+        .with(Series::line("executed", executed_points))
+        .with(Series::line("plan once", once_points));
     let distances = LinePlot::new("Distance to the true box", "t [s]", "distance [m]")
         .with(Series::line("executed", clearance.to_vec()))
         .with(Series::line("plan once", once_clearance.to_vec()))

@@ -4,11 +4,14 @@
 //! motion, an unsafe re-plan reports the pair and keeps the current plan, and every bad input
 //! returns its code with a message naming the argument.
 
+#[path = "common/capi_outcome.rs"]
+mod capi_outcome;
 mod common;
 
 use std::ffi::{c_char, CStr, CString};
 use std::ptr;
 
+use capi_outcome::{last_error, Handle};
 use toppath::algorithm::{attached_frame_pose, RobotData};
 use toppath::capi::*;
 use toppath::path::GeometricPath;
@@ -25,30 +28,8 @@ const EPS: f64 = 0.01;
 /// The Panda's joints.
 const DOF: usize = 7;
 
-/// Frees the handle at the end of a test.
-struct Handle(*mut ToppathProblem);
-
-impl Drop for Handle {
-    fn drop(&mut self) {
-        unsafe { toppath_problem_destroy(self.0) }
-    }
-}
-
 fn c(text: &str) -> CString {
     CString::new(text).unwrap()
-}
-
-fn last_error() -> String {
-    unsafe {
-        let n = toppath_last_error_message(ptr::null_mut(), 0);
-        let mut buffer = vec![0u8; n + 1];
-        toppath_last_error_message(buffer.as_mut_ptr().cast(), buffer.len());
-        CStr::from_bytes_until_nul(&buffer)
-            .unwrap()
-            .to_str()
-            .unwrap()
-            .to_string()
-    }
 }
 
 #[track_caller]
@@ -75,16 +56,9 @@ fn assert_fails(code: ToppathCode, expected: ToppathCode, function: &str, fragme
     }
 }
 
-fn open(relative: &str) -> Handle {
-    let path = c(common::repo_path(relative).to_str().unwrap());
-    let mut p = ptr::null_mut();
-    assert_ok(unsafe { toppath_problem_from_file(path.as_ptr(), &mut p) });
-    Handle(p)
-}
-
 fn solved(relative: &str) -> Handle {
-    let h = open(relative);
-    assert_ok(unsafe { toppath_solve(h.0) });
+    let mut h = Handle::open(relative);
+    h.solve();
     h
 }
 
@@ -370,7 +344,7 @@ fn an_unsafe_replan_reports_the_pair_and_keeps_the_current_plan() {
 
 #[test]
 fn bad_inputs_are_refused_with_their_code_and_the_argument_named() {
-    let h = open(BOX_CONVEYOR);
+    let h = Handle::open(BOX_CONVEYOR);
     let mut status = ToppathReplanStatus::Replanned;
     let mut value = 0.0;
     let mut count = 0usize;

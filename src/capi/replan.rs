@@ -9,6 +9,7 @@ use std::ffi::c_char;
 
 use super::last_error::{guard, CapiError};
 use super::online::EstimateArgs;
+use super::problem::Problem;
 use super::{
     copy_string, out_arg, problem_mut, problem_ref, str_arg, ToppathCode, ToppathProblem,
     ToppathReplanStatus,
@@ -135,14 +136,17 @@ pub unsafe extern "C" fn toppath_replan(
     })
 }
 
-/// Writes a number of robot `robot`'s current plan (`value` of it) to `*out`.
+/// Which plan of a robot a getter reads.
+type PlanOf = for<'p> fn(&'p Problem, usize) -> Result<&'p Plan, CapiError>;
+
+/// Writes a number of robot `robot`'s plan `which` (its current plan, [`Problem::current_plan`],
+/// or its latest re-plan, [`Problem::last_replan`]; `value` of it) to `*out`.
 ///
 /// # Safety
 /// As [`problem_ref`] and [`out_arg`].
 unsafe fn write_plan_value<T>(
     function: &str,
-    problem: *const ToppathProblem,
-    robot: usize,
+    (problem, robot, which): (*const ToppathProblem, usize, PlanOf),
     out: *mut T,
     argument: &str,
     value: impl FnOnce(&Plan) -> T,
@@ -150,27 +154,7 @@ unsafe fn write_plan_value<T>(
     guard(function, || {
         let p = problem_ref(problem)?;
         let out = out_arg(out, argument)?;
-        *out = value(p.current_plan(robot)?);
-        Ok(())
-    })
-}
-
-/// Writes a number of robot `robot`'s latest re-plan (`value` of it) to `*out`.
-///
-/// # Safety
-/// As [`problem_ref`] and [`out_arg`].
-unsafe fn write_replan_value<T>(
-    function: &str,
-    problem: *const ToppathProblem,
-    robot: usize,
-    out: *mut T,
-    argument: &str,
-    value: impl FnOnce(&Plan) -> T,
-) -> ToppathCode {
-    guard(function, || {
-        let p = problem_ref(problem)?;
-        let out = out_arg(out, argument)?;
-        *out = value(p.last_replan(robot)?);
+        *out = value(which(p, robot)?);
         Ok(())
     })
 }
@@ -192,7 +176,13 @@ pub unsafe extern "C" fn toppath_plan_end_time(
     end_time: *mut f64,
 ) -> ToppathCode {
     let f = "toppath_plan_end_time";
-    write_plan_value(f, problem, robot, end_time, "end_time", Plan::end_time)
+    write_plan_value(
+        f,
+        (problem, robot, Problem::current_plan),
+        end_time,
+        "end_time",
+        Plan::end_time,
+    )
 }
 
 /// Writes until when (s, scenario clock) robot `robot`'s current plan is certified against the
@@ -210,9 +200,13 @@ pub unsafe extern "C" fn toppath_plan_certified_until(
     certified_until: *mut f64,
 ) -> ToppathCode {
     let f = "toppath_plan_certified_until";
-    write_plan_value(f, problem, robot, certified_until, "certified_until", |p| {
-        p.certified_until
-    })
+    write_plan_value(
+        f,
+        (problem, robot, Problem::current_plan),
+        certified_until,
+        "certified_until",
+        |p| p.certified_until,
+    )
 }
 
 /// Writes the smallest margin `distance - (eps + margin)` (m) of robot `robot`'s current plan
@@ -230,9 +224,13 @@ pub unsafe extern "C" fn toppath_plan_worst_margin(
     worst_margin: *mut f64,
 ) -> ToppathCode {
     let f = "toppath_plan_worst_margin";
-    write_plan_value(f, problem, robot, worst_margin, "worst_margin", |p| {
-        p.worst_margin
-    })
+    write_plan_value(
+        f,
+        (problem, robot, Problem::current_plan),
+        worst_margin,
+        "worst_margin",
+        |p| p.worst_margin,
+    )
 }
 
 /// Evaluates robot `robot`'s current plan at time `t` (s, scenario clock, not before the
@@ -316,9 +314,13 @@ pub unsafe extern "C" fn toppath_replan_iterations(
     iterations: *mut usize,
 ) -> ToppathCode {
     let f = "toppath_replan_iterations";
-    write_replan_value(f, problem, robot, iterations, "iterations", |p| {
-        p.iterations
-    })
+    write_plan_value(
+        f,
+        (problem, robot, Problem::last_replan),
+        iterations,
+        "iterations",
+        |p| p.iterations,
+    )
 }
 
 /// Writes the wall time (s) of robot `robot`'s latest re-plan (the whole `toppath_replan`
@@ -335,7 +337,13 @@ pub unsafe extern "C" fn toppath_replan_seconds(
     seconds: *mut f64,
 ) -> ToppathCode {
     let f = "toppath_replan_seconds";
-    write_replan_value(f, problem, robot, seconds, "seconds", |p| p.seconds)
+    write_plan_value(
+        f,
+        (problem, robot, Problem::last_replan),
+        seconds,
+        "seconds",
+        |p| p.seconds,
+    )
 }
 
 /// The message of a re-plan: why it is unsafe, and why no motion to the end was found.

@@ -24,7 +24,8 @@ use super::start::{PriorMotion, StartTiming};
 
 /// A motion known before the rounds: what the coarse solve spent (a strategy of the fine solve's
 /// report) and, when it certified a motion (or a motion was given), the fine start from it.
-pub(crate) struct CoarseStart {
+#[derive(Default)]
+pub(crate) struct PriorStart {
     /// The coarse solve's report (`None` for a given motion, which took no solve).
     pub report: Option<StrategyReport>,
     pub start: Option<StartTiming>,
@@ -46,7 +47,7 @@ pub(crate) fn coarse_start(
     (scene, moving): (&CollisionScene, &CollisionScene),
     settings: &CollisionSettings,
     monitor: &mut dyn SolveMonitor,
-) -> Result<Option<CoarseStart>, CollisionError> {
+) -> Result<Option<PriorStart>, CollisionError> {
     let Some(intervals) = settings.coarse_grid else {
         return Ok(None);
     };
@@ -74,7 +75,7 @@ pub(crate) fn coarse_start(
         &solution,
     );
     if !solution.is_certified() {
-        return Ok(Some(CoarseStart {
+        return Ok(Some(PriorStart {
             report: Some(report),
             start: None,
             seed: Seed::default(),
@@ -87,7 +88,7 @@ pub(crate) fn coarse_start(
         &solution.timing,
         PriorMotion::CoarseGrid(intervals),
     )?;
-    Ok(Some(CoarseStart {
+    Ok(Some(PriorStart {
         report: Some(report),
         start: Some(start),
         seed: Seed::default(),

@@ -34,7 +34,7 @@ pub(crate) struct RoundsOutcome {
     /// Where the last round constrained each pair: `(pair, s)` of its nodes and interior
     /// points (pairs of the scene the rounds ran on).
     pub constrained: Vec<(usize, f64)>,
-    /// The last round's multipliers by name.
+    /// The certifying round's multipliers by name (`None` when no round certified).
     pub multipliers: Option<NamedMultipliers>,
 }
 
@@ -187,8 +187,6 @@ fn rounds(
             return Ok(outcome);
         }
         state.record_duals(&constraints, &nlp, &solution.x);
-        let multipliers = solution.multipliers.clone();
-        outcome.multipliers = Some(NamedMultipliers::of(&nlp.nlp, &multipliers));
         let times = check_times(&timing, &settings.free_space.check);
         let scan = scan_clearance(problem.model(), problem.path(), &timing, scene, &times)?;
         report.worst_margin = scan.worst_margin();
@@ -211,6 +209,8 @@ fn rounds(
         if !changed {
             outcome.status = CollisionStatus::Certified;
             outcome.message = String::new();
+            // Only a certified motion's multipliers serve a later solve (a re-plan's).
+            outcome.multipliers = Some(NamedMultipliers::of(&nlp.nlp, &solution.multipliers));
             return Ok(outcome);
         }
         // Rounds that make no progress end this start: the next one is tried instead.

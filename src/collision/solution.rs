@@ -112,7 +112,7 @@ pub struct CollisionSolution {
     /// when no solve produced it). Not in result.json.
     #[serde(skip)]
     pub constrained: Vec<ConstrainedPoint>,
-    /// The last round's multipliers by group name, for a neighbouring problem's warm start
+    /// The certifying round's multipliers by group name, for a neighbouring problem's warm start
     /// ([`super::WarmStart`]; `None` when no solve produced the motion). Not in result.json.
     #[serde(skip)]
     pub multipliers: Option<NamedMultipliers>,

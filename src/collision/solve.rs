@@ -23,7 +23,7 @@ use crate::topp::{check_times, FreeSpaceProblem, FreeSpaceSolution, Limits, Timi
 use super::at_rest::{split_at_rest, AtRestSplit};
 use super::certify::Certifier;
 use super::clearance::{scan_clearance, ClearanceScan};
-use super::coarse::{coarse_start, prior_start, CoarseStart};
+use super::coarse::{coarse_start, prior_start, PriorStart};
 use super::error::CollisionError;
 use super::intervals::CriticalRanges;
 use super::rounds::{RoundsOutcome, Seed};
@@ -206,7 +206,7 @@ fn algorithm_one(
     // Steps 4–7, from the given motion first, else from the certified motion of a coarse grid
     // on a fine one.
     let prior = match warm {
-        Some(warm) => Some(CoarseStart {
+        Some(warm) => Some(PriorStart {
             report: None,
             start: Some(prior_start(
                 problem,

@@ -13,7 +13,7 @@ use crate::topp::{FreeSpaceProblem, Timing};
 use super::barrier::blocking_barrier;
 use super::certify::Certifier;
 use super::clearance::{ClearanceEvaluator, ClearanceScan};
-use super::coarse::CoarseStart;
+use super::coarse::PriorStart;
 use super::error::CollisionError;
 use super::intervals::{collision_ranges, everywhere, CriticalRanges};
 use super::rounds::{solve_rounds, RoundsOutcome, Seed};
@@ -30,8 +30,9 @@ pub(crate) struct Answers<'c, 'a> {
     pub blocked: &'c dyn Fn(String) -> CollisionSolution,
 }
 
-/// Solves from the certified motion of the coarse grid first (when `coarse` has one,
-/// [`super::coarse`]), then from the start of every family of [`StartFamily::of`] in turn
+/// Solves from the motion known before the rounds first (`prior`: a given motion, or the
+/// certified motion of the coarse grid, [`super::coarse`]; when it is a given motion and its
+/// rounds certify, that is the answer), then from the start of every family of [`StartFamily::of`] in turn
 /// (after a certified motion or a clear start, only from a start shorter than it). When no family clears, the
 /// answer is `blocked(proof)` if the obstacles block every motion ([`blocking_barrier`] up to
 /// [`BARRIER_HORIZON`] times the free-space duration), else the rounds run from the slow start
@@ -52,10 +53,15 @@ pub(crate) fn solve_from_starts<'a>(
     problem: &FreeSpaceProblem,
     moving: &CollisionScene,
     settings: &CollisionSettings,
-    (free, free_scan, coarse): (&Timing, &ClearanceScan, Option<CoarseStart>),
+    (free, free_scan, prior): (&Timing, &ClearanceScan, Option<PriorStart>),
     answers: Answers<'_, 'a>,
     monitor: &mut dyn SolveMonitor,
 ) -> Result<CollisionSolution, CollisionError> {
+    let PriorStart {
+        report,
+        start: prior_start,
+        seed,
+    } = prior.unwrap_or_default();
     let mut attempts = Attempts {
         solver,
         problem,
@@ -65,22 +71,17 @@ pub(crate) fn solve_from_starts<'a>(
         certifier: answers.certifier,
         monitor,
         best: None,
-        strategies: Vec::new(),
+        strategies: report.into_iter().collect(),
         starts: Vec::new(),
-        seed: coarse
-            .as_ref()
-            .map_or_else(Seed::default, |c| c.seed.clone()),
+        seed,
     };
-    if let Some(coarse) = coarse {
-        attempts.strategies.extend(coarse.report);
-        if let Some(start) = coarse.start {
-            let given = start.prior == Some(PriorMotion::Given);
-            attempts.run(start)?;
-            if given && attempts.solve_certified() {
-                // A given motion (the previous plan of a re-plan) is close to the optimum:
-                // the rounds from it are the answer, without the other families' searches.
-                return attempts.finish();
-            }
+    if let Some(start) = prior_start {
+        let given = start.prior == Some(PriorMotion::Given);
+        attempts.run(start)?;
+        if given && attempts.solve_certified() {
+            // A given motion (the previous plan of a re-plan) is close to the optimum: the
+            // rounds from it are the answer, without the other families' searches.
+            return attempts.finish();
         }
     }
     for family in StartFamily::of(settings) {

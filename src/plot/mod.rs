@@ -8,6 +8,7 @@
 
 mod line_plot;
 mod scene;
+mod ticks;
 
 pub use line_plot::{grid_of_plots, LinePlot, Series};
 pub use plotters::style::RGBColor;

@@ -64,8 +64,14 @@ pub struct Replanner<'a> {
 enum ToEnd {
     /// A certified plan.
     Plan(Box<Plan>),
-    /// None, and why (for the stop's message); the iterations spent.
-    None { why: String, iterations: usize },
+    /// None, and why (for the stop's message); the iterations spent; whether Algorithm I ran
+    /// (then it already judged the previous plan's rest, its first start, and found it not
+    /// clear, or it had none to use).
+    None {
+        why: String,
+        iterations: usize,
+        solved: bool,
+    },
 }
 
 impl<'a> Replanner<'a> {
@@ -138,16 +144,22 @@ impl<'a> Replanner<'a> {
             Err(e) if unreachable_end(e) => ToEnd::None {
                 why: e.to_string(),
                 iterations: 0,
+                solved: false,
             },
             Err(e) => return Err(e.clone().into()),
         };
-        let (why, iterations) = match to_end {
+        let (why, iterations, solved) = match to_end {
             ToEnd::Plan(mut plan) => {
                 plan.seconds = started.elapsed().as_secs_f64();
                 return Ok(*plan);
             }
-            ToEnd::None { why, iterations } => (why, iterations),
+            ToEnd::None {
+                why,
+                iterations,
+                solved,
+            } => (why, iterations, solved),
         };
+        let previous = previous.filter(|_| !solved);
         if let Some(mut plan) = self.previous_if_clear(previous, &state, &segment, &local)? {
             plan.message = format!("the previous plan, still clear ({why})");
             plan.iterations = iterations;
@@ -178,8 +190,9 @@ impl<'a> Replanner<'a> {
 
     /// The rest of `previous` (a plan to the end that `state` lies on) when it keeps every
     /// clearance of the new prediction `local` on the fine time grid: still a certified motion
-    /// to the end (its limits were checked when it was planned), the answer when no new one was
-    /// found (within the budget, or on a rest of the path too short to plan on).
+    /// to the end (its limits were checked when it was planned), the answer where Algorithm I
+    /// could not run (a rest of the path too short to plan on). Where it ran, it started from
+    /// this motion and would have answered with it, were it clear.
     fn previous_if_clear(
         &self,
         previous: Option<&Plan>,
@@ -248,12 +261,14 @@ impl<'a> Replanner<'a> {
                 return Ok(ToEnd::None {
                     why: format!("the free-space problem ended {:?}", free.status),
                     iterations: 0,
+                    solved: false,
                 })
             }
             Err(e) if unreachable_end(&e) => {
                 return Ok(ToEnd::None {
                     why: e.to_string(),
                     iterations: 0,
+                    solved: false,
                 })
             }
             Err(e) => return Err(e.into()),
@@ -292,6 +307,7 @@ impl<'a> Replanner<'a> {
                     solution.status, solution.message
                 ),
                 iterations: solution.iterations,
+                solved: true,
             });
         }
         Ok(ToEnd::Plan(Box::new(Plan {

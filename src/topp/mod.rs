@@ -26,6 +26,7 @@
 //! analysis ([`reachability`], no external solver), and the SOCP of Verscheure et al. with
 //! Clarabel ([`socp`]).
 
+mod braking;
 mod check;
 mod error;
 mod feasibility;
@@ -45,6 +46,7 @@ mod solution;
 mod trajectory;
 pub mod transcription;
 
+pub use braking::{braking_profile, BrakingInfeasible};
 pub use check::{check_times, check_trajectory, CheckReport, CheckSettings, WorstSample};
 pub use error::ToppError;
 pub use feasibility::{check_admissible, start_profile};
@@ -53,9 +55,7 @@ pub use grid::Grid;
 pub use limits::{CartesianSpeedLimit, Limits};
 pub use lowering::lower_limits;
 pub use problem::FreeSpaceProblem;
-pub use reachability::{
-    braking_profile, reachability_profile, BrakingInfeasible, GreedyOptimality, ReachabilityProfile,
-};
+pub use reachability::{reachability_profile, GreedyOptimality, ReachabilityProfile};
 pub use rows::{IntervalRow, LimitKind, LoweredLimits};
 pub use samples::{PathSamples, PointSample};
 pub use sampling::sample_path;

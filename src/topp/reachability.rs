@@ -77,9 +77,9 @@ use super::solution::{BackendOutcome, FreeSpaceSolution};
 use crate::nlp::{Multipliers, SolveStatus, SolveTiming};
 
 /// Relative tolerance of the geometric tests (a vertex within it of a half-plane is inside).
-const TOL: f64 = 1e-12;
+pub(super) const TOL: f64 = 1e-12;
 /// A half-plane whose normalised `y` coefficient is below this bounds `x` only.
-const NY_EPS: f64 = 1e-13;
+pub(super) const NY_EPS: f64 = 1e-13;
 /// Largest slope magnitude still read as "flat" by the optimality certificate.
 const SLOPE_TOL: f64 = 1e-9;
 /// Relative distance within which a bound counts as active in the certificate.
@@ -116,10 +116,10 @@ pub struct ReachabilityProfile {
 
 /// `nx x + ny y ≤ r` in `(x, y) = (b_k, b_{k+1})`, normalised to `max(|nx|, |ny|) = 1`.
 #[derive(Debug, Clone, Copy)]
-struct Plane {
-    nx: f64,
-    ny: f64,
-    r: f64,
+pub(super) struct Plane {
+    pub(super) nx: f64,
+    pub(super) ny: f64,
+    pub(super) r: f64,
 }
 
 impl Plane {
@@ -131,23 +131,23 @@ impl Plane {
             r: r / scale,
         })
     }
-    fn excess(&self, (x, y): (f64, f64)) -> f64 {
+    pub(super) fn excess(&self, (x, y): (f64, f64)) -> f64 {
         self.nx * x + self.ny * y - self.r
     }
-    fn tol(&self, (x, y): (f64, f64)) -> f64 {
+    pub(super) fn tol(&self, (x, y): (f64, f64)) -> f64 {
         TOL * (1.0 + self.r.abs() + (self.nx * x).abs() + (self.ny * y).abs())
     }
 }
 
 /// The half-planes of every interval, stored flat: interval `k` owns
 /// `planes[offsets[k]..offsets[k + 1]]`.
-struct StagePlanes {
+pub(super) struct StagePlanes {
     planes: Vec<Plane>,
     offsets: Vec<usize>,
 }
 
 impl StagePlanes {
-    fn new(grid: &Grid, lowered: &LoweredLimits) -> Self {
+    pub(super) fn new(grid: &Grid, lowered: &LoweredLimits) -> Self {
         let n = grid.intervals();
         // Two half-planes per row at most; counting sort by interval (rows of
         // `lower_limits` are already in interval order, a user's need not be).
@@ -185,7 +185,7 @@ impl StagePlanes {
         Self { planes, offsets }
     }
 
-    fn stage(&self, k: usize) -> &[Plane] {
+    pub(super) fn stage(&self, k: usize) -> &[Plane] {
         &self.planes[self.offsets[k]..self.offsets[k + 1]]
     }
 }
@@ -379,72 +379,6 @@ pub fn reachability_profile(
     })
 }
 
-/// Where the hardest braking of [`braking_profile`] cannot go on.
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
-pub struct BrakingInfeasible {
-    /// The node at which no admissible next speed exists.
-    pub node: usize,
-    /// Its path parameter.
-    pub s: f64,
-    /// `b` there (1/s²).
-    pub b: f64,
-}
-
-/// The hardest braking along the grid from `b_start = ṡ₀²` at `s_0`: at every node the smallest
-/// admissible `b_{k+1}` of interval `k`'s rows and node bounds (the same discretisation as
-/// [`reachability_profile`]: `a_k` constant per interval, every limit at both ends and the
-/// midpoint), until `b_{k+1} = 0` is admissible: the robot is at rest at node `k + 1`.
-///
-/// With `x = b_k` fixed every half-plane of `P_k` bounds `y = b_{k+1}`, so the smallest
-/// admissible `y` is a maximum over the rows (`L_k(x)`, convex and piecewise linear). Where every
-/// `L_k` is nondecreasing (true for torque and acceleration rows on fine grids, as for the
-/// forward pass of [`reachability_profile`]), the greedy profile lies below every other
-/// admissible one node by node, so it stops at the first node any braking can.
-///
-/// Returns `b` at nodes `0 ..= stop` (the last one 0), or where no admissible next speed
-/// exists ([`BrakingInfeasible`]: `b_start` above what the limits can brake from, or the end of
-/// the grid reached still moving).
-pub fn braking_profile(
-    grid: &Grid,
-    lowered: &LoweredLimits,
-    b_start: f64,
-) -> Result<Vec<f64>, BrakingInfeasible> {
-    let n = grid.intervals();
-    let stages = StagePlanes::new(grid, lowered);
-    let mut b = vec![b_start.max(0.0)];
-    let infeasible = |k: usize, x: f64| BrakingInfeasible {
-        node: k,
-        s: grid.nodes()[k],
-        b: x,
-    };
-    for k in 0..n {
-        let x = b[k];
-        if x == 0.0 {
-            return Ok(b);
-        }
-        let cap = lowered.b_max[k + 1];
-        let (mut y_lo, mut y_hi) = (0.0_f64, if cap.is_finite() { cap } else { f64::INFINITY });
-        for h in stages.stage(k) {
-            let bound = (h.r - h.nx * x) / h.ny;
-            if h.ny > NY_EPS {
-                y_hi = y_hi.min(bound);
-            } else if h.ny < -NY_EPS {
-                y_lo = y_lo.max(bound);
-            } else if h.excess((x, 0.0)) > h.tol((x, 0.0)) {
-                return Err(infeasible(k, x));
-            }
-        }
-        if y_lo > y_hi + TOL * (1.0 + y_hi.abs()) {
-            return Err(infeasible(k, x));
-        }
-        b.push(y_lo.min(y_hi).max(0.0));
-    }
-    if b[n] > 0.0 {
-        return Err(infeasible(n, b[n]));
-    }
-    Ok(b)
-}
-
 /// Solves `problem` by reachability analysis ([`reachability_profile`]), for
 /// [`super::FreeSpaceBackend::Reachability`].
 ///
@@ -483,12 +417,17 @@ pub(crate) fn solve_by_reachability(
 }
 
 #[cfg(test)]
-mod tests {
+pub(super) mod tests {
     use super::*;
     use crate::topp::rows::{IntervalRow, LimitKind};
 
     /// |a| ≤ a_max on every interval (at the midpoint), b ≤ b_max at the nodes.
-    fn double_integrator(n: usize, a_max: f64, b_max: f64) -> (Grid, LoweredLimits) {
+    /// `|s̈| ≤ a_max` on `n` uniform intervals, `b ≤ b_max` at every node.
+    pub(in crate::topp) fn double_integrator(
+        n: usize,
+        a_max: f64,
+        b_max: f64,
+    ) -> (Grid, LoweredLimits) {
         let grid = Grid::uniform(n).unwrap();
         let rows = (0..n)
             .map(|k| IntervalRow {
@@ -529,24 +468,6 @@ mod tests {
         }
         let timing = crate::topp::Timing::new(&grid, &p.b).unwrap();
         assert!((timing.duration() - 2.0).abs() < 1e-12);
-    }
-
-    #[test]
-    fn the_hardest_braking_of_a_double_integrator_stops_at_b0_over_2a() {
-        // |s̈| ≤ 1 from b_0 = 0.5: b = 0.5 − 2 s, at rest at s = 0.25 (a node of the grid).
-        let (grid, lowered) = double_integrator(100, 1.0, 10.0);
-        let b = braking_profile(&grid, &lowered, 0.5).unwrap();
-        assert_eq!(b.len(), 26);
-        for (k, &bk) in b.iter().enumerate() {
-            let exact = (0.5 - 2.0 * grid.nodes()[k]).max(0.0);
-            assert!((bk - exact).abs() < 1e-12, "b[{k}] = {bk}");
-        }
-        // Too fast to stop before the end of the path.
-        let at = braking_profile(&grid, &lowered, 3.0).unwrap_err();
-        assert_eq!(at.node, 100);
-        // Above the node bound: no admissible speed after the first node.
-        let (grid, lowered) = double_integrator(10, 1.0, 0.1);
-        assert_eq!(braking_profile(&grid, &lowered, 1.0).unwrap_err().node, 0);
     }
 
     #[test]

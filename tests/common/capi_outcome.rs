@@ -4,7 +4,8 @@
 //! the same bits (compared through `to_bits`, so `NaN`s and signed zeros count too).
 //!
 //! Used by `tests/capi_threads.rs` and `examples/bench_threads.rs` (through `#[path]`): one
-//! definition of "the same result" for the test and the benchmark.
+//! definition of "the same result" for the test and the benchmark; `tests/capi_replan.rs` takes
+//! its handle and last error.
 
 #![allow(dead_code)] // each user takes part of it
 
@@ -27,8 +28,8 @@ pub const RATE_HZ: f64 = 1000.0;
 /// only to within an ulp.
 pub const WALL_TIME_FIELDS: [&str; 2] = ["total_seconds", "solve_seconds"];
 
-/// A handle that frees itself.
-pub struct Handle(*mut ToppathProblem);
+/// A handle that frees itself (`.0` is the raw handle for the C calls).
+pub struct Handle(pub *mut ToppathProblem);
 
 // SAFETY: the C API allows moving a handle to another thread (not sharing it: `Handle` is not
 // `Sync`, and every method takes `&mut self` or `&self` on the owning thread).
