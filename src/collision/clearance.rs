@@ -1,6 +1,8 @@
 //! Clearances between robot parts and obstacle parts along a timed motion, measured with
 //! parry's GJK distance at given times (the certification of Algorithm I step 5).
 
+use std::cell::OnceCell;
+
 use crate::algorithm::RobotData;
 use crate::geometry::distance;
 use crate::path::{GeometricPath, PathPoint};
@@ -271,8 +273,83 @@ pub(crate) fn keeps_clear(
     scene: &CollisionScene,
     times: &[f64],
 ) -> Result<bool, CollisionError> {
-    let mut scanner = Scanner::new(model, path, timing, scene, times, Goal::FirstShortfall);
+    let goal = Goal::FirstShortfall { tolerance: 0.0 };
+    let mut scanner = Scanner::new(model, path, timing, scene, times, goal);
     Ok(scanner.run()? == Outcome::Complete)
+}
+
+/// The clearance scan of one motion on the fine time grid, measured only when a step asks
+/// for it: Algorithm I scans the free-space motion to decide whether it is the answer, and only
+/// some start families need where it falls short (a re-plan's given start often certifies
+/// first, and then nobody does).
+pub(crate) struct LazyScan<'a> {
+    model: &'a RobotModel,
+    path: &'a dyn GeometricPath,
+    timing: &'a Timing,
+    scene: &'a CollisionScene,
+    times: Vec<f64>,
+    scan: OnceCell<ClearanceScan>,
+}
+
+impl<'a> LazyScan<'a> {
+    /// The scan of `timing` against `scene` at `times` (s, ascending), not yet measured.
+    pub fn new(
+        model: &'a RobotModel,
+        path: &'a dyn GeometricPath,
+        timing: &'a Timing,
+        scene: &'a CollisionScene,
+        times: Vec<f64>,
+    ) -> Self {
+        Self {
+            model,
+            path,
+            timing,
+            scene,
+            times,
+            scan: OnceCell::new(),
+        }
+    }
+
+    /// The motion scanned.
+    pub fn timing(&self) -> &'a Timing {
+        self.timing
+    }
+
+    /// The whole scan ([`scan_clearance`]), measured on the first call.
+    ///
+    /// # Errors
+    /// As [`ClearanceEvaluator::place_at`].
+    pub fn get(&self) -> Result<&ClearanceScan, CollisionError> {
+        if let Some(scan) = self.scan.get() {
+            return Ok(scan);
+        }
+        let scan = scan_clearance(self.model, self.path, self.timing, self.scene, &self.times)?;
+        Ok(self.scan.get_or_init(|| scan))
+    }
+
+    /// Whether every pair stays at least `ε − tolerance` away (m) at every time: from the scan
+    /// when it was measured, else by a scan that stops at the first shortfall.
+    ///
+    /// # Errors
+    /// As [`ClearanceEvaluator::place_at`].
+    pub fn clears_within(&self, tolerance: f64) -> Result<bool, CollisionError> {
+        if let Some(scan) = self.scan.get() {
+            return Ok(scan
+                .pairs
+                .iter()
+                .all(|p| p.min_distance >= p.eps - tolerance));
+        }
+        let goal = Goal::FirstShortfall { tolerance };
+        let mut scanner = Scanner::new(
+            self.model,
+            self.path,
+            self.timing,
+            self.scene,
+            &self.times,
+            goal,
+        );
+        Ok(scanner.run()? == Outcome::Complete)
+    }
 }
 
 /// What a scan is for.
@@ -280,8 +357,9 @@ pub(crate) fn keeps_clear(
 enum Goal {
     /// Every pair's smallest distance (and the per-interval values below `ε`).
     Minimum,
-    /// Only whether every pair keeps its `ε`: the scan stops at the first shortfall.
-    FirstShortfall,
+    /// Only whether every pair stays at least `ε − tolerance` away (m): the scan stops at the
+    /// first shortfall.
+    FirstShortfall { tolerance: f64 },
 }
 
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -349,8 +427,11 @@ impl<'a> Scanner<'a> {
         }
     }
 
-    /// The coarse pass, then the others in time order.
+    /// The coarse pass, then the others in time order (nothing to measure without pairs).
     fn run(&mut self) -> Result<Outcome, CollisionError> {
+        if self.scene.pairs().is_empty() {
+            return Ok(Outcome::Complete);
+        }
         let every_pair: Vec<usize> = (0..self.scene.pairs().len()).collect();
         let mut coarse: Vec<Vec<Measured>> = Vec::new();
         for j in (0..self.times.len()).step_by(COARSE_STRIDE) {
@@ -406,7 +487,7 @@ impl<'a> Scanner<'a> {
             }
             let threshold = match self.goal {
                 Goal::Minimum => self.scan.pairs[i].min_distance.max(p.eps),
-                Goal::FirstShortfall => p.eps,
+                Goal::FirstShortfall { tolerance } => p.eps - tolerance,
             };
             // A NaN bound (an unbounded joint radius) proves nothing: measured.
             let proven = bound > threshold + BOUND_SLACK;
@@ -432,8 +513,10 @@ impl<'a> Scanner<'a> {
             let p = &self.scene.pairs()[i];
             let obstacle = self.scene.obstacles()[p.obstacle].pose_at(state.t);
             let d = self.evaluator.pair_distance_to(i, &obstacle);
-            if self.goal == Goal::FirstShortfall && d < p.eps {
-                return Ok(None);
+            if let Goal::FirstShortfall { tolerance } = self.goal {
+                if d < p.eps - tolerance {
+                    return Ok(None);
+                }
             }
             self.record(i, d, &state);
             measured.push(Measured {

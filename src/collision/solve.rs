@@ -22,7 +22,7 @@ use crate::topp::{check_times, FreeSpaceProblem, FreeSpaceSolution, Limits, Timi
 
 use super::at_rest::{split_at_rest, AtRestSplit};
 use super::certify::Certifier;
-use super::clearance::{scan_clearance, ClearanceScan};
+use super::clearance::LazyScan;
 use super::coarse::{coarse_start, prior_start, PriorStart};
 use super::error::CollisionError;
 use super::intervals::CriticalRanges;
@@ -192,13 +192,7 @@ fn algorithm_one(
     // where they fail, the place of the pause family's start).
     let free_start = StartTiming::free_space(&free.timing);
     let times = check_times(&free.timing, &settings.free_space.check);
-    let free_scan = scan_clearance(
-        problem.model(),
-        problem.path(),
-        &free.timing,
-        moving,
-        &times,
-    )?;
+    let free_scan = LazyScan::new(problem.model(), problem.path(), &free.timing, moving, times);
     let free_certifier = certifier(&free_start, unsearched(moving));
     if let Some(answer) = free_space_answer(&free_certifier, &split, &free_scan)? {
         return Ok(answer);
@@ -235,7 +229,7 @@ fn algorithm_one(
         problem,
         moving,
         settings,
-        (&free.timing, &free_scan, prior),
+        (&free_scan, prior),
         Answers {
             certifier: &certifier,
             blocked: &|proof| {
@@ -309,14 +303,19 @@ fn unsearched(scene: &CollisionScene) -> Vec<CriticalRanges> {
 /// Step 3: the free-space motion is the answer when it keeps every clearance: every obstacle
 /// is at rest (and clear), or the moving ones never come close. It is optimal for (13) when
 /// γ_E = 0: the time-optimal profile reaches every s as early as possible, so it minimises T
-/// and T_cum together; with an energy term the solve is still needed.
+/// and T_cum together; with an energy term the solve is still needed. Where a moving pair falls
+/// short, the scan stops there (the whole scan is left to the start families that need it).
 fn free_space_answer(
     certifier: &Certifier,
     split: &AtRestSplit,
-    moving_scan: &ClearanceScan,
+    moving_scan: &LazyScan,
 ) -> Result<Option<CollisionSolution>, CollisionError> {
     let all_at_rest = split.moving.is_empty();
     if !(all_at_rest || certifier.settings.gamma_e == 0.0) {
+        return Ok(None);
+    }
+    let tolerance = certifier.settings.clearance_tolerance;
+    if !(all_at_rest || moving_scan.clears_within(tolerance)?) {
         return Ok(None);
     }
     let free = certifier.free;
@@ -324,7 +323,7 @@ fn free_space_answer(
         status: CollisionStatus::Certified,
         message: String::new(),
         timing: free.timing.clone(),
-        scan: Some(moving_scan.clone()),
+        scan: Some(moving_scan.get()?.clone()),
         iterations: 0,
         solve_seconds: 0.0,
         rounds: Vec::new(),
@@ -332,7 +331,6 @@ fn free_space_answer(
         multipliers: None,
     };
     let candidate = certifier.certify(outcome, Some(&free.check))?;
-    let tolerance = certifier.settings.clearance_tolerance;
     let clear = candidate
         .clearances
         .iter()

@@ -6,7 +6,7 @@ use crate::topp::{
     check_times, reachability_profile, CheckSettings, FreeSpaceProblem, Grid, LoweredLimits, Timing,
 };
 
-use super::clearance::{keeps_clear, scan_clearance, ClearanceScan};
+use super::clearance::{keeps_clear, scan_clearance, ClearanceScan, LazyScan};
 use super::error::CollisionError;
 use super::scene::CollisionScene;
 use super::settings::{CollisionSettings, CollisionStart};
@@ -114,15 +114,16 @@ impl StartFamily {
     /// The start of this family for the moving pairs of `scene`, when it has one shorter than
     /// `max_duration` (s): `None` when the family does not clear (or only later), and for the
     /// slowdown and the delay when the problem starts moving (`ṡ₀ > 0`). `free_scan` is the
-    /// clearance scan of `free` against `scene` on the fine grid.
+    /// clearance scan of the free-space motion against `scene` on the fine grid.
     pub fn start(
         self,
         problem: &FreeSpaceProblem,
         scene: &CollisionScene,
-        (free, free_scan): (&Timing, &ClearanceScan),
+        free_scan: &LazyScan,
         settings: &CollisionSettings,
         max_duration: f64,
     ) -> Result<Option<StartTiming>, CollisionError> {
+        let free = free_scan.timing();
         let (model, path) = (problem.model(), problem.path());
         let check = &settings.free_space.check;
         if problem.start_speed() > 0.0 && matches!(self, StartFamily::Slowdown | StartFamily::Delay)
@@ -156,7 +157,7 @@ impl StartFamily {
                     )
                 }
                 StartFamily::Pause => {
-                    let first = first_shortfall_interval(free_scan);
+                    let first = first_shortfall_interval(free_scan.get()?);
                     pause_before(problem, scene, free, check, first, max_duration)?.map(
                         |(timing, pause)| StartTiming {
                             timing,

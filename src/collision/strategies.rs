@@ -12,7 +12,7 @@ use crate::topp::{FreeSpaceProblem, Timing};
 
 use super::barrier::blocking_barrier;
 use super::certify::Certifier;
-use super::clearance::{ClearanceEvaluator, ClearanceScan};
+use super::clearance::{ClearanceEvaluator, LazyScan};
 use super::coarse::PriorStart;
 use super::error::CollisionError;
 use super::intervals::{collision_ranges, everywhere, CriticalRanges};
@@ -53,10 +53,11 @@ pub(crate) fn solve_from_starts<'a>(
     problem: &FreeSpaceProblem,
     moving: &CollisionScene,
     settings: &CollisionSettings,
-    (free, free_scan, prior): (&Timing, &ClearanceScan, Option<PriorStart>),
+    (free_scan, prior): (&LazyScan, Option<PriorStart>),
     answers: Answers<'_, 'a>,
     monitor: &mut dyn SolveMonitor,
 ) -> Result<CollisionSolution, CollisionError> {
+    let free = free_scan.timing();
     let PriorStart {
         report,
         start: prior_start,
@@ -90,7 +91,7 @@ pub(crate) fn solve_from_starts<'a>(
             return attempts.finish();
         }
         let limit = attempts.limit();
-        if let Some(start) = family.start(problem, moving, (free, free_scan), settings, limit)? {
+        if let Some(start) = family.start(problem, moving, free_scan, settings, limit)? {
             attempts.run(start)?;
         }
     }
@@ -100,18 +101,13 @@ pub(crate) fn solve_from_starts<'a>(
         if let Some(proof) = blocking_barrier(problem, moving, settings, horizon)? {
             return Ok((answers.blocked)(proof));
         }
-        let slowed = StartFamily::Slowed.start(
-            problem,
-            moving,
-            (free, free_scan),
-            settings,
-            f64::INFINITY,
-        )?;
+        let slowed =
+            StartFamily::Slowed.start(problem, moving, free_scan, settings, f64::INFINITY)?;
         attempts.run(slowed.expect("the slow start has no duration limit"))?;
     }
     if !attempts.solve_certified()
         && !attempts.monitor.stop_requested()
-        && passes_first(problem, moving, free, free_scan)?
+        && passes_first(problem, moving, free_scan)?
     {
         attempts.run(StartTiming::free_space(free))?;
     }
@@ -249,10 +245,11 @@ impl Attempts<'_, '_> {
 fn passes_first(
     problem: &FreeSpaceProblem,
     moving: &CollisionScene,
-    free: &Timing,
-    free_scan: &ClearanceScan,
+    free_scan: &LazyScan,
 ) -> Result<bool, CollisionError> {
+    let free = free_scan.timing();
     let worst = free_scan
+        .get()?
         .pairs
         .iter()
         .filter(|p| p.min_distance < p.eps)

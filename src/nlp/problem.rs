@@ -10,7 +10,7 @@
 //!
 //! where every row of `g` is an output of one constraint block or one linear row.
 
-use std::collections::{BTreeMap, BTreeSet};
+use std::collections::BTreeSet;
 
 use super::block::{Block, ErasedBlock};
 use super::error::NlpBuildError;
@@ -262,56 +262,54 @@ impl NlpBuilder {
         } = self;
         let n = var_init.len();
 
-        // Patterns, sorted by (row, col), duplicates merged into one slot.
-        let mut jac_keys = BTreeSet::new();
-        let mut hess_keys = BTreeSet::new();
+        // Patterns, sorted by (row, col), duplicates merged into one slot; a slot is found by
+        // binary search in the sorted keys.
+        let mut jac_keys = Vec::new();
+        let mut hess_keys = Vec::new();
         for entry in &blocks {
             if let Target::Constraints { first_row } = entry.target {
                 for o in 0..entry.block.num_outputs() {
-                    for &v in &entry.vars {
-                        jac_keys.insert((first_row + o, v));
-                    }
+                    jac_keys.extend(entry.vars.iter().map(|&v| (first_row + o, v)));
                 }
             }
-            for &(i, j) in &entry.pairs {
-                hess_keys.insert(global_pair(&entry.vars, i, j));
-            }
+            hess_keys.extend(
+                entry
+                    .pairs
+                    .iter()
+                    .map(|&(i, j)| global_pair(&entry.vars, i, j)),
+            );
         }
         for row in &linear_rows {
-            for &(v, _) in &row.terms {
-                jac_keys.insert((row.row, v));
-            }
+            jac_keys.extend(row.terms.iter().map(|&(v, _)| (row.row, v)));
         }
-        let jac_index: BTreeMap<(usize, usize), usize> = jac_keys
-            .iter()
-            .enumerate()
-            .map(|(slot, &key)| (key, slot))
-            .collect();
-        let hess_index: BTreeMap<(usize, usize), usize> = hess_keys
-            .iter()
-            .enumerate()
-            .map(|(slot, &key)| (key, slot))
-            .collect();
+        for keys in [&mut jac_keys, &mut hess_keys] {
+            keys.sort_unstable();
+            keys.dedup();
+        }
+        let slot = |keys: &[(usize, usize)], key: (usize, usize)| {
+            keys.binary_search(&key)
+                .expect("every key was collected above")
+        };
 
         for entry in &mut blocks {
             if let Target::Constraints { first_row } = entry.target {
                 let n_out = entry.block.num_outputs();
                 entry.jac_slots = (0..n_out)
                     .flat_map(|o| entry.vars.iter().map(move |&v| (first_row + o, v)))
-                    .map(|key| jac_index[&key])
+                    .map(|key| slot(&jac_keys, key))
                     .collect();
             }
             entry.hess_slots = entry
                 .pairs
                 .iter()
-                .map(|&(i, j)| hess_index[&global_pair(&entry.vars, i, j)])
+                .map(|&(i, j)| slot(&hess_keys, global_pair(&entry.vars, i, j)))
                 .collect();
         }
 
-        let mut jac_constant = vec![0.0; jac_index.len()];
+        let mut jac_constant = vec![0.0; jac_keys.len()];
         for row in &linear_rows {
             for &(v, coef) in &row.terms {
-                jac_constant[jac_index[&(row.row, v)]] += coef;
+                jac_constant[slot(&jac_keys, (row.row, v))] += coef;
             }
         }
         let mut grad_constant = vec![0.0; n];
