@@ -2,14 +2,19 @@
 //! and path, and a box whose true motion differs from what the robot first believes.
 //!
 //! `cargo run --release --example online_box -- [--scenario conveyor|stop] [--solver
-//! native|ipopt|both] [--budget MS] [--warm-start off|PUSH] [--out DIR] [--json PATH]`
+//! native|ipopt|both] [--budget MS] [--warm-start off|PUSH] [--carry-intervals on|off] [--out DIR]
+//! [--json PATH]`
+//!
+//! `--carry-intervals on` keeps the previous plan's collision intervals where they still apply
+//! ([`toppath::replan::intervals`]; off by default, as the re-planner's default).
 //!
 //! - `conveyor` (default): the box really moves at 0.65 m/s, the first estimate says 0.5 m/s.
 //!   It starts at x = 0.05 m, 0.15 m upstream of Table I's start: with Table I's start the
 //!   robot waits for the box and a faster box is never in its way (the plan of the first
 //!   estimate keeps 0.160 m from it), while from x = 0.05 m the first estimate's plan is the
 //!   free-space motion, which passes in front of a 0.5 m/s box and into the true one.
-//! - `stop`: the same box stops for 1.5 s at x = 0.18 m (in the robot's way) and then moves on.
+//! - `stop`: the same box stops for 1.5 s with its centre at x = 0.5 m (in the robot's way) and
+//!   then moves on.
 //!
 //! The loop, at 20 Hz (cycle Δ = 50 ms): the box's position is measured with 5 mm Gaussian
 //! noise per axis (seeded); a constant-velocity estimator ([`ConstantVelocityEstimator`]:
@@ -96,20 +101,23 @@ struct Args {
     budget: f64,
     /// The solvers to run, by name (`--solver both`: native, then Ipopt).
     backends: Vec<(String, CollisionBackend)>,
+    /// [`ReplanSettings::carry_intervals`].
+    carry_intervals: bool,
     out: String,
     json: Option<String>,
 }
 
 fn parse_args() -> Result<Args, String> {
     let usage = "online_box [--scenario conveyor|stop] [--solver native|ipopt|both] [--budget MS] \
-                 [--warm-start off|PUSH] [--out DIR] [--json PATH]";
-    let [scenario, solver, budget, warm, out, json] = support::parse_flags(
+                 [--warm-start off|PUSH] [--carry-intervals on|off] [--out DIR] [--json PATH]";
+    let [scenario, solver, budget, warm, carry, out, json] = support::parse_flags(
         usage,
         &[
             "--scenario",
             "--solver",
             "--budget",
             "--warm-start",
+            "--carry-intervals",
             "--out",
             "--json",
         ],
@@ -151,10 +159,16 @@ fn parse_args() -> Result<Args, String> {
         "both" => vec![native, ipopt],
         other => return Err(format!("--solver: '{other}' is not native, ipopt or both")),
     };
+    let carry_intervals = match carry.as_deref() {
+        None | Some("off") => false,
+        Some("on") => true,
+        Some(other) => return Err(format!("--carry-intervals: '{other}' is not on or off")),
+    };
     Ok(Args {
         scenario,
         budget,
         backends,
+        carry_intervals,
         out: out.unwrap_or_else(|| "out".to_string()),
         json,
     })
@@ -317,15 +331,16 @@ struct Run {
     all_replanned_or_stopping: bool,
 }
 
-/// The closed loop with `backend` under `budget` (s).
+/// The closed loop with `backend` under `budget` (s), carrying the intervals or not.
 fn simulate(
     setup: &Setup,
     backend: &CollisionBackend,
-    budget: f64,
+    (budget, carry_intervals): (f64, bool),
     verbose: bool,
 ) -> Result<Run, String> {
     let mut settings = ReplanSettings {
         budget_seconds: budget,
+        carry_intervals,
         ..ReplanSettings::default()
     };
     settings.collision.backend = backend.clone();
@@ -475,7 +490,8 @@ fn run() -> Result<ExitCode, String> {
     let eps = box_conveyor::EPS;
     let mut runs = Vec::new();
     for (name, backend) in &args.backends {
-        let run = simulate(&setup, backend, args.budget, args.backends.len() == 1)?;
+        let options = (args.budget, args.carry_intervals);
+        let run = simulate(&setup, backend, options, args.backends.len() == 1)?;
         let summary = summarise(&setup, &run)?;
         runs.push((name.clone(), run, summary));
     }

@@ -44,6 +44,7 @@ fn offline_plan(model: &RobotModel, limits: &Limits, scene: &CollisionScene) -> 
         message: String::new(),
         constrained: solution.constrained.clone(),
         multipliers: solution.multipliers.clone(),
+        intervals: Vec::new(),
     }
 }
 
@@ -453,4 +454,46 @@ fn the_previous_plans_multipliers_warm_start_the_native_solver() {
         a.end_time(),
         b.end_time()
     );
+}
+
+#[test]
+fn the_previous_intervals_are_kept_where_they_still_apply() {
+    let (model, limits, scene) = setup();
+    let path = box_conveyor::path();
+    let settings = ReplanSettings {
+        carry_intervals: true,
+        ..ReplanSettings::default()
+    };
+    let replanner = Replanner::new(&model, &path, &limits, settings).unwrap();
+    let first = replanner
+        .replan(ExecutedState::at_rest(0.0, 0.0), &scene, None)
+        .unwrap();
+    assert_eq!(first.status, ReplanStatus::Replanned, "{}", first.message);
+    let searched = first.intervals[0]
+        .as_ref()
+        .expect("the box's pair was searched");
+    assert!(!searched.ranges.is_empty());
+    // Early enough that the rest of the path needs a collision solve.
+    let t0 = 0.1 * first.end_time();
+    let at = first.state_at(t0);
+    let state = ExecutedState {
+        t: t0,
+        s: at.s,
+        sdot: at.sdot,
+    };
+    // The same prediction: the ranges still apply and are carried as they were searched.
+    let same = replanner.replan(state, &scene, Some(&first)).unwrap();
+    assert_eq!(same.status, ReplanStatus::Replanned, "{}", same.message);
+    assert!(same.iterations > 0, "the rest needs a collision solve");
+    assert_eq!(same.intervals, first.intervals);
+    assert!(same.worst_margin >= -1e-4);
+    // The box 0.05 m further on (more than half the search's 0.05 m margin): searched again,
+    // against the new prediction.
+    let moved = scene.shifted(0.05 / box_conveyor::BOX_VELOCITY[0]);
+    let again = replanner.replan(state, &moved, Some(&first)).unwrap();
+    assert_eq!(again.status, ReplanStatus::Replanned, "{}", again.message);
+    let record = again.intervals[0].as_ref().expect("searched again");
+    assert_eq!(&record.obstacle, moved.obstacles()[0].motion());
+    assert_ne!(&record.obstacle, &searched.obstacle);
+    assert!(again.worst_margin >= -1e-4);
 }

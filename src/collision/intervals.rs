@@ -64,6 +64,21 @@ pub fn collision_ranges(
     free: &Timing,
     start: &Timing,
 ) -> Result<Vec<CriticalRanges>, CollisionError> {
+    let known = vec![None; scene.pairs().len()];
+    collision_ranges_except(model, path, scene, settings, (free, start), &known)
+}
+
+/// [`collision_ranges`] for the pairs whose ranges are not `known` (one entry per pair of
+/// `scene`; a known pair keeps its ranges and is not searched, e.g. a re-plan's pair whose
+/// previous ranges still apply).
+pub(crate) fn collision_ranges_except(
+    model: &RobotModel,
+    path: &dyn GeometricPath,
+    scene: &CollisionScene,
+    settings: &CollisionSettings,
+    (free, start): (&Timing, &Timing),
+    known: &[Option<CriticalRanges>],
+) -> Result<Vec<CriticalRanges>, CollisionError> {
     let intervals = settings.coarse_intervals.max(1);
     let coarse: Vec<f64> = (0..=intervals)
         .map(|j| j as f64 / intervals as f64)
@@ -76,14 +91,21 @@ pub fn collision_ranges(
         };
         scene.pairs().len()
     ];
+    let searched: Vec<usize> = (0..scene.pairs().len())
+        .filter(|&i| known.get(i).is_none_or(Option::is_none))
+        .collect();
     let mut evaluator = ClearanceEvaluator::new(model, path, scene);
     let pad = SWEEP_PAD * start.duration().max(free.duration());
     for (j, &s) in coarse.iter().enumerate() {
+        if searched.is_empty() {
+            break;
+        }
         evaluator.place_at(s)?;
         let (t_free, t_start) = (free.time_at_s(s), start.time_at_s(s));
         let earliest = (t_free.min(t_start) - pad).max(0.0);
         let latest = t_free.max(t_start) + pad;
-        for (i, p) in scene.pairs().iter().enumerate() {
+        for &i in &searched {
+            let p = &scene.pairs()[i];
             let at_rest = scene.obstacles()[p.obstacle].motion().rest_pose().is_some();
             let samples = if at_rest { 0 } else { SWEEP_SAMPLES };
             let closest = (0..=samples)
@@ -106,6 +128,11 @@ pub fn collision_ranges(
                     _ => pair.ranges.push((lo, hi)),
                 }
             }
+        }
+    }
+    for (pair, known) in out.iter_mut().zip(known) {
+        if let Some(known) = known {
+            pair.clone_from(known);
         }
     }
     Ok(out)

@@ -63,6 +63,7 @@ pub use clearance::{
     pair_distances_at, scan_at_rest, scan_clearance, ClearanceEvaluator, ClearanceScan,
     PairClearance,
 };
+pub(crate) use displacement::DisplacementBound;
 pub use error::CollisionError;
 pub use intervals::{collision_ranges, CriticalRanges};
 pub use scene::{CollisionScene, PairSpec};

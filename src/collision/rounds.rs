@@ -39,11 +39,13 @@ pub(crate) struct RoundsOutcome {
 }
 
 /// What a neighbouring problem's solve (a re-plan's previous plan) gives the rounds from its
-/// motion: where it constrained the pairs (`(pair, s)`), and its multipliers by name.
+/// motion: where it constrained the pairs (`(pair, s)`), its multipliers by name, and per pair
+/// the collision intervals that still apply (`None`: searched again; empty: none known).
 #[derive(Debug, Clone, Default)]
 pub(crate) struct Seed {
     pub points: Vec<(usize, f64)>,
     pub multipliers: Option<NamedMultipliers>,
+    pub intervals: Vec<Option<CriticalRanges>>,
 }
 
 /// A round improves the worst margin by more than this (m), or it makes no progress.

@@ -139,6 +139,10 @@ pub struct WarmStart<'w> {
     /// Its solve's last multipliers by group name ([`CollisionSolution::multipliers`]); the
     /// first round starts from them where the solver's warm-start option is on.
     pub multipliers: Option<&'w NamedMultipliers>,
+    /// Per pair of the scene, the collision intervals (in the problem's `s`) known to still
+    /// apply, which the rounds from this motion take instead of searching (`None`: searched;
+    /// an empty slice: every pair searched).
+    pub intervals: &'w [Option<CriticalRanges>],
 }
 
 /// Algorithm I's steps on checked inputs.
@@ -220,6 +224,15 @@ fn algorithm_one(
                     })
                     .collect(),
                 multipliers: warm.multipliers.cloned(),
+                intervals: if warm.intervals.len() == scene.pairs().len() {
+                    split
+                        .moving
+                        .iter()
+                        .map(|&i| warm.intervals[i].clone())
+                        .collect()
+                } else {
+                    Vec::new()
+                },
             },
         }),
         None => coarse_start(solver, problem, (scene, moving), settings, monitor)?,

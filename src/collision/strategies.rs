@@ -15,7 +15,7 @@ use super::certify::Certifier;
 use super::clearance::{ClearanceEvaluator, LazyScan};
 use super::coarse::PriorStart;
 use super::error::CollisionError;
-use super::intervals::{collision_ranges, everywhere, CriticalRanges};
+use super::intervals::{collision_ranges_except, everywhere, CriticalRanges};
 use super::rounds::{solve_rounds, RoundsOutcome, Seed};
 use super::scene::CollisionScene;
 use super::settings::CollisionSettings;
@@ -162,18 +162,24 @@ impl Attempts<'_, '_> {
     /// that leaves the window.
     fn intervals(&self, start: &StartTiming) -> Result<Vec<CriticalRanges>, CollisionError> {
         let (model, path) = (self.problem.model(), self.problem.path());
-        if self.settings.use_intervals {
-            collision_ranges(
-                model,
-                path,
-                self.moving,
-                self.settings,
-                self.free,
-                &start.timing,
-            )
-        } else {
-            Ok(everywhere(self.moving))
+        if !self.settings.use_intervals {
+            return Ok(everywhere(self.moving));
         }
+        // A given motion's pairs whose previous intervals still apply are not searched again.
+        let given = start.prior == Some(PriorMotion::Given);
+        let none = vec![None; self.moving.pairs().len()];
+        let known = match &self.seed.intervals {
+            k if given && k.len() == none.len() => k,
+            _ => &none,
+        };
+        collision_ranges_except(
+            model,
+            path,
+            self.moving,
+            self.settings,
+            (self.free, &start.timing),
+            known,
+        )
     }
 
     /// The rounds from `start`, certified.

@@ -12,8 +12,9 @@
 //!    ([`crate::collision::CollisionScene::shifted`]);
 //! 2. Algorithm I on it ([`crate::collision::solve_collision_warm`]): the free-space motion
 //!    when it keeps every clearance, else the rounds, first from the rest of the previous plan
-//!    (primal warm start; the separating-plane variables of eq. (12) are recomputed from that
-//!    start's geometry, not carried over), under a time budget ([`crate::nlp::Deadline`]);
+//!    (primal warm start, the places its solve constrained, its multipliers by name, and its
+//!    collision intervals where they still apply to the new prediction, [`intervals`]), under
+//!    a time budget ([`crate::nlp::Deadline`]);
 //! 3. a motion is handed out only certified: the plan of step 2 when Algorithm I certifies one
 //!    ([`ReplanStatus::Replanned`]), else the hardest braking along the path from `(s₀, ṡ₀)`
 //!    to rest ([`crate::topp::braking_profile`]), checked against the limits and the predicted
@@ -55,6 +56,7 @@
 //! ```
 
 mod estimate;
+pub mod intervals;
 mod plan;
 mod replanner;
 mod segment;

@@ -4,6 +4,8 @@ use crate::collision::ConstrainedPoint;
 use crate::nlp::NamedMultipliers;
 use crate::topp::{PathState, Timing};
 
+use super::intervals::SearchedRanges;
+
 /// The state a re-plan starts from: where the executed motion will be when the new plan takes
 /// over.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
@@ -85,6 +87,11 @@ pub struct Plan {
     /// from them where the solver's warm-start option is on). Not serialised.
     #[serde(skip)]
     pub multipliers: Option<NamedMultipliers>,
+    /// Per pair of the scene, the collision intervals that solve used and what they were
+    /// searched against (empty otherwise): the next re-plan keeps those that still apply
+    /// ([`super::intervals`]). Not serialised.
+    #[serde(skip)]
+    pub intervals: Vec<Option<SearchedRanges>>,
 }
 
 impl Plan {

@@ -17,6 +17,7 @@ use crate::topp::{
     FreeSpaceSettings, GridSpec, Limits, Timing, ToppError,
 };
 
+use super::intervals::{carried_ranges, searched_ranges, CarriedRanges};
 use super::plan::{ExecutedState, Plan, ReplanStatus, UnsafeReport};
 use super::segment::PathSegment;
 use super::settings::ReplanSettings;
@@ -138,9 +139,14 @@ impl<'a> Replanner<'a> {
         };
         let problem = FreeSpaceProblem::new(self.model, &segment, self.limits, &free_space);
         let to_end = match &problem {
-            Ok(problem) => {
-                self.plan_to_end(problem, &local, &state, previous, &segment, monitor)?
-            }
+            Ok(problem) => self.plan_to_end(
+                problem,
+                (scene, &local),
+                &state,
+                previous,
+                &segment,
+                monitor,
+            )?,
             Err(e) if unreachable_end(e) => ToEnd::None {
                 why: e.to_string(),
                 iterations: 0,
@@ -236,6 +242,7 @@ impl<'a> Replanner<'a> {
             message: String::new(),
             constrained: previous.constrained.clone(),
             multipliers: previous.multipliers.clone(),
+            intervals: previous.intervals.clone(),
         }))
     }
 
@@ -249,7 +256,7 @@ impl<'a> Replanner<'a> {
     fn plan_to_end(
         &self,
         problem: &FreeSpaceProblem,
-        local: &CollisionScene,
+        (scene, local): (&CollisionScene, &CollisionScene),
         state: &ExecutedState,
         previous: Option<&Plan>,
         segment: &PathSegment,
@@ -279,6 +286,7 @@ impl<'a> Replanner<'a> {
             .filter(|p| p.status == ReplanStatus::Replanned)
             .and_then(|p| segment.from_path_timing(p.timing.as_ref()?, state.t - p.start.t));
         let solver = self.solver.as_ref();
+        let mut carried = Vec::new();
         let solution = match (&warm, previous) {
             (Some(warm), Some(previous)) => {
                 // The places the previous plan's solve constrained, on the segment.
@@ -291,10 +299,17 @@ impl<'a> Replanner<'a> {
                         s: segment.sigma_of(c.s),
                     })
                     .collect();
+                let ranges = if self.settings.carry_intervals {
+                    carried_ranges(self.model, scene, (previous, state, segment), &settings)
+                } else {
+                    CarriedRanges::none(scene.pairs().len())
+                };
+                carried = ranges.records;
                 let warm = WarmStart {
                     timing: warm,
                     constrained: &constrained,
                     multipliers: previous.multipliers.as_ref(),
+                    intervals: &ranges.on_segment,
                 };
                 solve_collision_warm(solver, problem, &free, local, &settings, warm, monitor)?
             }
@@ -310,7 +325,9 @@ impl<'a> Replanner<'a> {
                 solved: true,
             });
         }
+        let intervals = searched_ranges(scene, &solution, segment, carried, settings.use_intervals);
         Ok(ToEnd::Plan(Box::new(Plan {
+            intervals,
             status: ReplanStatus::Replanned,
             start: *state,
             certified_until: state.t + solution.duration,
@@ -354,6 +371,7 @@ impl<'a> Replanner<'a> {
             message: String::new(),
             constrained: Vec::new(),
             multipliers: None,
+            intervals: Vec::new(),
         };
         let braking = if state.sdot > 0.0 {
             let timing = match self.braking(problem, segment, state)? {
@@ -457,6 +475,7 @@ impl<'a> Replanner<'a> {
             message: String::new(),
             constrained: Vec::new(),
             multipliers: None,
+            intervals: Vec::new(),
         })
     }
 

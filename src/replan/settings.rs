@@ -28,6 +28,12 @@ pub struct ReplanSettings {
     /// only when the predicted obstacles keep clear of the robot at rest for that long (the
     /// next cycles re-plan long before it ends). Default 1.
     pub rest_horizon: f64,
+    /// Carry the previous plan's collision intervals to the re-plan where they still apply to
+    /// the new prediction ([`super::intervals`]), instead of searching them again. Default
+    /// `false`: on `examples/online_box.rs` (no budget) the carried intervals took 529
+    /// iterations over the 32 cycles (one cycle 139) against 419 when searched every cycle,
+    /// for a search of about 0.3 ms per cycle (BENCHMARKS.md §14).
+    pub carry_intervals: bool,
 }
 
 impl Default for ReplanSettings {
@@ -62,6 +68,7 @@ impl ReplanSettings {
             budget_seconds: f64::INFINITY,
             stop_reserve_seconds: 0.005,
             rest_horizon: 1.0,
+            carry_intervals: false,
         }
     }
 
