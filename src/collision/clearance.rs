@@ -273,7 +273,23 @@ pub(crate) fn keeps_clear(
     scene: &CollisionScene,
     times: &[f64],
 ) -> Result<bool, CollisionError> {
-    let goal = Goal::FirstShortfall { tolerance: 0.0 };
+    clears_within(model, path, timing, scene, (times, 0.0))
+}
+
+/// Whether every pair stays at least `ε − tolerance` away (m) at every time of `times` along
+/// `timing` (the criterion of `scan_clearance(..).worst_margin() >= −tolerance`), stopping at
+/// the first shortfall.
+///
+/// # Errors
+/// As [`ClearanceEvaluator::place_at`].
+pub(crate) fn clears_within(
+    model: &RobotModel,
+    path: &dyn GeometricPath,
+    timing: &Timing,
+    scene: &CollisionScene,
+    (times, tolerance): (&[f64], f64),
+) -> Result<bool, CollisionError> {
+    let goal = Goal::FirstShortfall { tolerance };
     let mut scanner = Scanner::new(model, path, timing, scene, times, goal);
     Ok(scanner.run()? == Outcome::Complete)
 }
@@ -339,16 +355,13 @@ impl<'a> LazyScan<'a> {
                 .iter()
                 .all(|p| p.min_distance >= p.eps - tolerance));
         }
-        let goal = Goal::FirstShortfall { tolerance };
-        let mut scanner = Scanner::new(
+        clears_within(
             self.model,
             self.path,
             self.timing,
             self.scene,
-            &self.times,
-            goal,
-        );
-        Ok(scanner.run()? == Outcome::Complete)
+            (&self.times, tolerance),
+        )
     }
 }
 

@@ -13,7 +13,7 @@
 use crate::nlp::{NlpSolver, SolveMonitor};
 use crate::topp::{check_times, FreeSpaceProblem, GridSpec, Timing};
 
-use super::clearance::scan_clearance;
+use super::clearance::clears_within;
 use super::error::CollisionError;
 use super::rounds::Seed;
 use super::scene::CollisionScene;
@@ -101,7 +101,7 @@ pub(crate) fn coarse_start(
 /// fine time grid (then it is a candidate answer as it is).
 ///
 /// # Errors
-/// As [`scan_clearance`]; a motion that cannot be put on the grid (zero speed at both ends of
+/// As [`super::scan_clearance`]; a motion that cannot be put on the grid (zero speed at both ends of
 /// an interval) is [`CollisionError::FreeSpace`].
 pub(crate) fn prior_start(
     problem: &FreeSpaceProblem,
@@ -112,8 +112,14 @@ pub(crate) fn prior_start(
 ) -> Result<StartTiming, CollisionError> {
     let timing = refined(motion, problem)?;
     let times = check_times(&timing, &settings.free_space.check);
-    let scan = scan_clearance(problem.model(), problem.path(), &timing, moving, &times)?;
-    let clear = scan.worst_margin() >= -settings.clearance_tolerance;
+    let tolerance = settings.clearance_tolerance;
+    let clear = clears_within(
+        problem.model(),
+        problem.path(),
+        &timing,
+        moving,
+        (&times, tolerance),
+    )?;
     Ok(StartTiming {
         delay: timing.t[0],
         timing,
