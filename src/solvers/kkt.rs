@@ -3,8 +3,10 @@
 //! signs of `D` (Sylvester's law of inertia), symbolic analysis once per sparsity pattern and a
 //! numeric refactorisation per iteration, iterative refinement in the solve.
 //!
-//! The numeric work is `clarabel::qdldl` (QDLDL: an up-looking LDLᵀ without pivoting, already a
-//! dependency for the conic backend). Without pivoting, the elimination order must not meet a
+//! The symbolic work is `clarabel::qdldl`'s (QDLDL, already a dependency for the conic backend:
+//! AMD's order and the pattern of `L` of its logical factorisation); the numeric refactorisations
+//! and the solves run on a schedule laid out once per pattern ([`super::ldl`]), without
+//! pivoting. Without pivoting, the elimination order must not meet a
 //! zero pivot: KKT matrices have rows with a zero diagonal (the constraint rows when Ipopt adds
 //! no regularisation), and a fill-reducing order (AMD) may eliminate such a row before any of
 //! its variables. The order used here is AMD's with each zero-diagonal row moved to just after
@@ -22,6 +24,8 @@
 
 use clarabel::algebra::CscMatrix;
 use clarabel::qdldl::{QDLDLFactorisation, QDLDLSettingsBuilder};
+
+use super::ldl::Ldl;
 
 /// Relative size of a pivot (against what its elimination cancelled) below which the matrix
 /// counts as singular: a few units of roundoff. Larger values (1e-13 was tried) flag the pivots
@@ -115,11 +119,9 @@ pub struct KktFactorization {
     /// Slot of each diagonal entry in `upper`.
     diagonal_slot: Vec<usize>,
     /// The factorisation (its order and symbolic structure kept across refactorisations).
-    factor: Option<QDLDLFactorisation<f64>>,
+    factor: Option<Ldl>,
     /// The zero-diagonal rows the current order was made for.
     zero_rows: Vec<bool>,
-    /// `0..nnz(upper)`: every slot, for refilling the factorisation's values.
-    all_slots: Vec<usize>,
     factored: bool,
     residual: Vec<f64>,
     correction: Vec<f64>,
@@ -178,7 +180,6 @@ impl KktFactorization {
             diagonal_slot,
             factor: None,
             zero_rows: vec![false; n],
-            all_slots: (0..nnz).collect(),
             factored: false,
             residual: vec![0.0; n],
             correction: vec![0.0; n],
@@ -192,7 +193,7 @@ impl KktFactorization {
 
     /// Nonzeros of the factor `L` (below the diagonal), after a factorisation.
     pub fn factor_nonzeros(&self) -> usize {
-        self.factor.as_ref().map_or(0, |f| f.nnzL())
+        self.factor.as_ref().map_or(0, Ldl::nonzeros)
     }
 
     /// Factors the matrix with `values` (one per pattern entry) and returns its inertia.
@@ -244,44 +245,26 @@ impl KktFactorization {
     /// One numeric factorisation in the current order (a new order and symbolic analysis if
     /// there is none).
     fn refactor(&mut self) -> Result<Inertia, KktError> {
-        let factor = match &mut self.factor {
-            Some(f) => {
-                f.update_values(&self.all_slots, &self.upper.nzval);
-                f.refactor().map_err(|_| KktError::Singular)?;
-                f
-            }
-            None => {
-                let order = self.order();
-                let settings = QDLDLSettingsBuilder::default()
-                    .perm(order)
-                    .regularize_enable(false)
-                    .build()
-                    .map_err(|_| KktError::Singular)?;
-                self.factor = Some(
-                    QDLDLFactorisation::new(&self.upper, Some(settings))
-                        .map_err(|_| KktError::Singular)?,
-                );
-                self.factor.as_mut().unwrap_or_else(|| unreachable!())
-            }
-        };
-        // The size of what each pivot's elimination subtracted, |a_kk| + Σ_j L_kj² |d_j|.
-        let mut scale: Vec<f64> = vec![0.0; self.n];
-        let (l, d) = (&factor.L, &factor.D);
-        for (j, dj) in d.iter().enumerate() {
-            for p in l.colptr[j]..l.colptr[j + 1] {
-                scale[l.rowval[p]] += l.nzval[p] * l.nzval[p] * dj.abs();
-            }
+        if self.factor.is_none() {
+            let order = self.order();
+            let logical = QDLDLSettingsBuilder::default()
+                .perm(order)
+                .logical(true)
+                .regularize_enable(false)
+                .build()
+                .map_err(|_| KktError::Singular)?;
+            let symbolic = QDLDLFactorisation::new(&self.upper, Some(logical))
+                .map_err(|_| KktError::Singular)?;
+            self.factor = Some(Ldl::new(
+                (&self.upper.colptr, &self.upper.rowval),
+                symbolic.perm,
+                (symbolic.L.colptr, symbolic.L.rowval),
+            ));
         }
-        let upper = &self.upper;
-        let perm = &factor.perm;
-        let cancelled = d.iter().enumerate().any(|(k, dk)| {
-            let a_kk = upper.nzval[self.diagonal_slot[perm[k]]].abs();
-            dk.abs() <= SINGULAR_PIVOT * (a_kk + scale[k])
-        });
-        if cancelled {
-            return Err(KktError::Singular);
-        }
-        let positive = factor.positive_inertia();
+        let factor = self.factor.as_mut().unwrap_or_else(|| unreachable!());
+        let positive = factor
+            .factor(&self.upper.nzval, SINGULAR_PIVOT)
+            .map_err(|_| KktError::Singular)?;
         Ok(Inertia {
             positive,
             negative: self.n - positive,

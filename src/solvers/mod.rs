@@ -9,3 +9,4 @@ pub mod fallback;
 pub mod interior_point;
 pub mod ipopt;
 pub mod kkt;
+mod ldl;

@@ -1,0 +1,233 @@
+//! The numeric `L D Lᵀ` factorisation and the solves of [`super::kkt::KktFactorization`], on a
+//! symbolic structure computed once per sparsity pattern.
+//!
+//! An interior-point method factors matrices of one pattern dozens of times (once or twice per
+//! iteration). The symbolic work, the elimination order and the pattern of `L`, is done once
+//! (QDLDL's logical factorisation gives the pattern); what each numeric factorisation does is
+//! then fixed too, and is laid out here as a schedule: for each column `j` of `L`, the columns
+//! `k < j` with `L_jk ≠ 0` and where `L_jk` is stored. The factorisation is left-looking: column
+//! `j` of the permuted matrix is scattered into a dense work vector, the columns of its row
+//! pattern are subtracted (`x −= L_{:,k} L_jk d_k` below row `j`), and the result is gathered
+//! into `L_{:,j}` and `d_j`. No elimination tree is walked per factorisation, unlike QDLDL's
+//! up-looking numeric phase: on box_conveyor's Newton systems (n = 1306, 8171 nonzeros in `L`)
+//! a factorisation with its pivot check takes 0.89 M instructions against QDLDL's 1.44 M
+//! (callgrind; BENCHMARKS.md §13). The size of what each pivot's elimination cancelled,
+//! `|a_jj| + Σ_k L_jk² |d_k|`, falls out of the same updates: it decides whether a pivot was
+//! lost to cancellation (see [`super::kkt`]).
+
+/// The factors of one pattern, refilled by [`Ldl::factor`].
+pub(crate) struct Ldl {
+    n: usize,
+    /// The elimination order: position `i` of the factors is row `perm[i]` of the matrix.
+    perm: Vec<usize>,
+    /// The lower triangle of the permuted matrix by columns (rows ≥ the column, diagonal
+    /// included).
+    a_colptr: Vec<usize>,
+    a_rowval: Vec<usize>,
+    a_values: Vec<f64>,
+    /// For each entry of the input's upper triangle (its CSC slot), its place in `a_values`.
+    a_slot: Vec<usize>,
+    /// `L` below the diagonal by columns, rows increasing within a column.
+    l_colptr: Vec<usize>,
+    l_rowval: Vec<usize>,
+    l_values: Vec<f64>,
+    /// The row pattern of `L`: for row `j`, from `row_ptr[j]` to `row_ptr[j + 1]`, the
+    /// columns `k` with `L_jk ≠ 0` (increasing) and where `L_jk` is stored in `l_values`.
+    row_ptr: Vec<usize>,
+    row_col: Vec<usize>,
+    row_pos: Vec<usize>,
+    d: Vec<f64>,
+    work: Vec<f64>,
+}
+
+/// A pivot lost to cancellation or zero: the matrix counts as singular.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct SingularPivot;
+
+impl Ldl {
+    /// The schedule of the matrix whose upper triangle has the CSC pattern `(colptr, rowval)`
+    /// (every diagonal entry present), eliminated in the order `perm`, with `L`'s pattern
+    /// `(l_colptr, l_rowval)` for that order (rows increasing within each column).
+    pub fn new(
+        (colptr, rowval): (&[usize], &[usize]),
+        perm: Vec<usize>,
+        (l_colptr, l_rowval): (Vec<usize>, Vec<usize>),
+    ) -> Self {
+        let n = perm.len();
+        let mut position = vec![0; n];
+        for (i, &row) in perm.iter().enumerate() {
+            position[row] = i;
+        }
+        // Each upper entry (r, c) is the entry (max, min) of the permuted lower triangle.
+        let permuted = |slot: usize, c: usize| {
+            let (a, b) = (position[rowval[slot]], position[c]);
+            (a.max(b), a.min(b))
+        };
+        let mut count = vec![0usize; n + 1];
+        for c in 0..n {
+            for slot in colptr[c]..colptr[c + 1] {
+                count[permuted(slot, c).1 + 1] += 1;
+            }
+        }
+        let mut a_colptr = count;
+        for j in 0..n {
+            a_colptr[j + 1] += a_colptr[j];
+        }
+        let mut next = a_colptr.clone();
+        let nnz = a_colptr[n];
+        let (mut a_rowval, mut a_slot) = (vec![0; nnz], vec![0; nnz]);
+        for c in 0..n {
+            let slots = colptr[c]..colptr[c + 1];
+            for (slot, place) in slots.clone().zip(&mut a_slot[slots]) {
+                let (row, col) = permuted(slot, c);
+                a_rowval[next[col]] = row;
+                *place = next[col];
+                next[col] += 1;
+            }
+        }
+        // The row pattern of L from its columns (column order gives increasing k per row).
+        let mut row_count = vec![0usize; n + 1];
+        for &r in &l_rowval {
+            row_count[r + 1] += 1;
+        }
+        let mut row_ptr = row_count;
+        for j in 0..n {
+            row_ptr[j + 1] += row_ptr[j];
+        }
+        let mut next = row_ptr.clone();
+        let nnz_l = l_rowval.len();
+        let (mut row_col, mut row_pos) = (vec![0; nnz_l], vec![0; nnz_l]);
+        for k in 0..n {
+            let column = l_colptr[k]..l_colptr[k + 1];
+            for (p, &r) in column.clone().zip(&l_rowval[column]) {
+                row_col[next[r]] = k;
+                row_pos[next[r]] = p;
+                next[r] += 1;
+            }
+        }
+        Self {
+            n,
+            perm,
+            a_colptr,
+            a_rowval,
+            a_values: vec![0.0; nnz],
+            a_slot,
+            l_colptr,
+            l_rowval,
+            l_values: vec![0.0; nnz_l],
+            row_ptr,
+            row_col,
+            row_pos,
+            d: vec![0.0; n],
+            work: vec![0.0; n],
+        }
+    }
+
+    /// Nonzeros of `L` below the diagonal.
+    pub fn nonzeros(&self) -> usize {
+        self.l_rowval.len()
+    }
+
+    /// Factors the matrix whose upper-triangle values (one per CSC slot of the pattern) are
+    /// `upper`; returns the number of positive pivots. A pivot `d_j` with
+    /// `|d_j| ≤ singular · (|a_jj| + Σ_k L_jk² |d_k|)` (zero, NaN, or lost in cancellation) is
+    /// [`SingularPivot`].
+    pub fn factor(&mut self, upper: &[f64], singular: f64) -> Result<usize, SingularPivot> {
+        let Self {
+            n,
+            a_colptr,
+            a_rowval,
+            a_values,
+            a_slot,
+            l_colptr,
+            l_rowval,
+            l_values,
+            row_ptr,
+            row_col,
+            row_pos,
+            d,
+            work,
+            ..
+        } = self;
+        for (&slot, &v) in a_slot.iter().zip(upper) {
+            a_values[slot] = v;
+        }
+        let mut positive = 0;
+        for j in 0..*n {
+            let column = a_colptr[j]..a_colptr[j + 1];
+            for (&r, &v) in a_rowval[column.clone()].iter().zip(&a_values[column]) {
+                work[r] = v;
+            }
+            let mut d_j = work[j];
+            let mut cancelled = d_j.abs();
+            let row = row_ptr[j]..row_ptr[j + 1];
+            for (&k, &p) in row_col[row.clone()].iter().zip(&row_pos[row]) {
+                let l_jk = l_values[p];
+                let t = l_jk * d[k];
+                d_j -= l_jk * t;
+                cancelled += (l_jk * t).abs();
+                let below = p + 1..l_colptr[k + 1];
+                for (&r, &l) in l_rowval[below.clone()].iter().zip(&l_values[below]) {
+                    work[r] -= l * t;
+                }
+            }
+            work[j] = 0.0;
+            let column = l_colptr[j]..l_colptr[j + 1];
+            if d_j.is_nan() || d_j.abs() <= singular * cancelled {
+                for &r in &l_rowval[column] {
+                    work[r] = 0.0;
+                }
+                return Err(SingularPivot);
+            }
+            d[j] = d_j;
+            if d_j > 0.0 {
+                positive += 1;
+            }
+            let inverse = 1.0 / d_j;
+            for (&r, l) in l_rowval[column.clone()].iter().zip(&mut l_values[column]) {
+                *l = work[r] * inverse;
+                work[r] = 0.0;
+            }
+        }
+        Ok(positive)
+    }
+
+    /// Solves `A x = b` in place (`b` on entry, `x` on exit) with the last factorisation.
+    pub fn solve(&mut self, b: &mut [f64]) {
+        let Self {
+            perm,
+            l_colptr,
+            l_rowval,
+            l_values,
+            d,
+            work: x,
+            ..
+        } = self;
+        for (x_i, &row) in x.iter_mut().zip(perm.iter()) {
+            *x_i = b[row];
+        }
+        let columns = l_colptr.windows(2).map(|w| w[0]..w[1]);
+        for (j, column) in columns.clone().enumerate() {
+            let x_j = x[j];
+            if x_j != 0.0 {
+                for (&r, &l) in l_rowval[column.clone()].iter().zip(&l_values[column]) {
+                    x[r] -= l * x_j;
+                }
+            }
+        }
+        for (x_j, d_j) in x.iter_mut().zip(d.iter()) {
+            *x_j /= d_j;
+        }
+        for (j, column) in columns.enumerate().rev() {
+            let mut x_j = x[j];
+            for (&r, &l) in l_rowval[column.clone()].iter().zip(&l_values[column]) {
+                x_j -= l * x[r];
+            }
+            x[j] = x_j;
+        }
+        for (x_i, &row) in x.iter_mut().zip(perm.iter()) {
+            b[row] = *x_i;
+            *x_i = 0.0;
+        }
+    }
+}
