@@ -60,6 +60,13 @@ const STALLED_ROUNDS: usize = 2;
 /// A round's motion longer than this many times its start's is a failed round (not checked).
 const MAX_SLOWDOWN: f64 = 100.0;
 
+/// The same for a round that the monitor stopped for time (a re-plan's budget): its iterate is
+/// checked only when at most this many times as long as its start. Checking costs time in
+/// proportion to the motion's length, and once the budget is spent a much longer iterate (a
+/// re-plan's cut solve left iterates of 8–14 s from a 1.4 s start, 10–13 ms to check) is not
+/// worth it; the answer is then the best certified motion so far or the clear start itself.
+const MAX_SLOWDOWN_OUT_OF_TIME: f64 = 2.0;
+
 /// The last `(λ, μ)` of each constraint.
 type NodeDuals = HashMap<ConstraintKey, (Vec<f64>, Vec<f64>)>;
 
@@ -171,7 +178,13 @@ fn rounds(
         // it at the controller rate would take without bound (a speed near zero somewhere
         // makes T arbitrarily long): the round failed.
         let duration = timing.duration();
-        if duration.is_nan() || duration > MAX_SLOWDOWN * start_duration {
+        let out_of_time = solution.status == SolveStatus::Cancelled && monitor.stop_requested();
+        let max_slowdown = if out_of_time {
+            MAX_SLOWDOWN_OUT_OF_TIME
+        } else {
+            MAX_SLOWDOWN
+        };
+        if duration.is_nan() || duration > max_slowdown * start_duration {
             outcome.rounds.push(report);
             let status = if solution.status.is_success() {
                 SolveStatus::NumericalFailure
@@ -180,10 +193,15 @@ fn rounds(
             };
             outcome.status = CollisionStatus::SolverFailed(status);
             outcome.message = format!(
-                "{} returned a motion of T = {:.3e} s, more than {MAX_SLOWDOWN}x the start's \
-                 {start_duration:.3} s; not checked",
+                "{} returned a motion of T = {:.3e} s, more than {max_slowdown}x the start's \
+                 {start_duration:.3} s{}; not checked",
                 solver.name(),
-                timing.duration()
+                timing.duration(),
+                if out_of_time {
+                    " when stopped for time"
+                } else {
+                    ""
+                }
             );
             outcome.scan = None;
             return Ok(outcome);

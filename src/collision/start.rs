@@ -356,7 +356,13 @@ fn pause_before(
                 return Ok(None);
             };
             let clear = candidate.duration() < limit
-                && keeps_clear(model, path, &candidate, scene, &check_times(&candidate, check))?;
+                && keeps_clear(
+                    model,
+                    path,
+                    &candidate,
+                    scene,
+                    &check_times(&candidate, check),
+                )?;
             Ok(clear.then_some(candidate))
         };
         let pauses = [0.05, 0.1, 0.2, 1.0 / 3.0, 0.5, 0.75, 1.0, 1.5, 2.0, 3.0]
