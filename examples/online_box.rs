@@ -403,11 +403,7 @@ fn simulate(
         if next.s >= 1.0 {
             break;
         }
-        let state = ExecutedState {
-            t: t_next,
-            s: next.s,
-            sdot: next.sdot,
-        };
+        let state = ExecutedState::from(next);
         let estimate = estimator.estimate().expect("measurements");
         let (scene, margin) = predicted(base_scene, &estimate, t_next, current.end_time())?;
         let plan = replanner

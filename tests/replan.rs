@@ -95,11 +95,7 @@ fn a_replan_from_a_moving_state_continues_the_motion() {
         let t0 = fraction * offline.end_time();
         let at = offline.state_at(t0);
         assert!(at.sdot > 0.0);
-        let state = ExecutedState {
-            t: t0,
-            s: at.s,
-            sdot: at.sdot,
-        };
+        let state = ExecutedState::from(at);
         let plan = replanner.replan(state, &scene, Some(&offline)).unwrap();
         assert_eq!(plan.status, ReplanStatus::Replanned, "{}", plan.message);
         // Continuous in s and sdot where it takes over.
@@ -309,11 +305,7 @@ fn a_box_that_stops_in_the_way_makes_the_robot_brake_wait_and_resume() {
         if next.s >= 1.0 {
             break;
         }
-        let state = ExecutedState {
-            t: t_next,
-            s: next.s,
-            sdot: next.sdot,
-        };
+        let state = ExecutedState::from(next);
         let new = replanner
             .replan(state, &predicted(t_next - cycle), Some(&plan))
             .unwrap();
@@ -433,11 +425,7 @@ fn the_previous_plans_multipliers_warm_start_the_native_solver() {
     // Early enough that the rest of the path needs a collision solve.
     let t0 = 0.1 * offline.end_time();
     let at = offline.state_at(t0);
-    let state = ExecutedState {
-        t: t0,
-        s: at.s,
-        sdot: at.sdot,
-    };
+    let state = ExecutedState::from(at);
     let (a, b) = (
         cold.replan(state, &scene, Some(&offline)).unwrap(),
         warm.replan(state, &scene, Some(&offline)).unwrap(),
@@ -475,12 +463,7 @@ fn the_previous_intervals_are_kept_where_they_still_apply() {
     assert!(!searched.ranges.is_empty());
     // Early enough that the rest of the path needs a collision solve.
     let t0 = 0.1 * first.end_time();
-    let at = first.state_at(t0);
-    let state = ExecutedState {
-        t: t0,
-        s: at.s,
-        sdot: at.sdot,
-    };
+    let state = ExecutedState::from(first.state_at(t0));
     // The same prediction: the ranges still apply and are carried as they were searched.
     let same = replanner.replan(state, &scene, Some(&first)).unwrap();
     assert_eq!(same.status, ReplanStatus::Replanned, "{}", same.message);

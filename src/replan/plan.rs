@@ -25,6 +25,18 @@ impl ExecutedState {
     }
 }
 
+impl From<PathState> for ExecutedState {
+    /// Where a motion is at a time, e.g. the current plan at the next cycle
+    /// ([`Plan::state_at`]: `t` on the obstacles' clock, `s` of the whole path).
+    fn from(state: PathState) -> Self {
+        Self {
+            t: state.t,
+            s: state.s,
+            sdot: state.sdot,
+        }
+    }
+}
+
 /// Why no certified motion could be handed out: the closest approach of the braking motion (or
 /// of the rest after it) to an obstacle, or the braking that the limits cannot follow.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
