@@ -5,7 +5,7 @@
 //!
 //! The symbolic work is `clarabel::qdldl`'s (QDLDL, already a dependency for the conic backend:
 //! AMD's order and the pattern of `L` of its logical factorisation); the numeric refactorisations
-//! and the solves run on a schedule laid out once per pattern ([`super::ldl`]), without
+//! and the solves run on a schedule laid out once per pattern (`src/solvers/ldl.rs`), without
 //! pivoting. Without pivoting, the elimination order must not meet a
 //! zero pivot: KKT matrices have rows with a zero diagonal (the constraint rows when Ipopt adds
 //! no regularisation), and a fill-reducing order (AMD) may eliminate such a row before any of
