@@ -3,11 +3,14 @@
 //! wrong sizes, indices out of range, calls out of order, invalid option values) returns its
 //! own code and sets the thread's last error message.
 
+#[path = "common/capi_outcome.rs"]
+mod capi_outcome;
 mod common;
 
 use std::ffi::{c_char, CStr, CString};
 use std::ptr;
 
+use capi_outcome::assert_fails;
 use toppath::capi::*;
 use toppath::scenario::{RobotStatus, Scenario};
 
@@ -53,23 +56,6 @@ fn last_error() -> String {
             .unwrap()
             .to_string()
     }
-}
-
-/// Asserts that `code` is `expected` and that the last error names `function` and contains
-/// `fragment`.
-#[track_caller]
-fn assert_fails(code: ToppathCode, expected: ToppathCode, function: &str, fragment: &str) {
-    assert_eq!(code, expected, "{}", last_error());
-    assert_eq!(toppath_last_error_code(), expected);
-    let message = last_error();
-    assert!(
-        message.starts_with(&format!("{function}: ")),
-        "`{message}` should start with `{function}: `"
-    );
-    assert!(
-        message.contains(fragment),
-        "`{message}` should contain `{fragment}`"
-    );
 }
 
 fn from_string(text: &str) -> Handle {
@@ -288,67 +274,67 @@ fn options_are_validated_and_applied_and_discard_results() {
             toppath_set_intervals(h.0, 1),
             invalid,
             "toppath_set_intervals",
-            "problem.intervals: N = 1",
+            &["problem.intervals: N = 1"],
         );
         assert_fails(
             toppath_set_intervals(h.0, 100_001),
             invalid,
             "toppath_set_intervals",
-            "at most 100000",
+            &["at most 100000"],
         );
         assert_fails(
             toppath_set_intervals(h.0, usize::MAX),
             invalid,
             "toppath_set_intervals",
-            "too large",
+            &["too large"],
         );
         assert_fails(
             toppath_set_eps(h.0, -0.01),
             invalid,
             "toppath_set_eps",
-            "problem.eps",
+            &["problem.eps"],
         );
         assert_fails(
             toppath_set_eps(h.0, f64::NAN),
             invalid,
             "toppath_set_eps",
-            "problem.eps",
+            &["problem.eps"],
         );
         assert_fails(
             toppath_set_gamma_t(h.0, -1.0),
             invalid,
             "toppath_set_gamma_t",
-            "problem.gamma_t",
+            &["problem.gamma_t"],
         );
         assert_fails(
             toppath_set_gamma_e(h.0, f64::INFINITY),
             invalid,
             "toppath_set_gamma_e",
-            "problem.gamma_e",
+            &["problem.gamma_e"],
         );
         assert_fails(
             toppath_set_max_iterations(h.0, 0),
             invalid,
             "toppath_set_max_iterations",
-            "solver.max_iterations",
+            &["solver.max_iterations"],
         );
         assert_fails(
             toppath_set_print_level(h.0, 13),
             invalid,
             "toppath_set_print_level",
-            "between 0 and 12",
+            &["between 0 and 12"],
         );
         assert_fails(
             toppath_set_print_level(h.0, -1),
             invalid,
             "toppath_set_print_level",
-            "between 0 and 12",
+            &["between 0 and 12"],
         );
         assert_fails(
             toppath_set_solver(h.0, 3),
             invalid,
             "toppath_set_solver",
-            "TOPPATH_SOLVER_NATIVE",
+            &["TOPPATH_SOLVER_NATIVE"],
         );
     }
     // Nothing changed: the solve is that of the file (N = 20).
@@ -375,7 +361,7 @@ fn options_are_validated_and_applied_and_discard_results() {
             toppath_status(h.0, &mut s),
             ToppathCode::NotSolved,
             "toppath_status",
-            "call toppath_solve first",
+            &["call toppath_solve first"],
         );
         // The iteration limit is Ipopt's: 3 iterations stop the solve without a solution.
         assert_eq!(toppath_set_max_iterations(h.0, 3), ToppathCode::Ok);
@@ -402,25 +388,25 @@ fn null_pointers_are_rejected() {
             toppath_problem_from_file(ptr::null(), &mut p),
             null,
             "toppath_problem_from_file",
-            "`path` is NULL",
+            &["`path` is NULL"],
         );
         assert_fails(
             toppath_problem_from_file(path.as_ptr(), ptr::null_mut()),
             null,
             "toppath_problem_from_file",
-            "`out_problem`",
+            &["`out_problem`"],
         );
         assert_fails(
             toppath_problem_from_string(ptr::null(), ptr::null(), ptr::null(), &mut p),
             null,
             "toppath_problem_from_string",
-            "`text`",
+            &["`text`"],
         );
         assert_fails(
             toppath_problem_from_string(path.as_ptr(), ptr::null(), ptr::null(), ptr::null_mut()),
             null,
             "toppath_problem_from_string",
-            "`out_problem`",
+            &["`out_problem`"],
         );
         toppath_problem_destroy(nul);
         let h = "`problem` is NULL";
@@ -428,82 +414,82 @@ fn null_pointers_are_rejected() {
             toppath_set_intervals(nul, 20),
             null,
             "toppath_set_intervals",
-            h,
+            &[h],
         );
-        assert_fails(toppath_set_eps(nul, 0.01), null, "toppath_set_eps", h);
+        assert_fails(toppath_set_eps(nul, 0.01), null, "toppath_set_eps", &[h]);
         assert_fails(
             toppath_set_gamma_t(nul, 0.0),
             null,
             "toppath_set_gamma_t",
-            h,
+            &[h],
         );
         assert_fails(
             toppath_set_gamma_e(nul, 0.0),
             null,
             "toppath_set_gamma_e",
-            h,
+            &[h],
         );
         assert_fails(
             toppath_set_max_iterations(nul, 10),
             null,
             "toppath_set_max_iterations",
-            h,
+            &[h],
         );
         assert_fails(
             toppath_set_print_level(nul, 0),
             null,
             "toppath_set_print_level",
-            h,
+            &[h],
         );
-        assert_fails(toppath_solve(nul), null, "toppath_solve", h);
+        assert_fails(toppath_solve(nul), null, "toppath_solve", &[h]);
         assert_fails(
             toppath_robot_count(nul, &mut n),
             null,
             "toppath_robot_count",
-            h,
+            &[h],
         );
         assert_fails(
             toppath_robot_dof(nul, 0, &mut n),
             null,
             "toppath_robot_dof",
-            h,
+            &[h],
         );
         assert_fails(
             toppath_robot_name(nul, 0, buffer.as_mut_ptr(), 16, &mut n),
             null,
             "toppath_robot_name",
-            h,
+            &[h],
         );
-        assert_fails(toppath_status(nul, &mut s), null, "toppath_status", h);
+        assert_fails(toppath_status(nul, &mut s), null, "toppath_status", &[h]);
         assert_fails(
             toppath_robot_status(nul, 0, &mut s),
             null,
             "toppath_robot_status",
-            h,
+            &[h],
         );
         assert_fails(
             toppath_robot_duration(nul, 0, &mut x),
             null,
             "toppath_robot_duration",
-            h,
+            &[h],
         );
         assert_fails(
             toppath_robot_iterations(nul, 0, &mut n),
             null,
             "toppath_robot_iterations",
-            h,
+            &[h],
         );
         assert_fails(
             toppath_robot_min_clearance(nul, 0, &mut x),
             null,
             "toppath_robot_min_clearance",
-            h,
+            &[h],
         );
         assert_fails(
             toppath_sample_count(nul, 0, 1000.0, &mut n),
             null,
             "toppath_sample_count",
-            h,
+            &[h],
         );
         assert_fails(
             toppath_sample(
@@ -522,13 +508,13 @@ fn null_pointers_are_rejected() {
             ),
             null,
             "toppath_sample",
-            h,
+            &[h],
         );
         assert_fails(
             toppath_result_json(nul, buffer.as_mut_ptr(), 16, &mut n),
             null,
             "toppath_result_json",
-            h,
+            &[h],
         );
     }
     // NULL outputs of a live handle, solved.
@@ -539,67 +525,67 @@ fn null_pointers_are_rejected() {
             toppath_robot_count(h.0, ptr::null_mut()),
             null,
             "toppath_robot_count",
-            "`count`",
+            &["`count`"],
         );
         assert_fails(
             toppath_robot_dof(h.0, 0, ptr::null_mut()),
             null,
             "toppath_robot_dof",
-            "`dof`",
+            &["`dof`"],
         );
         assert_fails(
             toppath_robot_name(h.0, 0, buffer.as_mut_ptr(), 16, ptr::null_mut()),
             null,
             "toppath_robot_name",
-            "`length`",
+            &["`length`"],
         );
         assert_fails(
             toppath_robot_name(h.0, 0, ptr::null_mut(), 16, &mut n),
             null,
             "toppath_robot_name",
-            "`buffer`",
+            &["`buffer`"],
         );
         assert_fails(
             toppath_status(h.0, ptr::null_mut()),
             null,
             "toppath_status",
-            "`status`",
+            &["`status`"],
         );
         assert_fails(
             toppath_robot_status(h.0, 0, ptr::null_mut()),
             null,
             "toppath_robot_status",
-            "`status`",
+            &["`status`"],
         );
         assert_fails(
             toppath_robot_duration(h.0, 0, ptr::null_mut()),
             null,
             "toppath_robot_duration",
-            "`duration`",
+            &["`duration`"],
         );
         assert_fails(
             toppath_robot_iterations(h.0, 0, ptr::null_mut()),
             null,
             "toppath_robot_iterations",
-            "`iterations`",
+            &["`iterations`"],
         );
         assert_fails(
             toppath_robot_min_clearance(h.0, 0, ptr::null_mut()),
             null,
             "toppath_robot_min_clearance",
-            "`clearance`",
+            &["`clearance`"],
         );
         assert_fails(
             toppath_sample_count(h.0, 0, 1000.0, ptr::null_mut()),
             null,
             "toppath_sample_count",
-            "`count`",
+            &["`count`"],
         );
         assert_fails(
             toppath_result_json(h.0, buffer.as_mut_ptr(), 16, ptr::null_mut()),
             null,
             "toppath_result_json",
-            "`length`",
+            &["`length`"],
         );
     }
 }
@@ -615,25 +601,25 @@ fn strings_must_be_utf8() {
             toppath_problem_from_file(bad.as_ptr(), &mut p),
             utf8,
             "toppath_problem_from_file",
-            "`path` is not valid UTF-8",
+            &["`path` is not valid UTF-8"],
         );
         assert_fails(
             toppath_problem_from_string(bad.as_ptr(), ptr::null(), ptr::null(), &mut p),
             utf8,
             "toppath_problem_from_string",
-            "`text`",
+            &["`text`"],
         );
         assert_fails(
             toppath_problem_from_string(good.as_ptr(), bad.as_ptr(), ptr::null(), &mut p),
             utf8,
             "toppath_problem_from_string",
-            "`base_dir`",
+            &["`base_dir`"],
         );
         assert_fails(
             toppath_problem_from_string(good.as_ptr(), ptr::null(), bad.as_ptr(), &mut p),
             utf8,
             "toppath_problem_from_string",
-            "`file_label`",
+            &["`file_label`"],
         );
     }
     assert!(p.is_null());
@@ -650,7 +636,7 @@ fn unreadable_and_invalid_scenarios_are_invalid_input() {
             toppath_problem_from_file(missing.as_ptr(), &mut p),
             input,
             "toppath_problem_from_file",
-            "cannot read the scenario file no/such/dir/scenario.toml",
+            &["cannot read the scenario file no/such/dir/scenario.toml"],
         );
     }
     assert!(p.is_null(), "a failed creation writes NULL");
@@ -662,7 +648,7 @@ fn unreadable_and_invalid_scenarios_are_invalid_input() {
             toppath_problem_from_string(bad_n.as_ptr(), ptr::null(), label.as_ptr(), &mut p),
             input,
             "toppath_problem_from_string",
-            "bad.toml:8:13: problem.intervals: N = 1",
+            &["bad.toml:8:13: problem.intervals: N = 1"],
         );
     }
     assert!(p.is_null());
@@ -672,7 +658,7 @@ fn unreadable_and_invalid_scenarios_are_invalid_input() {
             toppath_problem_from_string(syntax.as_ptr(), ptr::null(), ptr::null(), &mut p),
             input,
             "toppath_problem_from_string",
-            "<string>:2:",
+            &["<string>:2:"],
         );
     }
     // A file that is not UTF-8 is unreadable input, not a string argument error.
@@ -684,7 +670,7 @@ fn unreadable_and_invalid_scenarios_are_invalid_input() {
             toppath_problem_from_file(not_utf8.as_ptr(), &mut p),
             input,
             "toppath_problem_from_file",
-            "cannot read the scenario file",
+            &["cannot read the scenario file"],
         );
     }
 }
@@ -709,49 +695,49 @@ fn results_before_a_solve_are_out_of_order_and_indices_are_checked() {
             toppath_status(h.0, &mut s),
             not_solved,
             "toppath_status",
-            first,
+            &[first],
         );
         assert_fails(
             toppath_robot_status(h.0, 0, &mut s),
             not_solved,
             "toppath_robot_status",
-            first,
+            &[first],
         );
         assert_fails(
             toppath_robot_duration(h.0, 0, &mut x),
             not_solved,
             "toppath_robot_duration",
-            first,
+            &[first],
         );
         assert_fails(
             toppath_robot_iterations(h.0, 0, &mut k),
             not_solved,
             "toppath_robot_iterations",
-            first,
+            &[first],
         );
         assert_fails(
             toppath_robot_min_clearance(h.0, 0, &mut x),
             not_solved,
             "toppath_robot_min_clearance",
-            first,
+            &[first],
         );
         assert_fails(
             toppath_sample_count(h.0, 0, 1000.0, &mut k),
             not_solved,
             "toppath_sample_count",
-            first,
+            &[first],
         );
         assert_fails(
             toppath_sample(h.0, 0, 1000.0, 10, 6, &mut x, nul, nul, nul, nul, nul, nul),
             not_solved,
             "toppath_sample",
-            first,
+            &[first],
         );
         assert_fails(
             toppath_result_json(h.0, buffer.as_mut_ptr(), 64, &mut k),
             not_solved,
             "toppath_result_json",
-            first,
+            &[first],
         );
     }
     solve(&h);
@@ -762,49 +748,49 @@ fn results_before_a_solve_are_out_of_order_and_indices_are_checked() {
             toppath_robot_dof(h.0, 1, &mut k),
             out_of_range,
             "toppath_robot_dof",
-            which,
+            &[which],
         );
         assert_fails(
             toppath_robot_name(h.0, 1, buffer.as_mut_ptr(), 64, &mut k),
             out_of_range,
             "toppath_robot_name",
-            which,
+            &[which],
         );
         assert_fails(
             toppath_robot_status(h.0, 1, &mut s),
             out_of_range,
             "toppath_robot_status",
-            which,
+            &[which],
         );
         assert_fails(
             toppath_robot_duration(h.0, 1, &mut x),
             out_of_range,
             "toppath_robot_duration",
-            which,
+            &[which],
         );
         assert_fails(
             toppath_robot_iterations(h.0, 1, &mut k),
             out_of_range,
             "toppath_robot_iterations",
-            which,
+            &[which],
         );
         assert_fails(
             toppath_robot_min_clearance(h.0, 1, &mut x),
             out_of_range,
             "toppath_robot_min_clearance",
-            which,
+            &[which],
         );
         assert_fails(
             toppath_sample_count(h.0, 1, 1000.0, &mut k),
             out_of_range,
             "toppath_sample_count",
-            which,
+            &[which],
         );
         assert_fails(
             toppath_sample(h.0, 1, 1000.0, 10, 6, &mut x, nul, nul, nul, nul, nul, nul),
             out_of_range,
             "toppath_sample",
-            which,
+            &[which],
         );
     }
 }
@@ -834,14 +820,14 @@ fn sampling_checks_rates_and_buffer_sizes() {
                 toppath_sample_count(h.0, 0, rate, &mut k),
                 invalid,
                 "toppath_sample_count",
-                "positive finite",
+                &["positive finite"],
             );
         }
         assert_fails(
             toppath_sample_count(h.0, 0, 1e12, &mut k),
             invalid,
             "toppath_sample_count",
-            "exceed the limit of 10000000",
+            &["exceed the limit of 10000000"],
         );
     }
     let nul: *mut f64 = ptr::null_mut();
@@ -877,7 +863,7 @@ fn sampling_checks_rates_and_buffer_sizes() {
         sample(count - 1, 6, &mut short, nul),
         ToppathCode::BufferTooSmall,
         "toppath_sample",
-        &format!("the motion has {count} samples"),
+        &[&format!("the motion has {count} samples")],
     );
     assert!(short.iter().all(|v| *v == -7.0));
     // Wrong row length, and sizes that overflow.
@@ -885,13 +871,13 @@ fn sampling_checks_rates_and_buffer_sizes() {
         sample(rows, 7, &mut t, nul),
         ToppathCode::SizeMismatch,
         "toppath_sample",
-        "joints = 7, but robot 0 has 6 joints",
+        &["joints = 7, but robot 0 has 6 joints"],
     );
     assert_fails(
         sample(usize::MAX, 6, &mut t, nul),
         ToppathCode::SizeMismatch,
         "toppath_sample",
-        "overflows",
+        &["overflows"],
     );
     // Every array may be NULL.
     assert_eq!(
@@ -909,7 +895,7 @@ fn infeasible_unavoidable_and_skipped_robots_are_statuses() {
             toppath_solve(h.0),
             ToppathCode::Infeasible,
             "toppath_solve",
-            "robot `panda`",
+            &["robot `panda`"],
         );
     }
     assert_eq!(status(&h), ToppathStatus::Infeasible);
@@ -919,7 +905,7 @@ fn infeasible_unavoidable_and_skipped_robots_are_statuses() {
             toppath_robot_duration(h.0, 0, &mut x),
             ToppathCode::NotSolved,
             "toppath_robot_duration",
-            "the last toppath_solve failed",
+            &["the last toppath_solve failed"],
         );
     }
 
@@ -934,20 +920,20 @@ fn infeasible_unavoidable_and_skipped_robots_are_statuses() {
             toppath_robot_duration(h.0, 0, &mut x),
             ToppathCode::NoMotion,
             "toppath_robot_duration",
-            "robot `arm` has no motion: CannotBeAvoided",
+            &["robot `arm` has no motion: CannotBeAvoided"],
         );
         assert!(x.is_nan(), "no motion: T is NaN");
         assert_fails(
             toppath_robot_min_clearance(h.0, 0, &mut x),
             ToppathCode::NoMotion,
             "toppath_robot_min_clearance",
-            "no motion",
+            &["no motion"],
         );
         assert_fails(
             toppath_sample_count(h.0, 0, 1000.0, &mut k),
             ToppathCode::NoMotion,
             "toppath_sample_count",
-            "no motion",
+            &["no motion"],
         );
         assert_eq!(toppath_robot_iterations(h.0, 0, &mut k), ToppathCode::Ok);
     }
@@ -985,7 +971,7 @@ fn string_copies_check_their_buffers() {
             toppath_robot_name(h.0, 0, small.as_mut_ptr(), 3, &mut length),
             ToppathCode::BufferTooSmall,
             "toppath_robot_name",
-            "4 bytes are needed",
+            &["4 bytes are needed"],
         );
     }
     assert_eq!(small[0], 0, "a too small buffer holds an empty string");

@@ -11,7 +11,7 @@ mod common;
 use std::ffi::{c_char, CStr, CString};
 use std::ptr;
 
-use capi_outcome::{last_error, Handle};
+use capi_outcome::{assert_fails, last_error, Handle};
 use toppath::algorithm::{attached_frame_pose, RobotData};
 use toppath::capi::*;
 use toppath::path::GeometricPath;
@@ -35,25 +35,6 @@ fn c(text: &str) -> CString {
 #[track_caller]
 fn assert_ok(code: ToppathCode) {
     assert_eq!(code, ToppathCode::Ok, "{}", last_error());
-}
-
-/// Asserts that `code` is `expected` and that the last error starts with `function: ` and
-/// contains every fragment.
-#[track_caller]
-fn assert_fails(code: ToppathCode, expected: ToppathCode, function: &str, fragments: &[&str]) {
-    assert_eq!(code, expected, "{}", last_error());
-    assert_eq!(toppath_last_error_code(), expected);
-    let message = last_error();
-    assert!(
-        message.starts_with(&format!("{function}: ")),
-        "`{message}` should start with `{function}: `"
-    );
-    for fragment in fragments {
-        assert!(
-            message.contains(fragment),
-            "`{message}` should contain `{fragment}`"
-        );
-    }
 }
 
 fn solved(relative: &str) -> Handle {

@@ -100,8 +100,8 @@ pub struct Plan {
     #[serde(skip)]
     pub multipliers: Option<NamedMultipliers>,
     /// Per pair of the scene, the collision intervals that solve used and what they were
-    /// searched against (empty otherwise): the next re-plan keeps those that still apply
-    /// ([`super::intervals`]). Not serialised.
+    /// searched against, with [`super::ReplanSettings::carry_intervals`] (empty otherwise):
+    /// the next re-plan keeps those that still apply ([`super::intervals`]). Not serialised.
     #[serde(skip)]
     pub intervals: Vec<Option<SearchedRanges>>,
 }

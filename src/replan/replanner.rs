@@ -325,7 +325,12 @@ impl<'a> Replanner<'a> {
                 solved: true,
             });
         }
-        let intervals = searched_ranges(scene, &solution, segment, carried, settings.use_intervals);
+        // The records serve only the next re-plan's carrying (each clones the obstacles' motions).
+        let intervals = if self.settings.carry_intervals {
+            searched_ranges(scene, &solution, segment, carried, settings.use_intervals)
+        } else {
+            Vec::new()
+        };
         Ok(ToEnd::Plan(Box::new(Plan {
             intervals,
             status: ReplanStatus::Replanned,

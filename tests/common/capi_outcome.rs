@@ -5,7 +5,7 @@
 //!
 //! Used by `tests/capi_threads.rs` and `examples/bench_threads.rs` (through `#[path]`): one
 //! definition of "the same result" for the test and the benchmark; `tests/capi_replan.rs` takes
-//! its handle and last error.
+//! its handle and last error, and it and `tests/capi.rs` its `assert_fails`.
 
 #![allow(dead_code)] // each user takes part of it
 
@@ -303,5 +303,24 @@ fn json_differences(path: &str, a: &serde_json::Value, b: &serde_json::Value, d:
         _ => {
             let _ = writeln!(d, "json {path}: {a} vs {b}");
         }
+    }
+}
+
+/// Asserts that `code` is `expected` and that the last error starts with `function: ` and
+/// contains every fragment.
+#[track_caller]
+pub fn assert_fails(code: ToppathCode, expected: ToppathCode, function: &str, fragments: &[&str]) {
+    assert_eq!(code, expected, "{}", last_error());
+    assert_eq!(toppath_last_error_code(), expected);
+    let message = last_error();
+    assert!(
+        message.starts_with(&format!("{function}: ")),
+        "`{message}` should start with `{function}: `"
+    );
+    for fragment in fragments {
+        assert!(
+            message.contains(fragment),
+            "`{message}` should contain `{fragment}`"
+        );
     }
 }
