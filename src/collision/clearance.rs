@@ -1,8 +1,6 @@
 //! Clearances between robot parts and obstacle parts along a timed motion, measured with
 //! parry's GJK distance at given times (the certification of Algorithm I step 5).
 
-use std::cell::OnceCell;
-
 use crate::algorithm::RobotData;
 use crate::geometry::distance;
 use crate::path::{GeometricPath, PathPoint};
@@ -260,20 +258,46 @@ pub fn scan_clearance(
     Ok(scanner.scan)
 }
 
+/// Where the last scan of a search fell short (a time, s): a search's candidates tend to fall
+/// short where the one before did, so [`keeps_clear`] measures there first and a candidate
+/// that falls short there is decided by one measurement. Only the order of the measurements
+/// changes: the answers are those of scanning in order.
+#[derive(Debug, Default, Clone, Copy)]
+pub(crate) struct ShortfallHint(Option<(f64, f64)>);
+
 /// Whether every pair keeps its `ε` at every time of `times` along `timing` (the criterion
-/// of `scan_clearance(..).worst_margin() >= 0`), stopping at the first shortfall; samples that
-/// provably keep `ε` are skipped as in [`scan_clearance`].
+/// of `scan_clearance(..).worst_margin() >= 0`), stopping at the first shortfall, which
+/// `hint` gives first and records; samples that provably keep `ε` are skipped as in
+/// [`scan_clearance`].
 ///
 /// # Errors
 /// As [`ClearanceEvaluator::place_at`].
 pub(crate) fn keeps_clear(
     model: &RobotModel,
     path: &dyn GeometricPath,
-    timing: &Timing,
+    (timing, times): (&Timing, &[f64]),
     scene: &CollisionScene,
-    times: &[f64],
+    hint: &mut ShortfallHint,
 ) -> Result<bool, CollisionError> {
-    clears_within(model, path, timing, scene, (times, 0.0))
+    let goal = Goal::FirstShortfall { tolerance: 0.0 };
+    let mut scanner = Scanner::new(model, path, timing, scene, times, goal);
+    if let (Some((t, s)), false) = (hint.0, times.is_empty()) {
+        let every_pair: Vec<usize> = (0..scene.pairs().len()).collect();
+        let nearest = |t: f64| times.partition_point(|&x| x < t).min(times.len() - 1);
+        for j in [nearest(t), nearest(timing.time_at_s(s))] {
+            if scanner.measure(j, &every_pair)?.is_none() {
+                return Ok(false);
+            }
+        }
+    }
+    let outcome = scanner.run()?;
+    if outcome == Outcome::ShortfallFound {
+        hint.0 = scanner.short_at.map(|j| {
+            let t = times[j];
+            (t, timing.state_at(t).s)
+        });
+    }
+    Ok(outcome == Outcome::Complete)
 }
 
 /// Whether every pair stays at least `ε − tolerance` away (m) at every time of `times` along
@@ -294,75 +318,24 @@ pub(crate) fn clears_within(
     Ok(scanner.run()? == Outcome::Complete)
 }
 
-/// The clearance scan of one motion on the fine time grid, measured only when a step asks
-/// for it: Algorithm I scans the free-space motion to decide whether it is the answer, and only
-/// some start families need where it falls short (a re-plan's given start often certifies
-/// first, and then nobody does).
-pub(crate) struct LazyScan<'a> {
-    model: &'a RobotModel,
-    path: &'a dyn GeometricPath,
-    timing: &'a Timing,
-    scene: &'a CollisionScene,
-    times: Vec<f64>,
-    scan: OnceCell<ClearanceScan>,
-}
-
-impl<'a> LazyScan<'a> {
-    /// The scan of `timing` against `scene` at `times` (s, ascending), not yet measured.
-    pub fn new(
-        model: &'a RobotModel,
-        path: &'a dyn GeometricPath,
-        timing: &'a Timing,
-        scene: &'a CollisionScene,
-        times: Vec<f64>,
-    ) -> Self {
-        Self {
-            model,
-            path,
-            timing,
-            scene,
-            times,
-            scan: OnceCell::new(),
-        }
-    }
-
-    /// The motion scanned.
-    pub fn timing(&self) -> &'a Timing {
-        self.timing
-    }
-
-    /// The whole scan ([`scan_clearance`]), measured on the first call.
-    ///
-    /// # Errors
-    /// As [`ClearanceEvaluator::place_at`].
-    pub fn get(&self) -> Result<&ClearanceScan, CollisionError> {
-        if let Some(scan) = self.scan.get() {
-            return Ok(scan);
-        }
-        let scan = scan_clearance(self.model, self.path, self.timing, self.scene, &self.times)?;
-        Ok(self.scan.get_or_init(|| scan))
-    }
-
-    /// Whether every pair stays at least `ε − tolerance` away (m) at every time: from the scan
-    /// when it was measured, else by a scan that stops at the first shortfall.
-    ///
-    /// # Errors
-    /// As [`ClearanceEvaluator::place_at`].
-    pub fn clears_within(&self, tolerance: f64) -> Result<bool, CollisionError> {
-        if let Some(scan) = self.scan.get() {
-            return Ok(scan
-                .pairs
-                .iter()
-                .all(|p| p.min_distance >= p.eps - tolerance));
-        }
-        clears_within(
-            self.model,
-            self.path,
-            self.timing,
-            self.scene,
-            (&self.times, tolerance),
-        )
-    }
+/// The first of `times` (its index) at which some pair comes closer than its `ε` along
+/// `timing`, or `None` when none does: the coarse pass stops at its first shortfall and the
+/// others are scanned in time order up to it; samples that provably keep `ε` are skipped as in
+/// [`scan_clearance`].
+///
+/// # Errors
+/// As [`ClearanceEvaluator::place_at`].
+pub(crate) fn earliest_shortfall(
+    model: &RobotModel,
+    path: &dyn GeometricPath,
+    timing: &Timing,
+    scene: &CollisionScene,
+    times: &[f64],
+) -> Result<Option<usize>, CollisionError> {
+    let goal = Goal::EarliestShortfall;
+    let mut scanner = Scanner::new(model, path, timing, scene, times, goal);
+    scanner.run()?;
+    Ok(scanner.earliest)
 }
 
 /// What a scan is for.
@@ -373,6 +346,8 @@ enum Goal {
     /// Only whether every pair stays at least `ε − tolerance` away (m): the scan stops at the
     /// first shortfall.
     FirstShortfall { tolerance: f64 },
+    /// The earliest sample at which a pair comes closer than its `ε`.
+    EarliestShortfall,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -398,6 +373,10 @@ struct Scanner<'a> {
     times: &'a [f64],
     goal: Goal,
     scan: ClearanceScan,
+    /// The earliest sample found short (the [`Goal::EarliestShortfall`]).
+    earliest: Option<usize>,
+    /// The sample whose shortfall ended a [`Goal::FirstShortfall`] scan.
+    short_at: Option<usize>,
 }
 
 impl<'a> Scanner<'a> {
@@ -437,6 +416,8 @@ impl<'a> Scanner<'a> {
             times,
             goal,
             scan,
+            earliest: None,
+            short_at: None,
         }
     }
 
@@ -447,15 +428,22 @@ impl<'a> Scanner<'a> {
         }
         let every_pair: Vec<usize> = (0..self.scene.pairs().len()).collect();
         let mut coarse: Vec<Vec<Measured>> = Vec::new();
+        // The samples after the earliest shortfall of the coarse pass do not change the
+        // earliest one.
+        let mut end = self.times.len();
         for j in (0..self.times.len()).step_by(COARSE_STRIDE) {
             match self.measure(j, &every_pair)? {
                 Some(measured) => coarse.push(measured),
                 None => return Ok(Outcome::ShortfallFound),
             }
+            if self.earliest.is_some() {
+                end = j;
+                break;
+            }
         }
         let mut last: Vec<Measured> = Vec::new();
         let mut pending = Vec::with_capacity(every_pair.len());
-        for j in 0..self.times.len() {
+        for j in 0..end {
             if j % COARSE_STRIDE == 0 {
                 last.clone_from(&coarse[j / COARSE_STRIDE]);
                 continue;
@@ -468,11 +456,17 @@ impl<'a> Scanner<'a> {
             let Some(measured) = self.measure(j, &pending)? else {
                 return Ok(Outcome::ShortfallFound);
             };
+            if self.earliest == Some(j) {
+                return Ok(Outcome::ShortfallFound);
+            }
             for (&i, m) in pending.iter().zip(measured) {
                 last[i] = m;
             }
         }
-        Ok(Outcome::Complete)
+        Ok(match self.earliest {
+            Some(_) => Outcome::ShortfallFound,
+            None => Outcome::Complete,
+        })
     }
 
     /// Into `pending`: the pairs that sample `j` could matter to, given their last measurement
@@ -501,6 +495,7 @@ impl<'a> Scanner<'a> {
             let threshold = match self.goal {
                 Goal::Minimum => self.scan.pairs[i].min_distance.max(p.eps),
                 Goal::FirstShortfall { tolerance } => p.eps - tolerance,
+                Goal::EarliestShortfall => p.eps,
             };
             // A NaN bound (an unbounded joint radius) proves nothing: measured.
             let proven = bound > threshold + BOUND_SLACK;
@@ -526,10 +521,15 @@ impl<'a> Scanner<'a> {
             let p = &self.scene.pairs()[i];
             let obstacle = self.scene.obstacles()[p.obstacle].pose_at(state.t);
             let d = self.evaluator.pair_distance_to(i, &obstacle);
-            if let Goal::FirstShortfall { tolerance } = self.goal {
-                if d < p.eps - tolerance {
+            match self.goal {
+                Goal::FirstShortfall { tolerance } if d < p.eps - tolerance => {
+                    self.short_at = Some(j);
                     return Ok(None);
                 }
+                Goal::EarliestShortfall if d < p.eps => {
+                    self.earliest = Some(self.earliest.map_or(j, |e| e.min(j)));
+                }
+                _ => {}
             }
             self.record(i, d, &state);
             measured.push(Measured {

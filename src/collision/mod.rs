@@ -43,6 +43,7 @@ mod coarse;
 mod displacement;
 mod error;
 mod intervals;
+mod lazy_scan;
 mod rounds;
 mod scene;
 mod separation;

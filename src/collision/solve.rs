@@ -22,10 +22,10 @@ use crate::topp::{check_times, FreeSpaceProblem, FreeSpaceSolution, Limits, Timi
 
 use super::at_rest::{split_at_rest, AtRestSplit};
 use super::certify::Certifier;
-use super::clearance::LazyScan;
 use super::coarse::{coarse_start, prior_start, PriorStart};
 use super::error::CollisionError;
 use super::intervals::CriticalRanges;
+use super::lazy_scan::LazyScan;
 use super::rounds::{RoundsOutcome, Seed};
 use super::scene::CollisionScene;
 use super::settings::CollisionSettings;

@@ -6,8 +6,9 @@ use crate::topp::{
     check_times, reachability_profile, CheckSettings, FreeSpaceProblem, Grid, LoweredLimits, Timing,
 };
 
-use super::clearance::{keeps_clear, scan_clearance, ClearanceScan, LazyScan};
+use super::clearance::{keeps_clear, ShortfallHint};
 use super::error::CollisionError;
+use super::lazy_scan::LazyScan;
 use super::scene::CollisionScene;
 use super::settings::{CollisionSettings, CollisionStart};
 use super::solution::StartPause;
@@ -157,7 +158,7 @@ impl StartFamily {
                     )
                 }
                 StartFamily::Pause => {
-                    let first = first_shortfall_interval(free_scan.get()?);
+                    let first = free_scan.first_shortfall_interval()?;
                     pause_before(problem, scene, free, check, first, max_duration)?.map(
                         |(timing, pause)| StartTiming {
                             timing,
@@ -225,10 +226,11 @@ pub fn collision_free_start(
     check: &CheckSettings,
 ) -> Result<Option<(Timing, f64)>, CollisionError> {
     let grid = Grid::from_nodes(free.s.clone())?;
+    let mut hint = ShortfallHint::default();
     let clear = |factor: f64| -> Result<Option<Timing>, CollisionError> {
         let candidate = slowed(&grid, free, factor)?;
         let times = check_times(&candidate, check);
-        Ok(keeps_clear(model, path, &candidate, scene, &times)?.then_some(candidate))
+        Ok(keeps_clear(model, path, (&candidate, &times), scene, &mut hint)?.then_some(candidate))
     };
     let factors = [1.0, 1.25, 1.5, 2.0, 2.5, 3.0, 4.0, 6.0, 8.0];
     smallest_clear(factors, 1.0, |below, above| above / below <= 1.05, clear)
@@ -253,10 +255,11 @@ pub fn collision_free_delay(
         return Ok(None);
     }
     let duration = free.duration();
+    let mut hint = ShortfallHint::default();
     let clear = |delay: f64| -> Result<Option<Timing>, CollisionError> {
         let candidate = free.clone().delayed(delay)?;
         let times = check_times(&candidate, check);
-        Ok(keeps_clear(model, path, &candidate, scene, &times)?.then_some(candidate))
+        Ok(keeps_clear(model, path, (&candidate, &times), scene, &mut hint)?.then_some(candidate))
     };
     let fractions = [
         0.05,
@@ -304,7 +307,7 @@ pub fn collision_free_delay(
 /// below `max_duration` (s) clears.
 ///
 /// # Errors
-/// As [`scan_clearance`].
+/// As [`scan_clearance`](super::scan_clearance).
 pub fn collision_free_pause(
     problem: &FreeSpaceProblem,
     scene: &CollisionScene,
@@ -313,18 +316,9 @@ pub fn collision_free_pause(
     max_duration: f64,
 ) -> Result<Option<(Timing, StartPause)>, CollisionError> {
     let times = check_times(free, check);
-    let scan = scan_clearance(problem.model(), problem.path(), free, scene, &times)?;
-    let first = first_shortfall_interval(&scan);
+    let free_scan = LazyScan::new(problem.model(), problem.path(), free, scene, times);
+    let first = free_scan.first_shortfall_interval()?;
     pause_before(problem, scene, free, check, first, max_duration)
-}
-
-/// The first grid interval in which some pair of `scan` falls short of its `ε`.
-fn first_shortfall_interval(scan: &ClearanceScan) -> Option<usize> {
-    scan.pairs
-        .iter()
-        .zip(&scan.per_interval)
-        .filter_map(|(pair, intervals)| intervals.iter().position(|&d| d < pair.eps))
-        .min()
 }
 
 /// [`collision_free_pause`] with the first shortfall interval of `free` known.
@@ -349,20 +343,17 @@ fn pause_before(
     let duration = free.duration();
     let mut lowered = problem.lowered().clone();
     let mut best: Option<(Timing, StartPause)> = None;
+    let mut hint = ShortfallHint::default();
     for k in places {
         let limit = best.as_ref().map_or(max_duration, |(t, _)| t.duration());
         let clear = |seconds: f64| -> Result<Option<Timing>, CollisionError> {
             let Some(candidate) = paused(problem, &mut lowered, k, seconds) else {
                 return Ok(None);
             };
-            let clear = candidate.duration() < limit
-                && keeps_clear(
-                    model,
-                    path,
-                    &candidate,
-                    scene,
-                    &check_times(&candidate, check),
-                )?;
+            let clear = candidate.duration() < limit && {
+                let times = check_times(&candidate, check);
+                keeps_clear(model, path, (&candidate, &times), scene, &mut hint)?
+            };
             Ok(clear.then_some(candidate))
         };
         let pauses = [0.05, 0.1, 0.2, 1.0 / 3.0, 0.5, 0.75, 1.0, 1.5, 2.0, 3.0]

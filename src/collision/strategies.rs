@@ -12,10 +12,11 @@ use crate::topp::{FreeSpaceProblem, Timing};
 
 use super::barrier::blocking_barrier;
 use super::certify::Certifier;
-use super::clearance::{ClearanceEvaluator, LazyScan};
+use super::clearance::ClearanceEvaluator;
 use super::coarse::PriorStart;
 use super::error::CollisionError;
 use super::intervals::{collision_ranges_except, everywhere, CriticalRanges};
+use super::lazy_scan::LazyScan;
 use super::rounds::{solve_rounds, RoundsOutcome, Seed};
 use super::scene::CollisionScene;
 use super::settings::CollisionSettings;
