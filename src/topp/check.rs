@@ -10,7 +10,7 @@
 use super::error::ToppError;
 use super::limits::Limits;
 use super::rows::LimitKind;
-use super::trajectory::{controller_times, MotionEvaluator, Timing};
+use super::trajectory::{controller_times, JointState, MotionEvaluator, Timing};
 use crate::algorithm::{frame_jacobian, AttachedFrame, RobotData};
 use crate::path::GeometricPath;
 use crate::robot::RobotModel;
@@ -179,8 +179,9 @@ pub fn check_trajectory(
     let mut velocity = Tracker(None);
     let mut acceleration = Tracker(None);
     let mut cartesian: Vec<Tracker> = frames.iter().map(|_| Tracker(None)).collect();
+    let mut js = JointState::at(timing.state_at(0.0), model.dof());
     for &t in &times {
-        let js = evaluator.joint_state(timing.state_at(t))?;
+        evaluator.joint_state_into(timing.state_at(t), &mut js)?;
         let (t, s) = (js.path.t, js.path.s);
         for i in 0..model.dof() {
             torque.offer(

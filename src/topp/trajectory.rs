@@ -45,6 +45,20 @@ pub struct JointState {
     pub tau: DVector<f64>,
 }
 
+impl JointState {
+    /// Zero joint vectors of size `dof` at `path` (a buffer for
+    /// [`MotionEvaluator::joint_state_into`]).
+    pub(crate) fn at(path: PathState, dof: usize) -> Self {
+        Self {
+            path,
+            q: DVector::zeros(dof),
+            qdot: DVector::zeros(dof),
+            qddot: DVector::zeros(dof),
+            tau: DVector::zeros(dof),
+        }
+    }
+}
+
 /// A time parametrisation `s(t)` on a grid: piecewise constant path acceleration.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct Timing {
@@ -230,29 +244,40 @@ impl<'a> MotionEvaluator<'a> {
 
     /// Joint positions, velocities, accelerations and RNEA torques at a path state.
     pub fn joint_state(&mut self, state: PathState) -> Result<JointState, ToppError> {
+        let mut out = JointState::at(state, self.model.dof());
+        self.joint_state_into(state, &mut out)?;
+        Ok(out)
+    }
+
+    /// [`MotionEvaluator::joint_state`] into `out` (its vectors of size dof reused, as at every
+    /// sample of a fine-grid check).
+    pub fn joint_state_into(
+        &mut self,
+        state: PathState,
+        out: &mut JointState,
+    ) -> Result<(), ToppError> {
         let fail = |reason: String| ToppError::Evaluation { s: state.s, reason };
         self.path
             .evaluate_into(state.s, &mut self.point)
             .map_err(|e| fail(e.to_string()))?;
         let p = &self.point;
-        let qdot = &p.dq * state.sdot;
-        let qddot = &p.ddq * (state.sdot * state.sdot) + &p.dq * state.sddot;
+        out.path = state;
+        out.q.copy_from(&p.q);
+        let (sdot, sddot) = (state.sdot, state.sddot);
+        for i in 0..p.q.len() {
+            out.qdot[i] = p.dq[i] * sdot;
+            out.qddot[i] = p.ddq[i] * (sdot * sdot) + p.dq[i] * sddot;
+        }
         let tau = rnea(
             self.model,
             &mut self.data,
-            p.q.as_slice(),
-            qdot.as_slice(),
-            qddot.as_slice(),
+            out.q.as_slice(),
+            out.qdot.as_slice(),
+            out.qddot.as_slice(),
         )
-        .map_err(|e| fail(e.to_string()))?
-        .clone();
-        Ok(JointState {
-            path: state,
-            q: p.q.clone(),
-            qdot,
-            qddot,
-            tau,
-        })
+        .map_err(|e| fail(e.to_string()))?;
+        out.tau.copy_from(tau);
+        Ok(())
     }
 }
 
