@@ -274,12 +274,16 @@ impl KktFactorization {
     /// AMD's order of the pattern, each zero-diagonal row moved to just after its last
     /// eliminated neighbour with a nonzero diagonal.
     fn order(&self) -> Vec<usize> {
-        let amd = QDLDLSettingsBuilder::default()
-            .logical(true)
-            .build()
-            .ok()
-            .and_then(|s| QDLDLFactorisation::new(&self.upper, Some(s)).ok())
-            .map_or_else(|| (0..self.n).collect(), |f| f.perm);
+        // AMD's order with its default controls, as QDLDL computes it (without QDLDL's
+        // logical factorisation in that order, which `refactor` does once in the final order).
+        let upper = &self.upper;
+        let amd = amd::order(
+            self.n,
+            &upper.colptr,
+            &upper.rowval,
+            &amd::Control::default(),
+        )
+        .map_or_else(|_| (0..self.n).collect(), |(perm, _, _)| perm);
         if !self.zero_rows.iter().any(|&z| z) {
             return amd;
         }
