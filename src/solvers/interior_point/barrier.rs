@@ -255,6 +255,12 @@ impl Barrier {
 
 /// What the quality function reads: the current residual norms and the bound slacks,
 /// multipliers and their steps.
+///
+/// The fraction to the boundary at `μ` is `min(1, τ / max_i r_i(μ))` over the bounds whose
+/// slack (multiplier) the step decreases, with `r_i(μ) = −(d_aff,i + μ d_cen,i) / x_i`: linear
+/// in `μ`, so its two coefficients are divided out once per oracle call, and each of the
+/// golden section's evaluations is a multiply–add and a maximum per bound (one division per
+/// bound and evaluation before: BENCHMARKS.md §15).
 struct QualityModel {
     dual_sq: f64,
     primal_sq: f64,
@@ -264,6 +270,45 @@ struct QualityModel {
     tau: f64,
     /// Per finite bound: slack, its affine and centring steps, multiplier, its steps.
     bounds: Vec<[f64; 6]>,
+    /// Per finite bound, `r(μ) = r0 + μ r1` for the slack and for the multiplier.
+    slack_ratio: Ratios,
+    multiplier_ratio: Ratios,
+}
+
+/// The coefficients of the linear ratios `r_i(μ) = r0_i + μ r1_i`, one per bound.
+struct Ratios {
+    r0: Vec<f64>,
+    r1: Vec<f64>,
+}
+
+impl Ratios {
+    /// The ratios `−(aff + μ cen) / x` of `(x, aff, cen)` for each bound.
+    fn of(bounds: &[[f64; 6]], (x, aff, cen): (usize, usize, usize)) -> Self {
+        Self {
+            r0: bounds.iter().map(|b| -b[aff] / b[x]).collect(),
+            r1: bounds.iter().map(|b| -b[cen] / b[x]).collect(),
+        }
+    }
+
+    /// The fraction to the boundary at `mu`: `min(1, tau / max_i r_i(mu))`.
+    fn fraction(&self, mu: f64, tau: f64) -> f64 {
+        let mut lanes = [0.0f64; LANES];
+        let (r0, r1) = (self.r0.chunks_exact(LANES), self.r1.chunks_exact(LANES));
+        let rest =
+            (r0.remainder().iter().zip(r1.remainder())).fold(0.0f64, |m, (a, b)| m.max(a + mu * b));
+        for (a, b) in r0.zip(r1) {
+            for l in 0..LANES {
+                let r = a[l] + mu * b[l];
+                lanes[l] = if r > lanes[l] { r } else { lanes[l] };
+            }
+        }
+        let largest = lanes.iter().fold(rest, |m, &r| m.max(r));
+        if largest > tau {
+            tau / largest
+        } else {
+            1.0
+        }
+    }
 }
 
 impl QualityModel {
@@ -300,37 +345,38 @@ impl QualityModel {
             n_primal: s.m.max(1) as f64,
             n_compl: bounds.len().max(1) as f64,
             tau,
+            slack_ratio: Ratios::of(&bounds, (0, 1, 2)),
+            multiplier_ratio: Ratios::of(&bounds, (3, 4, 5)),
             bounds,
         }
     }
 
     /// The predicted error after the step at `mu` cut by the fraction to the boundary.
     fn value(&self, mu: f64) -> f64 {
-        let (mut alpha_p, mut alpha_d): (f64, f64) = (1.0, 1.0);
-        for b in &self.bounds {
-            let ds = b[1] + mu * b[2];
-            if ds < 0.0 {
-                alpha_p = alpha_p.min(-self.tau * b[0] / ds);
-            }
-            let dz = b[4] + mu * b[5];
-            if dz < 0.0 {
-                alpha_d = alpha_d.min(-self.tau * b[3] / dz);
+        let alpha_p = self.slack_ratio.fraction(mu, self.tau);
+        let alpha_d = self.multiplier_ratio.fraction(mu, self.tau);
+        let product = |b: &[f64; 6]| {
+            let p = (b[0] + alpha_p * (b[1] + mu * b[2])) * (b[3] + alpha_d * (b[4] + mu * b[5]));
+            p * p
+        };
+        // Four partial sums (independent chains the compiler can pack into vector lanes).
+        let mut lanes = [0.0f64; LANES];
+        let chunks = self.bounds.chunks_exact(LANES);
+        let rest: f64 = chunks.remainder().iter().map(product).sum();
+        for chunk in chunks {
+            for (lane, b) in lanes.iter_mut().zip(chunk) {
+                *lane += product(b);
             }
         }
-        let compl: f64 = self
-            .bounds
-            .iter()
-            .map(|b| {
-                let p =
-                    (b[0] + alpha_p * (b[1] + mu * b[2])) * (b[3] + alpha_d * (b[4] + mu * b[5]));
-                p * p
-            })
-            .sum();
+        let compl = lanes.iter().sum::<f64>() + rest;
         (1.0 - alpha_d).powi(2) * self.dual_sq / self.n_dual
             + (1.0 - alpha_p).powi(2) * self.primal_sq / self.n_primal
             + compl / self.n_compl
     }
 }
+
+/// Partial sums and maxima of the quality function's loops.
+const LANES: usize = 4;
 
 /// Ipopt's golden-section search for the least `q` on `[lo, up]` (in `σ`, unscaled), with
 /// known end values where given; at most [`SECTION_STEPS`] sections.
