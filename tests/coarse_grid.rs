@@ -35,8 +35,11 @@ fn a_fine_grid_answers_no_longer_than_the_coarse_one() {
     assert!(fine.is_certified(), "{}", fine.message);
     assert_eq!(fine.strategies[0].start, "coarse solve on 50 intervals");
     assert_eq!(fine.strategies[0].duration, coarse.duration);
+    // The fine rounds from the coarse motion converge (tightening adds a constraint where the
+    // closest approach slides along an interval, src/collision/tightening.rs): N = 200 answers
+    // its own optimum, 1.556487 s, shorter than the coarse 1.557235 s.
     assert!(
-        fine.duration <= coarse.duration * (1.0 + 1e-9),
+        fine.duration < coarse.duration * (1.0 - 1e-4),
         "N = 200: T = {} against the coarse {}",
         fine.duration,
         coarse.duration
@@ -45,14 +48,14 @@ fn a_fine_grid_answers_no_longer_than_the_coarse_one() {
     let spent: usize = fine.strategies.iter().map(|s| s.iterations).sum();
     assert_eq!(fine.iterations, spent);
     assert!(fine.iterations >= coarse.iterations);
-    // without it, N = 200 ends at the delayed free-space motion, 0.8 % longer
+    // without it, the rounds from the slowed free-space motion reach the same optimum
     let alone = row_1(200, None);
     assert!(alone.is_certified());
     assert!(
-        alone.duration > 1.005 * coarse.duration,
+        (alone.duration - fine.duration).abs() <= 1e-6 * fine.duration,
         "{} against {}",
         alone.duration,
-        coarse.duration
+        fine.duration
     );
 }
 

@@ -6,8 +6,9 @@
 //! fine node), which the coarse certification checked on the same fine time grid. The fine
 //! rounds start from it; where they certify nothing shorter, the coarse motion itself,
 //! certified again on the fine grid, is the answer. So a finer grid never answers worse than
-//! the coarse one: box_conveyor row 1 at N = 200, 500, 1000 answers T = 1.557235 s (the
-//! 50-interval optimum) where it answered 1.5696 s (the delayed free-space motion) before
+//! the coarse one: box_conveyor row 1 at N = 500 and 1000 answers T = 1.557235 s (the
+//! 50-interval optimum, where the fine rounds end at a worse local solution) and at N = 200 its
+//! own optimum, 1.556487 s, where it answered 1.5696 s (the delayed free-space motion) before
 //! (BENCHMARKS.md §13).
 
 use crate::nlp::{NlpSolver, SolveMonitor};

@@ -41,8 +41,12 @@ pub(crate) fn constraint_key(
     (pair, node, theta)
 }
 
-/// Interior points closer than this (as a fraction of the interval) are the same point.
-const SAME_POINT: f64 = 0.05;
+/// Interior points closer than this (as a fraction of the interval) are the same point. Where
+/// the closest approach slides along an interval as its constraints ask for more (an edge
+/// sweeping past), each round's shortfall is a new point about 1 % of the interval from the
+/// last: with 5 % they were all "the same", only the distance asked for grew, and box_conveyor
+/// row 1 at N = 200 ended its 8 rounds 0.14 mm short (BENCHMARKS.md §15).
+const SAME_POINT: f64 = 0.005;
 
 /// A shortfall closer than this to a node (as a fraction of the interval) is at the node
 /// itself; farther, it gets an interior point of its own even next to a node: the distance can
