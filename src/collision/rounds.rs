@@ -61,11 +61,14 @@ const STALLED_ROUNDS: usize = 2;
 const MAX_SLOWDOWN: f64 = 100.0;
 
 /// The same for a round that the monitor stopped for time (a re-plan's budget): its iterate is
-/// checked only when at most this many times as long as its start. Checking costs time in
-/// proportion to the motion's length, and once the budget is spent a much longer iterate (a
-/// re-plan's cut solve left iterates of 8–14 s from a 1.4 s start, 10–13 ms to check) is not
-/// worth it; the answer is then the best certified motion so far or the clear start itself.
-const MAX_SLOWDOWN_OUT_OF_TIME: f64 = 2.0;
+/// checked only when no longer than its start. Checking costs time in proportion to the
+/// motion's length (about 2 ms per second of motion on box_conveyor: the scan and the limit
+/// check at 1 kHz), all of it after the deadline, and a longer iterate does not improve on the
+/// start; the answer is then the best certified motion so far or the clear start itself. With
+/// twice the start (the rule before, against cut iterates of 8–14 s from a 1.4 s start), the
+/// stop scenario of `examples/online_box.rs` had cycles of 29–31 ms once the start searches
+/// left its solves more time; with once, 25.9–26.4 ms (BENCHMARKS.md §15).
+const MAX_SLOWDOWN_OUT_OF_TIME: f64 = 1.0;
 
 /// The last `(λ, μ)` of each constraint.
 type NodeDuals = HashMap<ConstraintKey, (Vec<f64>, Vec<f64>)>;
