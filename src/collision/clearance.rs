@@ -335,7 +335,7 @@ pub(crate) fn earliest_shortfall(
     let goal = Goal::EarliestShortfall;
     let mut scanner = Scanner::new(model, path, timing, scene, times, goal);
     scanner.run()?;
-    Ok(scanner.earliest)
+    Ok(scanner.short_at)
 }
 
 /// What a scan is for.
@@ -373,9 +373,8 @@ struct Scanner<'a> {
     times: &'a [f64],
     goal: Goal,
     scan: ClearanceScan,
-    /// The earliest sample found short (the [`Goal::EarliestShortfall`]).
-    earliest: Option<usize>,
-    /// The sample whose shortfall ended a [`Goal::FirstShortfall`] scan.
+    /// The sample found short: the one that ended a [`Goal::FirstShortfall`] scan, the
+    /// earliest of a [`Goal::EarliestShortfall`] scan.
     short_at: Option<usize>,
 }
 
@@ -416,7 +415,6 @@ impl<'a> Scanner<'a> {
             times,
             goal,
             scan,
-            earliest: None,
             short_at: None,
         }
     }
@@ -436,7 +434,7 @@ impl<'a> Scanner<'a> {
                 Some(measured) => coarse.push(measured),
                 None => return Ok(Outcome::ShortfallFound),
             }
-            if self.earliest.is_some() {
+            if self.short_at.is_some() {
                 end = j;
                 break;
             }
@@ -456,14 +454,14 @@ impl<'a> Scanner<'a> {
             let Some(measured) = self.measure(j, &pending)? else {
                 return Ok(Outcome::ShortfallFound);
             };
-            if self.earliest == Some(j) {
+            if self.short_at == Some(j) {
                 return Ok(Outcome::ShortfallFound);
             }
             for (&i, m) in pending.iter().zip(measured) {
                 last[i] = m;
             }
         }
-        Ok(match self.earliest {
+        Ok(match self.short_at {
             Some(_) => Outcome::ShortfallFound,
             None => Outcome::Complete,
         })
@@ -527,7 +525,7 @@ impl<'a> Scanner<'a> {
                     return Ok(None);
                 }
                 Goal::EarliestShortfall if d < p.eps => {
-                    self.earliest = Some(self.earliest.map_or(j, |e| e.min(j)));
+                    self.short_at = Some(self.short_at.map_or(j, |e| e.min(j)));
                 }
                 _ => {}
             }

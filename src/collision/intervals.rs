@@ -64,13 +64,12 @@ pub fn collision_ranges(
     free: &Timing,
     start: &Timing,
 ) -> Result<Vec<CriticalRanges>, CollisionError> {
-    let known = vec![None; scene.pairs().len()];
-    collision_ranges_except(model, path, scene, settings, (free, start), &known)
+    collision_ranges_except(model, path, scene, settings, (free, start), &[])
 }
 
 /// [`collision_ranges`] for the pairs whose ranges are not `known` (one entry per pair of
-/// `scene`; a known pair keeps its ranges and is not searched, e.g. a re-plan's pair whose
-/// previous ranges still apply).
+/// `scene`, or empty: none known; a known pair keeps its ranges and is not searched, e.g. a
+/// re-plan's pair whose previous ranges still apply).
 pub(crate) fn collision_ranges_except(
     model: &RobotModel,
     path: &dyn GeometricPath,

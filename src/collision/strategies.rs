@@ -168,10 +168,9 @@ impl Attempts<'_, '_> {
         }
         // A given motion's pairs whose previous intervals still apply are not searched again.
         let given = start.prior == Some(PriorMotion::Given);
-        let none = vec![None; self.moving.pairs().len()];
-        let known = match &self.seed.intervals {
-            k if given && k.len() == none.len() => k,
-            _ => &none,
+        let known: &[Option<CriticalRanges>] = match &self.seed.intervals {
+            k if given && k.len() == self.moving.pairs().len() => k,
+            _ => &[],
         };
         collision_ranges_except(
             model,
