@@ -123,6 +123,8 @@ pub struct KktFactorization {
     /// The zero-diagonal rows the current order was made for.
     zero_rows: Vec<bool>,
     factored: bool,
+    /// Work vectors of the refined solve: `b`, the residual and its correction (length `n`).
+    rhs: Vec<f64>,
     residual: Vec<f64>,
     correction: Vec<f64>,
 }
@@ -181,6 +183,7 @@ impl KktFactorization {
             factor: None,
             zero_rows: vec![false; n],
             factored: false,
+            rhs: vec![0.0; n],
             residual: vec![0.0; n],
             correction: vec![0.0; n],
         })
@@ -351,14 +354,17 @@ impl KktFactorization {
     /// [`KktError::NotFactored`] without a successful factorisation; [`KktError::ValueCount`]
     /// for a right-hand side of the wrong size.
     pub fn solve(&mut self, rhs: &mut [f64]) -> Result<(), KktError> {
-        let b = rhs.to_vec();
+        if rhs.len() == self.rhs.len() {
+            self.rhs.copy_from_slice(rhs);
+        }
         self.solve_unrefined(rhs)?;
+        let b = &self.rhs;
         let Some(factor) = &mut self.factor else {
             return Err(KktError::NotFactored);
         };
         let mut previous = f64::INFINITY;
         for _ in 0..REFINEMENT_STEPS {
-            residual_of(&self.upper, rhs, &b, &mut self.residual);
+            residual_of(&self.upper, rhs, b, &mut self.residual);
             let norm = self.residual.iter().fold(0.0f64, |m, r| m.max(r.abs()));
             let scale = b
                 .iter()

@@ -105,7 +105,7 @@ impl Ldl {
                 next[r] += 1;
             }
         }
-        Self {
+        let ldl = Self {
             n,
             perm,
             a_colptr,
@@ -120,6 +120,37 @@ impl Ldl {
             row_pos,
             d: vec![0.0; n],
             work: vec![0.0; n],
+        };
+        ldl.check();
+        ldl
+    }
+
+    /// Checks what the unchecked loops of [`Ldl::factor`] rely on: `L`'s columns are nested
+    /// ranges of its arrays with every row below `n` and below the diagonal, and each entry
+    /// of the row pattern names a column `k < j` and a place inside that column. The
+    /// structure comes from QDLDL's logical factorisation; a failure is a bug here, not bad
+    /// input.
+    fn check(&self) {
+        let n = self.n;
+        let (colptr, rowval) = (&self.l_colptr, &self.l_rowval);
+        assert!(colptr.len() == n + 1 && colptr[n] == rowval.len());
+        assert_eq!(self.l_values.len(), rowval.len());
+        assert!(self.d.len() == n && self.work.len() == n);
+        for k in 0..n {
+            assert!(colptr[k] <= colptr[k + 1]);
+            assert!(rowval[colptr[k]..colptr[k + 1]]
+                .iter()
+                .all(|&r| r > k && r < n));
+        }
+        let row_ptr = &self.row_ptr;
+        assert!(row_ptr.len() == n + 1 && row_ptr[n] == self.row_col.len());
+        assert_eq!(self.row_pos.len(), self.row_col.len());
+        for j in 0..n {
+            assert!(row_ptr[j] <= row_ptr[j + 1]);
+            for q in row_ptr[j]..row_ptr[j + 1] {
+                let (k, p) = (self.row_col[q], self.row_pos[q]);
+                assert!(k < j && colptr[k] <= p && p < colptr[k + 1] && rowval[p] == j);
+            }
         }
     }
 
@@ -149,6 +180,11 @@ impl Ldl {
             work,
             ..
         } = self;
+        assert_eq!(
+            upper.len(),
+            a_slot.len(),
+            "one value per entry of the pattern"
+        );
         for (&slot, &v) in a_slot.iter().zip(upper) {
             a_values[slot] = v;
         }
@@ -158,19 +194,30 @@ impl Ldl {
             for (&r, &v) in a_rowval[column.clone()].iter().zip(&a_values[column]) {
                 work[r] = v;
             }
-            let mut d_j = work[j];
-            let mut cancelled = d_j.abs();
-            let row = row_ptr[j]..row_ptr[j + 1];
-            for (&k, &p) in row_col[row.clone()].iter().zip(&row_pos[row]) {
-                let l_jk = l_values[p];
-                let t = l_jk * d[k];
-                d_j -= l_jk * t;
-                cancelled += (l_jk * t).abs();
-                let below = p + 1..l_colptr[k + 1];
-                for (&r, &l) in l_rowval[below.clone()].iter().zip(&l_values[below]) {
-                    work[r] -= l * t;
+            // SAFETY: `new` checked the schedule once (`Ldl::check`): every row index of `L`
+            // is below `n` (the length of `work` and `d`), every `row_col` entry is a column
+            // below `n`, every `row_pos` entry lies inside the column `row_col` names, and
+            // `l_colptr` is nondecreasing with `l_colptr[n] == l_values.len()`. So every
+            // index below is in bounds. The checked form of this loop spent about two thirds
+            // of a factorisation in bounds checks and slice set-up (L averages 6 entries per
+            // column: the per-entry overhead dominated; BENCHMARKS.md §16).
+            let (d_j, cancelled) = unsafe {
+                let mut d_j = *work.get_unchecked(j);
+                let mut cancelled = d_j.abs();
+                for q in row_ptr[j]..row_ptr[j + 1] {
+                    let k = *row_col.get_unchecked(q);
+                    let p = *row_pos.get_unchecked(q);
+                    let l_jk = *l_values.get_unchecked(p);
+                    let t = l_jk * *d.get_unchecked(k);
+                    d_j -= l_jk * t;
+                    cancelled += (l_jk * t).abs();
+                    for e in p + 1..*l_colptr.get_unchecked(k + 1) {
+                        let r = *l_rowval.get_unchecked(e);
+                        *work.get_unchecked_mut(r) -= *l_values.get_unchecked(e) * t;
+                    }
                 }
-            }
+                (d_j, cancelled)
+            };
             work[j] = 0.0;
             let column = l_colptr[j]..l_colptr[j + 1];
             if d_j.is_nan() || d_j.abs() <= singular * cancelled {
@@ -206,24 +253,31 @@ impl Ldl {
         for (x_i, &row) in x.iter_mut().zip(perm.iter()) {
             *x_i = b[row];
         }
-        let columns = l_colptr.windows(2).map(|w| w[0]..w[1]);
-        for (j, column) in columns.clone().enumerate() {
-            let x_j = x[j];
-            if x_j != 0.0 {
-                for (&r, &l) in l_rowval[column.clone()].iter().zip(&l_values[column]) {
-                    x[r] -= l * x_j;
+        let n = x.len();
+        // SAFETY: as in `factor`, `check` established that `l_colptr` (length n + 1) bounds
+        // every column inside `l_rowval` and `l_values` and that every row index is below
+        // `n = x.len()`.
+        unsafe {
+            for j in 0..n {
+                let x_j = *x.get_unchecked(j);
+                if x_j != 0.0 {
+                    for e in *l_colptr.get_unchecked(j)..*l_colptr.get_unchecked(j + 1) {
+                        let r = *l_rowval.get_unchecked(e);
+                        *x.get_unchecked_mut(r) -= *l_values.get_unchecked(e) * x_j;
+                    }
                 }
             }
-        }
-        for (x_j, d_j) in x.iter_mut().zip(d.iter()) {
-            *x_j /= d_j;
-        }
-        for (j, column) in columns.enumerate().rev() {
-            let mut x_j = x[j];
-            for (&r, &l) in l_rowval[column.clone()].iter().zip(&l_values[column]) {
-                x_j -= l * x[r];
+            for (x_j, d_j) in x.iter_mut().zip(d.iter()) {
+                *x_j /= d_j;
             }
-            x[j] = x_j;
+            for j in (0..n).rev() {
+                let mut x_j = *x.get_unchecked(j);
+                for e in *l_colptr.get_unchecked(j)..*l_colptr.get_unchecked(j + 1) {
+                    x_j -=
+                        *l_values.get_unchecked(e) * *x.get_unchecked(*l_rowval.get_unchecked(e));
+                }
+                *x.get_unchecked_mut(j) = x_j;
+            }
         }
         for (x_i, &row) in x.iter_mut().zip(perm.iter()) {
             b[row] = *x_i;

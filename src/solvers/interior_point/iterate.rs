@@ -57,7 +57,9 @@ pub(super) fn iterate(
         line_search_trials: 0,
         restoration: false,
     };
+    let (mut x, mut lambda, mut sigma) = (Vec::new(), Vec::new(), Vec::new());
     for iteration in 0..=options.max_iterations {
+        s.refresh_aty();
         s.residual_into(&s.w, &s.g, &mut c);
         let (err, primal, dual) = s.error(&c, 0.0);
         record.iteration = iteration;
@@ -91,13 +93,16 @@ pub(super) fn iterate(
             filter.clear();
         }
         // The Newton system.
-        let x = s.w[..n].to_vec();
-        let lambda: Vec<f64> = (0..m).map(|i| s.y[i] * s.row_scale[i]).collect();
+        x.clear();
+        x.extend_from_slice(&s.w[..n]);
+        lambda.clear();
+        lambda.extend(s.y.iter().zip(&s.row_scale).map(|(y, r)| y * r));
         let obj_scale = s.obj_scale;
         s.timed(EvalKind::Hessian, |nlp, ws| {
             nlp.hessian_values(&x, obj_scale, &lambda, &mut hess, ws)
         })?;
-        let mut sigma = vec![0.0; nw];
+        sigma.clear();
+        sigma.resize(nw, 0.0);
         for k in 0..nw {
             if s.lower[k].is_finite() {
                 sigma[k] += s.zl[k] / (s.w[k] - s.lower[k]);

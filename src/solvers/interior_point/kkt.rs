@@ -22,6 +22,8 @@ pub(super) struct Kkt {
     pub(super) jac_end: usize,
     pub(super) slack_end: usize,
     pub(super) delta_w_last: f64,
+    /// The diagonal before regularisation, kept while `factor_corrected` tries `δ_w`s.
+    base: Vec<f64>,
 }
 
 impl Kkt {
@@ -68,6 +70,7 @@ impl Kkt {
             jac_end,
             slack_end,
             delta_w_last: 0.0,
+            base: Vec::new(),
         })
     }
 
@@ -96,9 +99,12 @@ impl Kkt {
     /// Factors with Ipopt's inertia correction; returns `δ_w`, or `None` when no regularisation
     /// gives the right inertia.
     pub(super) fn factor_corrected(&mut self, nw: usize, m: usize, mu: f64) -> Option<f64> {
-        let base: Vec<f64> = self.values[self.hess_end..self.diag_end].to_vec();
+        self.base.clear();
+        self.base
+            .extend_from_slice(&self.values[self.hess_end..self.diag_end]);
         let attempt = |kkt: &mut Self, dw: f64, dc: f64| -> Result<bool, ()> {
-            for (v, b) in kkt.values[kkt.hess_end..kkt.diag_end].iter_mut().zip(&base) {
+            let diagonal = &mut kkt.values[kkt.hess_end..kkt.diag_end];
+            for (v, b) in diagonal.iter_mut().zip(&kkt.base) {
                 *v = b + dw;
             }
             kkt.values[kkt.slack_end..].fill(-dc);

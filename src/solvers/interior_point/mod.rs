@@ -234,9 +234,9 @@ impl NlpSolver for InteriorPointSolver {
             upper_bounds: s.zu[..s.n].iter().map(|z| z / s.obj_scale).collect(),
         };
         // A fixed variable's bound multiplier is what the Lagrangian's gradient leaves.
-        let aty = s.jac_t_y(&s.y);
+        s.refresh_aty();
         for k in (0..s.n).filter(|&k| s.fixed[k]) {
-            let r = (s.grad[k] + aty[k]) / s.obj_scale;
+            let r = (s.grad[k] + s.aty[k]) / s.obj_scale;
             multipliers.lower_bounds[k] = r.max(0.0);
             multipliers.upper_bounds[k] = (-r).max(0.0);
         }

@@ -58,6 +58,10 @@ pub(super) struct State<'a> {
     pub(super) grad: Vec<f64>,
     pub(super) g: Vec<f64>,
     pub(super) jac: Vec<f64>,
+    /// `Aᵀy` (length `nw`) for the Jacobian `jac` and the multipliers `y`: set by
+    /// [`State::refresh_aty`], which the iteration calls at its top, after the step changed
+    /// both (read by the optimality error, the barrier update and the Newton step).
+    pub(super) aty: Vec<f64>,
     pub(super) timing: SolveTiming,
     pub(super) started: Instant,
 }
@@ -143,22 +147,24 @@ impl<'a> State<'a> {
         Some(phi)
     }
 
-    /// `Aᵀ y` (length `nw`) for the Jacobian of `c` in `w`.
-    pub(super) fn jac_t_y(&self, y: &[f64]) -> Vec<f64> {
-        let mut out = vec![0.0; self.nw()];
+    /// Sets [`State::aty`] to `Aᵀ y` for the current Jacobian (of `c` in `w`) and `y`.
+    pub(super) fn refresh_aty(&mut self) {
+        let out = &mut self.aty;
+        out.clear();
+        out.resize(self.w.len(), 0.0);
         let (rows, cols) = (self.nlp.jacobian_rows(), self.nlp.jacobian_cols());
         for ((&r, &c), &v) in rows.iter().zip(cols).zip(&self.jac) {
-            out[c] += v * y[r];
+            out[c] += v * self.y[r];
         }
         for (k, &i) in self.row_of_slack.iter().enumerate() {
-            out[self.n + k] -= y[i];
+            out[self.n + k] -= self.y[i];
         }
-        out
     }
 
-    /// The gradient of the Lagrangian in `w`, `∇f + Aᵀy − z_L + z_U` (0 for fixed variables).
+    /// The gradient of the Lagrangian in `w`, `∇f + Aᵀy − z_L + z_U` (0 for fixed variables),
+    /// with `Aᵀy` from [`State::aty`].
     pub(super) fn lagrangian_gradient(&self) -> Vec<f64> {
-        let mut l = self.jac_t_y(&self.y);
+        let mut l = self.aty.clone();
         for k in 0..self.nw() {
             let gf = if k < self.n { self.grad[k] } else { 0.0 };
             l[k] += gf - self.zl[k] + self.zu[k];
@@ -347,6 +353,7 @@ pub(super) fn initial_state<'a>(
         f: 0.0,
         grad: vec![0.0; n],
         g: vec![0.0; m],
+        aty: Vec::new(),
         jac,
         timing: SolveTiming::default(),
         started: Instant::now(),

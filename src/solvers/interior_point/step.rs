@@ -100,7 +100,7 @@ fn step_at(
     refine: Refine,
 ) -> Result<NewtonStep, Stop> {
     let (n, nw) = (s.n, s.nw());
-    let aty = s.jac_t_y(&s.y);
+    let aty = &s.aty;
     let mut grad_phi = vec![0.0; nw];
     for k in 0..nw {
         grad_phi[k] = if k < n { s.grad[k] } else { 0.0 };
@@ -196,7 +196,8 @@ fn solve(
     refine: Refine,
 ) -> Result<NewtonStep, Stop> {
     let nw = s.nw();
-    let mut rhs = rhs_w.clone();
+    let mut rhs = Vec::with_capacity(nw + rhs_c.len());
+    rhs.extend_from_slice(&rhs_w);
     rhs.extend_from_slice(rhs_c);
     let started = Instant::now();
     let solved = match refine {
