@@ -219,30 +219,38 @@ impl KktFactorization {
             }
             nz[slot] += v;
         }
+        // A refactorisation in the current order; a new order when the zero diagonals moved
+        // and the current order meets a zero pivot.
+        if self.factor.is_none() {
+            self.zero_rows = self.zero_diagonal_rows();
+        }
+        let mut result = self.refactor();
+        if result.is_err() {
+            let zero_rows = self.zero_diagonal_rows();
+            if zero_rows != self.zero_rows {
+                self.zero_rows = zero_rows;
+                self.factor = None;
+                result = self.refactor();
+            }
+        }
+        let inertia = result?;
+        self.factored = true;
+        Ok(inertia)
+    }
+
+    /// The rows whose diagonal entry counts as zero (at most `ZERO_DIAGONAL` times the largest
+    /// entry) in the values of `upper`.
+    fn zero_diagonal_rows(&self) -> Vec<bool> {
+        let nz = &self.upper.nzval;
         let largest = nz
             .iter()
             .fold(0.0f64, |m, v| m.max(v.abs()))
             .max(f64::MIN_POSITIVE);
         let tiny = ZERO_DIAGONAL * largest;
-        let zero_rows: Vec<bool> = self
-            .diagonal_slot
+        self.diagonal_slot
             .iter()
             .map(|&s| nz[s].abs() <= tiny)
-            .collect();
-        // A refactorisation in the current order; a new order when the zero diagonals moved
-        // and the current order meets a zero pivot.
-        if self.factor.is_none() {
-            self.zero_rows.clone_from(&zero_rows);
-        }
-        let mut result = self.refactor();
-        if result.is_err() && zero_rows != self.zero_rows {
-            self.zero_rows = zero_rows;
-            self.factor = None;
-            result = self.refactor();
-        }
-        let inertia = result?;
-        self.factored = true;
-        Ok(inertia)
+            .collect()
     }
 
     /// One numeric factorisation in the current order (a new order and symbolic analysis if

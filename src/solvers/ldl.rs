@@ -10,9 +10,9 @@
 //! pattern are subtracted (`x −= L_{:,k} L_jk d_k` below row `j`), and the result is gathered
 //! into `L_{:,j}` and `d_j`. No elimination tree is walked per factorisation, unlike QDLDL's
 //! up-looking numeric phase: on box_conveyor's Newton systems (n = 1306, 8171 nonzeros in `L`)
-//! a factorisation with its pivot check takes 0.89 M instructions against QDLDL's 1.44 M
-//! (callgrind; BENCHMARKS.md §13). The size of what each pivot's elimination cancelled,
-//! `|a_jj| + Σ_k L_jk² |d_k|`, falls out of the same updates: it decides whether a pivot was
+//! a factorisation with its pivot check takes 0.71 M instructions against QDLDL's 1.44 M
+//! (callgrind; BENCHMARKS.md §13, §16: 0.89 M with bounds-checked loops). The size of what
+//! each pivot's elimination cancelled, `|a_jj| + Σ_k L_jk² |d_k|`, falls out of the same updates: it decides whether a pivot was
 //! lost to cancellation (see [`super::kkt`]).
 
 /// The factors of one pattern, refilled by [`Ldl::factor`].

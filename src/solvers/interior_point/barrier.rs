@@ -314,7 +314,13 @@ impl Ratios {
 impl QualityModel {
     fn new(s: &State<'_>, aff: &NewtonStep, cen: &NewtonStep, c: &[f64], tau: f64) -> Self {
         let lagrangian = s.lagrangian_gradient();
-        let mut bounds = Vec::new();
+        let finite = s
+            .lower
+            .iter()
+            .chain(&s.upper)
+            .filter(|b| b.is_finite())
+            .count();
+        let mut bounds = Vec::with_capacity(finite);
         for k in 0..s.nw() {
             if s.lower[k].is_finite() {
                 bounds.push([
