@@ -253,8 +253,8 @@ fn invalid_settings_are_rejected_with_the_field_named() {
 }
 
 #[test]
-fn cold_starts_converge_from_a_clear_timing_and_never_certify_from_a_colliding_one() {
-    use toppath::collision::CollisionStart;
+fn cold_starts_converge_and_a_local_infeasibility_certifies_nothing() {
+    use toppath::collision::{CollisionBackend, CollisionStart};
     let scene = box_conveyor::scene(model()).unwrap();
     let reference = &table()[1].1;
     // sdot = 0.45 /s (T = 2.2 s) keeps the tube clear of the box: same optimum.
@@ -272,13 +272,30 @@ fn cold_starts_converge_from_a_clear_timing_and_never_certify_from_a_colliding_o
         clear.message
     );
     assert!((clear.duration - reference.duration).abs() < 1e-4 * reference.duration);
-    // The paper's b = 0.78 (sdot = 0.883 /s) drives the tube through the box: Ipopt ends in a
-    // local infeasibility, which proves nothing about the obstacle: not certified, saying so.
+    // The paper's b = 0.78 (sdot = 0.883 /s) drives the tube through the box. The native
+    // method's restoration phase finds a motion that keeps clear: another local optimum,
+    // T = 1.6656 s (the robot passes after the box), certified by the fine-grid re-check like
+    // any answer, so never shorter than the optimum from the clear start.
+    let from_colliding = CollisionSettings {
+        start: CollisionStart::ConstantSpeed(0.78f64.sqrt()),
+        ..settings(0.0, 0.0)
+    };
+    let native = solve(&scene, &from_colliding);
+    assert_eq!(
+        native.status,
+        CollisionStatus::Certified,
+        "{}",
+        native.message
+    );
+    assert!(native.duration > reference.duration, "{}", native.duration);
+    assert!(native.worst_margin() >= -1e-4, "{}", native.worst_margin());
+    // Ipopt ends in a local infeasibility, which proves nothing about the obstacle: not
+    // certified, saying so.
     let colliding = solve(
         &scene,
         &CollisionSettings {
-            start: CollisionStart::ConstantSpeed(0.78f64.sqrt()),
-            ..settings(0.0, 0.0)
+            backend: CollisionBackend::ipopt(),
+            ..from_colliding
         },
     );
     assert_eq!(colliding.status, CollisionStatus::NotCertified);

@@ -7,16 +7,6 @@ use toppath::nlp::{NlpSolution, NlpSolver, SolveStatus};
 use toppath::solvers::interior_point::{InteriorPointOptions, InteriorPointSolver};
 use toppath::solvers::ipopt::{IpoptOptions, IpoptSolver};
 
-/// Problems the native solver is known to fail, left out of its native assertions (they are
-/// still solved, printed with the final point, and Ipopt must still solve them):
-///
-/// - `hs027`: from `x⁰ = (2, 2, 2)` the native method ends `NumericalFailure`
-///   (`Search_Direction_Becomes_Too_Small`) after about 54 iterations near `x = (1, 1, ·)`,
-///   where the objective is 0 but the equality `x1 + x3² + 1 = 0` (which needs `x1 ≤ −1`) is
-///   violated (its value there is 2, not 0). Ipopt reaches `f* = 0.04` at `(−1, 1, 0)` in
-///   58 iterations.
-const NATIVE_KNOWN_FAILURES: &[&str] = &["hs027"];
-
 /// Relative tolerance on the objective against the literature optimum (`× max(1, |f*|)`); every
 /// optimum of the suite is given to at least 8 significant digits.
 const OPTIMUM_TOLERANCE: f64 = 1e-6;
@@ -67,13 +57,6 @@ fn both_solvers_reach_the_literature_optima() {
             problem.optimum
         );
         check("Ipopt", name, &reference, problem.optimum, &mut failures);
-        if NATIVE_KNOWN_FAILURES.contains(&name) {
-            println!(
-                "  {name} is a known native failure: {:?} ({}), x = {:?}, g(x) = {:?}",
-                ours.status, ours.backend_status.name, ours.x, ours.constraints
-            );
-            continue;
-        }
         check("native", name, &ours, problem.optimum, &mut failures);
         let scale = problem.optimum.abs().max(1.0);
         if (ours.objective - reference.objective).abs() > AGREEMENT_TOLERANCE * scale {
@@ -100,10 +83,32 @@ fn names_are_unique_and_problems_are_small() {
     }
 }
 
+/// HS27 from `x⁰ = (2, 2, 2)`: the filter line search stalls near `x = (1, 1, ·)`, where the
+/// objective is 0 but the equality `x1 + x3² + 1 = 0` (which needs `x1 ≤ −1`) is violated by
+/// 2. Without a restoration phase the native method ended there (`NumericalFailure` after 54
+/// iterations); with it, it must pass through restoration iterations and reach the literature
+/// optimum `f* = 0.04` at `(−1, 1, 0)` (Ipopt: 58 iterations).
 #[test]
-fn known_native_failures_name_problems_of_the_suite() {
-    let suite = problems();
-    for name in NATIVE_KNOWN_FAILURES {
-        assert!(suite.iter().any(|p| p.name == *name), "{name}");
+fn the_native_restoration_phase_solves_hs027() {
+    let problem = problems()
+        .into_iter()
+        .find(|p| p.name == "hs027")
+        .expect("hs027 is in the suite");
+    let native = InteriorPointSolver::new(InteriorPointOptions::default()).unwrap();
+    let solution = native.solve(&problem.nlp).unwrap();
+    let restoration = solution.log.iter().filter(|r| r.restoration).count();
+    assert!(
+        restoration > 0,
+        "no restoration iteration in {:?}",
+        solution.log
+    );
+    assert_eq!(solution.status, SolveStatus::Optimal, "{solution:?}");
+    assert!(
+        (solution.objective - 0.04).abs() < 1e-8,
+        "f = {}",
+        solution.objective
+    );
+    for (x, expected) in solution.x.iter().zip([-1.0, 1.0, 0.0]) {
+        assert!((x - expected).abs() < 1e-4, "x = {:?}", solution.x);
     }
 }

@@ -242,7 +242,8 @@ pub struct CollisionSettings {
     /// the same iterations and `T` to 1e-6 (box_conveyor Table I row 1: 27 against 48 ms for the
     /// whole pipeline, two_robots B: 121 against 160 ms; the seeded suite: the same 195 of 240
     /// cases certified; BENCHMARKS.md §13), and Ipopt from the same start for any solve it
-    /// ends without a solution (Ipopt has a restoration phase; the native method has not).
+    /// ends without a solution (a different implementation of the same algorithm: where the
+    /// native method's restoration fails, Ipopt's may not).
     pub backend: CollisionBackend,
     /// The most work a collision solve may take: a problem estimated above it is refused
     /// before it is built ([`super::WorkEstimate`], [`CollisionError::TooMuchWork`]). Default

@@ -1,7 +1,7 @@
 //! One solver, then another: the second solves from the same start when the first ends without
 //! a solution (its status not a success), and its solution is returned, naming it in
-//! [`crate::nlp::BackendStatus::backend`]. For the native interior-point method, which has no
-//! restoration phase, followed by Ipopt, which has one.
+//! [`crate::nlp::BackendStatus::backend`]. For the native interior-point method followed by
+//! Ipopt (where the native line search and restoration phase fail, Ipopt's may not).
 
 use crate::nlp::{Nlp, NlpSolution, NlpSolver, SolveError, SolveMonitor, SolveStatus, StartPoint};
 

@@ -10,6 +10,7 @@ use std::time::Instant;
 use super::barrier::{Barrier, Progress};
 use super::kkt::{initial_multipliers, record_kkt, Kkt};
 use super::line_search::{line_search, LineSearchInput};
+use super::restoration::{restore, RestorationStart};
 use super::state::{inf_norm, State, Stop};
 use super::step::{newton_directions, newton_step, NewtonStep};
 use super::{BarrierUpdate, InteriorPointOptions};
@@ -58,7 +59,9 @@ pub(super) fn iterate(
         restoration: false,
     };
     let (mut x, mut lambda, mut sigma) = (Vec::new(), Vec::new(), Vec::new());
-    for iteration in 0..=options.max_iterations {
+    loop {
+        // Restoration iterations are iterations too (they are in the log).
+        let iteration = log.len();
         s.refresh_aty();
         s.residual_into(&s.w, &s.g, &mut c);
         let (err, primal, dual) = s.error(&c, 0.0);
@@ -74,7 +77,7 @@ pub(super) fn iterate(
         if err <= options.tolerance {
             return Ok((SolveStatus::Optimal, "Solve_Succeeded"));
         }
-        if iteration == options.max_iterations {
+        if iteration >= options.max_iterations {
             return Ok((SolveStatus::IterationLimit, "Maximum_Iterations_Exceeded"));
         }
         if options
@@ -158,10 +161,24 @@ pub(super) fn iterate(
         };
         let (alpha, trials, accepted) = line_search(s, &mut kkt, &step, &c, &mut filter)?;
         let Some(trial) = accepted else {
-            return Err(Stop::Done(
-                SolveStatus::NumericalFailure,
-                "Search_Direction_Becomes_Too_Small",
-            ));
+            // No acceptable step: the feasibility restoration phase, unless the point is
+            // feasible already (then it cannot lower the infeasibility; Ipopt fails there too).
+            if inf_norm(&c) <= options.tolerance {
+                return Err(Stop::Done(
+                    SolveStatus::NumericalFailure,
+                    "Search_Direction_Becomes_Too_Small",
+                ));
+            }
+            let start = RestorationStart {
+                mu,
+                filter: &mut filter,
+                theta_max,
+            };
+            restore(s, &mut kkt, start, options, monitor, log)?;
+            tiny_step = false;
+            (record.step_norm, record.alpha_primal, record.alpha_dual) = (0.0, 0.0, 0.0);
+            (record.regularization, record.line_search_trials) = (0.0, 0);
+            continue;
         };
         // Take the step.
         tiny_step = trial.tiny;
@@ -190,5 +207,4 @@ pub(super) fn iterate(
         record.alpha_dual = alpha_z;
         record.line_search_trials = trials;
     }
-    Ok((SolveStatus::IterationLimit, "Maximum_Iterations_Exceeded"))
 }

@@ -99,6 +99,19 @@ impl Kkt {
     /// Factors with Ipopt's inertia correction; returns `δ_w`, or `None` when no regularisation
     /// gives the right inertia.
     pub(super) fn factor_corrected(&mut self, nw: usize, m: usize, mu: f64) -> Option<f64> {
+        self.factor_corrected_with(nw, m, mu, &[])
+    }
+
+    /// As [`Kkt::factor_corrected`], with `−constraint_diagonal[i] − δ_c` on the constraint
+    /// rows' diagonal (the restoration phase's eliminated elastic variables); an empty slice
+    /// is zeros.
+    pub(super) fn factor_corrected_with(
+        &mut self,
+        nw: usize,
+        m: usize,
+        mu: f64,
+        constraint_diagonal: &[f64],
+    ) -> Option<f64> {
         self.base.clear();
         self.base
             .extend_from_slice(&self.values[self.hess_end..self.diag_end]);
@@ -107,7 +120,14 @@ impl Kkt {
             for (v, b) in diagonal.iter_mut().zip(&kkt.base) {
                 *v = b + dw;
             }
-            kkt.values[kkt.slack_end..].fill(-dc);
+            let rows = &mut kkt.values[kkt.slack_end..];
+            if constraint_diagonal.is_empty() {
+                rows.fill(-dc);
+            } else {
+                for (v, d) in rows.iter_mut().zip(constraint_diagonal) {
+                    *v = -d - dc;
+                }
+            }
             match kkt.factor.factor(&kkt.values) {
                 Ok(inertia) => Ok(inertia.positive == nw && inertia.negative == m),
                 Err(_) => Err(()),

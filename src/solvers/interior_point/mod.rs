@@ -11,9 +11,12 @@
 //! correction per iteration (when the full step raises the infeasibility); Ipopt's adaptive
 //! barrier update (the quality-function oracle, safeguarded by the objective–constraint filter,
 //! `barrier.rs`); gradient-based scaling of objective and rows as Ipopt's default;
-//! least-squares start multipliers. It has no restoration phase: when the line search cannot
-//! make progress it ends with [`SolveStatus::NumericalFailure`] (a caller may then fall back
-//! to Ipopt, which has one: [`crate::solvers::fallback`]).
+//! least-squares start multipliers; Ipopt's feasibility restoration phase when the line
+//! search finds no acceptable step (`restoration.rs`). A restoration that fails ends the solve
+//! with [`SolveStatus::NumericalFailure`] (`Restoration_Failed`) or, when it converges without
+//! reducing the infeasibility, [`SolveStatus::Infeasible`]; a caller may then fall back to
+//! Ipopt ([`crate::solvers::fallback`]). FATROP, the structured solver this one is compared
+//! with, has no restoration phase.
 //!
 //! | file | what |
 //! |---|---|
@@ -24,11 +27,13 @@
 //! | `barrier.rs` | the barrier parameter: quality function, LOQO, monotone |
 //! | `iterate.rs` | the iterations |
 //! | `line_search.rs` | the filter line search and the second-order correction |
+//! | `restoration.rs` | the feasibility restoration phase |
 
 mod barrier;
 mod iterate;
 mod kkt;
 mod line_search;
+mod restoration;
 mod state;
 mod step;
 
@@ -268,6 +273,7 @@ fn status_code(status: SolveStatus) -> i32 {
         SolveStatus::IterationLimit => -1,
         SolveStatus::TimeLimit => -4,
         SolveStatus::NumericalFailure => -2,
+        SolveStatus::Infeasible => 2,
         SolveStatus::Cancelled => 5,
         _ => -100,
     }
