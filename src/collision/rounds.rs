@@ -91,7 +91,9 @@ struct RoundState<'a> {
     start_delay: bool,
 }
 
-/// Runs the rounds on the moving pairs of `scene` from `start`, constraining each pair at the
+/// Runs the rounds on the moving pairs of `scene` from `start` (`clear`: it keeps every
+/// clearance as it is, so it is the answer where the rounds find nothing shorter), constraining
+/// each pair at the
 /// nodes inside its `intervals` first, and at the places `seed` (pair, path parameter `s`)
 /// where a previous solve of a neighbouring problem constrained it (a re-plan's previous plan:
 /// the node, or both nodes of the interval and an interior point at `s`).
@@ -102,7 +104,7 @@ pub(crate) fn solve_rounds(
     solver: &dyn NlpSolver,
     problem: &FreeSpaceProblem,
     (scene, settings): (&CollisionScene, &CollisionSettings),
-    start: Timing,
+    (start, clear): (Timing, bool),
     (intervals, seed): (&[CriticalRanges], &Seed),
     monitor: &mut dyn SolveMonitor,
 ) -> Result<RoundsOutcome, CollisionError> {
@@ -110,7 +112,7 @@ pub(crate) fn solve_rounds(
     let mut state = RoundState::new(problem, scene, settings, intervals, start_delay)?;
     state.seed(&seed.points)?;
     let initial = seed.multipliers.as_ref();
-    let mut outcome = rounds(&mut state, solver, (start, initial), monitor)?;
+    let mut outcome = rounds(&mut state, solver, (start, clear, initial), monitor)?;
     outcome.constrained = state.constrained_points();
     Ok(outcome)
 }
@@ -119,7 +121,7 @@ pub(crate) fn solve_rounds(
 fn rounds(
     state: &mut RoundState,
     solver: &dyn NlpSolver,
-    (start, initial): (Timing, Option<&NamedMultipliers>),
+    (start, clear, initial): (Timing, bool, Option<&NamedMultipliers>),
     monitor: &mut dyn SolveMonitor,
 ) -> Result<RoundsOutcome, CollisionError> {
     let (problem, scene, settings) = (state.problem, state.scene, state.settings);
@@ -207,6 +209,19 @@ fn rounds(
                 }
             );
             outcome.scan = None;
+            return Ok(outcome);
+        }
+        // From a clear start, a solved round longer than the start ends the rounds: later
+        // rounds only add constraints and do not come back below it, and the start as it is
+        // is the better answer (e.g. box_conveyor's fine grids of 500 and 1000 intervals from
+        // the coarse motion: 1.61 and 1.83 s against 1.557 s; BENCHMARKS.md §16).
+        if clear && solution.status.is_success() && duration > start_duration {
+            outcome.rounds.push(report);
+            outcome.message = format!(
+                "round {} returned T = {duration:.4} s, longer than the clear start's \
+                 {start_duration:.4} s",
+                round + 1
+            );
             return Ok(outcome);
         }
         state.record_duals(&constraints, &nlp, &solution.x);

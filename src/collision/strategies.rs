@@ -195,7 +195,7 @@ impl Attempts<'_, '_> {
             self.solver,
             self.problem,
             (self.moving, self.settings),
-            start.timing.clone(),
+            (start.timing.clone(), start.clear),
             (&intervals, seed),
             self.monitor,
         )?;
