@@ -32,6 +32,7 @@ mod error;
 mod evaluate;
 pub mod export;
 pub mod hock_schittkowski;
+pub(crate) mod pattern;
 mod problem;
 mod solver;
 mod sparse;

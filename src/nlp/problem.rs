@@ -14,6 +14,7 @@ use std::collections::BTreeSet;
 
 use super::block::{Block, ErasedBlock};
 use super::error::NlpBuildError;
+use super::pattern::sorted_slots;
 
 /// A contiguous, named range of variables or constraint rows.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -262,8 +263,8 @@ impl NlpBuilder {
         } = self;
         let n = var_init.len();
 
-        // Patterns, sorted by (row, col), duplicates merged into one slot; a slot is found by
-        // binary search in the sorted keys.
+        // Patterns, sorted by (row, col), duplicates merged into one slot; the slots are handed
+        // out below in the order the keys were collected.
         let mut jac_keys = Vec::new();
         let mut hess_keys = Vec::new();
         for entry in &blocks {
@@ -282,34 +283,20 @@ impl NlpBuilder {
         for row in &linear_rows {
             jac_keys.extend(row.terms.iter().map(|&(v, _)| (row.row, v)));
         }
-        for keys in [&mut jac_keys, &mut hess_keys] {
-            keys.sort_unstable();
-            keys.dedup();
-        }
-        let slot = |keys: &[(usize, usize)], key: (usize, usize)| {
-            keys.binary_search(&key)
-                .expect("every key was collected above")
-        };
-
+        let (jac_keys, jac_slot_of) = sorted_slots(&jac_keys, con_lower.len(), n);
+        let (hess_keys, hess_slot_of) = sorted_slots(&hess_keys, n, n);
+        let (mut jac_slots, mut hess_slots) = (jac_slot_of.into_iter(), hess_slot_of.into_iter());
         for entry in &mut blocks {
-            if let Target::Constraints { first_row } = entry.target {
-                let n_out = entry.block.num_outputs();
-                entry.jac_slots = (0..n_out)
-                    .flat_map(|o| entry.vars.iter().map(move |&v| (first_row + o, v)))
-                    .map(|key| slot(&jac_keys, key))
-                    .collect();
+            if let Target::Constraints { .. } = entry.target {
+                let count = entry.block.num_outputs() * entry.vars.len();
+                entry.jac_slots = jac_slots.by_ref().take(count).collect();
             }
-            entry.hess_slots = entry
-                .pairs
-                .iter()
-                .map(|&(i, j)| slot(&hess_keys, global_pair(&entry.vars, i, j)))
-                .collect();
+            entry.hess_slots = hess_slots.by_ref().take(entry.pairs.len()).collect();
         }
-
         let mut jac_constant = vec![0.0; jac_keys.len()];
         for row in &linear_rows {
-            for &(v, coef) in &row.terms {
-                jac_constant[slot(&jac_keys, (row.row, v))] += coef;
+            for (&(_, coef), slot) in row.terms.iter().zip(jac_slots.by_ref()) {
+                jac_constant[slot] += coef;
             }
         }
         let mut grad_constant = vec![0.0; n];

@@ -26,6 +26,7 @@ use clarabel::algebra::CscMatrix;
 use clarabel::qdldl::{QDLDLFactorisation, QDLDLSettingsBuilder};
 
 use super::ldl::Ldl;
+use crate::nlp::pattern::sorted_slots;
 
 /// Relative size of a pivot (against what its elimination cancelled) below which the matrix
 /// counts as singular: a few units of roundoff. Larger values (1e-13 was tried) flag the pivots
@@ -150,30 +151,23 @@ impl KktFactorization {
                 return Err(KktError::OutOfRange { index, row, col, n });
             }
         }
-        // Upper-triangle slots: each column's rows sorted, diagonal included.
-        let mut columns: Vec<Vec<usize>> = (0..n).map(|j| vec![j]).collect();
-        for &(r, c) in entries {
-            let (i, j) = (r.min(c), r.max(c));
-            columns[j].push(i);
-        }
-        let mut colptr = Vec::with_capacity(n + 1);
-        let mut rowval = Vec::new();
-        colptr.push(0);
-        for col in &mut columns {
-            col.sort_unstable();
-            col.dedup();
-            rowval.extend_from_slice(col);
-            colptr.push(rowval.len());
-        }
-        let slot = |i: usize, j: usize| -> usize {
-            let rows = &rowval[colptr[j]..colptr[j + 1]];
-            colptr[j] + rows.binary_search(&i).unwrap_or_else(|_| unreachable!())
-        };
-        let slot_of = entries
+        // Upper-triangle slots as (column, row) keys, each column's rows sorted, the diagonal
+        // included (the keys of the entries first, then the n diagonal keys).
+        let keys: Vec<(usize, usize)> = entries
             .iter()
-            .map(|&(r, c)| slot(r.min(c), r.max(c)))
+            .map(|&(r, c)| (r.max(c), r.min(c)))
+            .chain((0..n).map(|j| (j, j)))
             .collect();
-        let diagonal_slot = (0..n).map(|j| slot(j, j)).collect();
+        let (upper_keys, mut slot_of) = sorted_slots(&keys, n, n);
+        let diagonal_slot = slot_of.split_off(entries.len());
+        let mut colptr = vec![0; n + 1];
+        for &(j, _) in &upper_keys {
+            colptr[j + 1] += 1;
+        }
+        for j in 0..n {
+            colptr[j + 1] += colptr[j];
+        }
+        let rowval: Vec<usize> = upper_keys.iter().map(|&(_, i)| i).collect();
         let nnz = rowval.len();
         Ok(Self {
             n,
