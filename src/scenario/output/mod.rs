@@ -11,7 +11,7 @@ use serde_json::json;
 
 pub use self::error::OutputError;
 use super::result::{RobotResult, ScenarioResult};
-use crate::topp::{write_csv_states, JointState};
+use crate::topp::write_csv_states;
 
 impl ScenarioResult {
     /// The content of `result.json`: per robot the status, `T`, energy, iterations, timings,
@@ -45,7 +45,7 @@ impl ScenarioResult {
         uncertified: UncertifiedMotions,
     ) -> Result<Vec<(String, Vec<u8>)>, OutputError> {
         let o = &self.output;
-        let mut files = Vec::new();
+        let mut jobs: Vec<RenderJob<'_>> = Vec::new();
         for r in self.robots.iter().filter(|r| r.has_motion()) {
             let csv_name = match (r.is_certified(), uncertified) {
                 (true, _) => Some(motion_file_name(&r.name)),
@@ -58,33 +58,33 @@ impl ScenarioResult {
             if csv_name.is_none() && !o.plots {
                 continue;
             }
-            // The motion at the controller rate, sampled once for the CSV and the torque plot.
-            let states = r
-                .sample_uncertified(o.rate_hz)
-                .map_err(|source| OutputError::Sample {
-                    file: csv_name
-                        .clone()
-                        .unwrap_or(format!("{}_torques.svg", r.name)),
-                    source,
-                })?;
-            if let Some(csv_name) = csv_name {
-                let mut buf = Vec::new();
-                write_csv_states(&mut buf, &r.model, &states).map_err(|source| {
-                    OutputError::Csv {
-                        file: csv_name.clone(),
-                        source,
-                    }
-                })?;
-                files.push((csv_name, buf));
-            }
-            if o.plots {
-                files.extend(robot_plots(r, &states, o.rate_hz)?);
+            let (plots, rate_hz) = (o.plots, o.rate_hz);
+            jobs.push(Box::new(move || motion_files(r, csv_name, plots, rate_hz)));
+            if plots {
+                jobs.push(Box::new(move || {
+                    let name = format!("{}_sdot.svg", r.name);
+                    let svg = plots::sdot_plot(r, &name)?;
+                    Ok(vec![(name, svg.into_bytes())])
+                }));
+                if !r.scene.pairs().is_empty() {
+                    jobs.push(Box::new(move || {
+                        let name = format!("{}_clearance.svg", r.name);
+                        let svg = plots::clearance_plot(r, rate_hz, &name)?;
+                        Ok(vec![(name, svg.into_bytes())])
+                    }));
+                }
             }
         }
         if o.scene {
-            let svg = scene_picture::scene_picture(self)?;
-            files.push((scene_picture::SCENE_FILE.to_string(), svg.into_bytes()));
+            jobs.push(Box::new(|| {
+                let svg = scene_picture::scene_picture(self)?;
+                Ok(vec![(
+                    scene_picture::SCENE_FILE.to_string(),
+                    svg.into_bytes(),
+                )])
+            }));
         }
+        let mut files = render_at_once(jobs)?;
         if o.result_json {
             let text = serde_json::to_string_pretty(&self.to_json())? + "\n";
             files.push(("result.json".to_string(), text.into_bytes()));
@@ -266,26 +266,57 @@ fn robot_json(r: &RobotResult) -> serde_json::Value {
     })
 }
 
-/// The plots of one robot with a motion: `ROBOT_sdot.svg`, `ROBOT_torques.svg` and, when it
-/// has pairs to keep apart, `ROBOT_clearance.svg`.
-fn robot_plots(
-    r: &RobotResult,
-    states: &[JointState],
-    rate_hz: f64,
-) -> Result<Vec<(String, Vec<u8>)>, OutputError> {
-    let sdot = format!("{}_sdot.svg", r.name);
+/// Output files as the rendering jobs make them.
+type Rendered = Result<Vec<(String, Vec<u8>)>, OutputError>;
+
+/// One rendering job: the files of one part of the outputs.
+type RenderJob<'a> = Box<dyn FnOnce() -> Rendered + Send + 'a>;
+
+/// Runs the rendering jobs at once, each on a scoped thread, and returns their files in the
+/// jobs' order (the first error in that order, as one after the other would). The jobs are
+/// independent and of similar size (box_conveyor: the CSV with the torque plot 36 M
+/// instructions, the `ṡ` plot 13 M, the clearance plot 16 M, the scene picture 6 M): on two
+/// cores they take about half the time (BENCHMARKS.md §16). A job's panic is resumed here.
+fn render_at_once(jobs: Vec<RenderJob<'_>>) -> Rendered {
+    let results: Vec<Rendered> = std::thread::scope(|scope| {
+        let handles: Vec<_> = jobs.into_iter().map(|job| scope.spawn(job)).collect();
+        handles
+            .into_iter()
+            .map(|h| {
+                h.join()
+                    .unwrap_or_else(|panic| std::panic::resume_unwind(panic))
+            })
+            .collect()
+    });
+    let mut files = Vec::new();
+    for result in results {
+        files.extend(result?);
+    }
+    Ok(files)
+}
+
+/// A robot's motion at the controller rate, sampled once for its CSV (`csv_name`, when it is
+/// written) and its torque plot (`ROBOT_torques.svg`, with `plots`).
+fn motion_files(r: &RobotResult, csv_name: Option<String>, plots: bool, rate_hz: f64) -> Rendered {
     let torques = format!("{}_torques.svg", r.name);
-    let mut files = vec![
-        (sdot.clone(), plots::sdot_plot(r, &sdot)?.into_bytes()),
-        (
-            torques.clone(),
-            plots::torque_plots(r, states, &torques)?.into_bytes(),
-        ),
-    ];
-    if !r.scene.pairs().is_empty() {
-        let clearance = format!("{}_clearance.svg", r.name);
-        let svg = plots::clearance_plot(r, rate_hz, &clearance)?;
-        files.push((clearance, svg.into_bytes()));
+    let states = r
+        .sample_uncertified(rate_hz)
+        .map_err(|source| OutputError::Sample {
+            file: csv_name.clone().unwrap_or(torques.clone()),
+            source,
+        })?;
+    let mut files = Vec::new();
+    if let Some(csv_name) = csv_name {
+        let mut buf = Vec::new();
+        write_csv_states(&mut buf, &r.model, &states).map_err(|source| OutputError::Csv {
+            file: csv_name.clone(),
+            source,
+        })?;
+        files.push((csv_name, buf));
+    }
+    if plots {
+        let svg = plots::torque_plots(r, &states, &torques)?;
+        files.push((torques, svg.into_bytes()));
     }
     Ok(files)
 }
