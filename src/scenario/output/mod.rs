@@ -272,21 +272,26 @@ type Rendered = Result<Vec<(String, Vec<u8>)>, OutputError>;
 /// One rendering job: the files of one part of the outputs.
 type RenderJob<'a> = Box<dyn FnOnce() -> Rendered + Send + 'a>;
 
-/// Runs the rendering jobs at once, each on a scoped thread, and returns their files in the
-/// jobs' order (the first error in that order, as one after the other would). The jobs are
-/// independent and of similar size (box_conveyor: the CSV with the torque plot 36 M
-/// instructions, the `ṡ` plot 13 M, the clearance plot 16 M, the scene picture 6 M): on two
-/// cores they take about half the time (BENCHMARKS.md §16). A job's panic is resumed here.
-fn render_at_once(jobs: Vec<RenderJob<'_>>) -> Rendered {
+/// Runs the rendering jobs on two threads, the first job (a robot's motion: its CSV and
+/// torque plot, the largest) on this one and the others in turn on a scoped second one, and
+/// returns their files in the jobs' order (the first error in that order, as one after the
+/// other would; a panic on the second thread is resumed here). box_conveyor: the CSV with the
+/// torque plot 36 M instructions, the `ṡ` plot 13 M, the clearance plot 16 M, the scene
+/// picture 6 M; the outputs took 5.9–6.0 ms instead of 7.5–7.7 ms one after the other, and
+/// 8.3–9.4 ms with a thread per job (each new thread's allocations start in a fresh malloc
+/// arena; BENCHMARKS.md §16).
+fn render_at_once(mut jobs: Vec<RenderJob<'_>>) -> Rendered {
+    // The first job on this thread, the others one after the other on a second one.
+    let rest = jobs.split_off(1.min(jobs.len()));
     let results: Vec<Rendered> = std::thread::scope(|scope| {
-        let handles: Vec<_> = jobs.into_iter().map(|job| scope.spawn(job)).collect();
-        handles
-            .into_iter()
-            .map(|h| {
-                h.join()
-                    .unwrap_or_else(|panic| std::panic::resume_unwind(panic))
-            })
-            .collect()
+        let other = scope.spawn(move || rest.into_iter().map(|job| job()).collect::<Vec<_>>());
+        let mut results: Vec<Rendered> = jobs.into_iter().map(|job| job()).collect();
+        results.extend(
+            other
+                .join()
+                .unwrap_or_else(|panic| std::panic::resume_unwind(panic)),
+        );
+        results
     });
     let mut files = Vec::new();
     for result in results {
