@@ -335,3 +335,65 @@ fn a_warm_start_from_the_solution_converges_at_once() {
         );
     }
 }
+
+/// `x² + 1 = 0` has no solution: the line search stalls, the restoration phase minimises the
+/// violation to its least value (1, at `x = 0`) and the solve reports a local infeasibility,
+/// never success.
+#[test]
+fn a_locally_infeasible_problem_ends_infeasible_through_restoration() {
+    use toppath::nlp::{Block, NlpBuilder};
+    use toppath::scalar::Scalar;
+    struct SquarePlusOne;
+    impl Block for SquarePlusOne {
+        fn num_inputs(&self) -> usize {
+            1
+        }
+        fn num_outputs(&self) -> usize {
+            1
+        }
+        fn eval<S: Scalar>(&self, x: &[S], out: &mut [S]) {
+            out[0] = x[0] * x[0] + 1.0;
+        }
+    }
+    struct Distance;
+    impl Block for Distance {
+        fn num_inputs(&self) -> usize {
+            1
+        }
+        fn num_outputs(&self) -> usize {
+            1
+        }
+        fn eval<S: Scalar>(&self, x: &[S], out: &mut [S]) {
+            out[0] = (x[0] - 2.0) * (x[0] - 2.0);
+        }
+    }
+    let mut b = NlpBuilder::new();
+    let x = b
+        .add_variables("x", 1, f64::NEG_INFINITY, f64::INFINITY, 3.0)
+        .unwrap();
+    b.add_objective_block("distance", Distance, &[x.at(0)])
+        .unwrap();
+    b.add_constraint_block("square_plus_one", SquarePlusOne, &[x.at(0)], &[0.0], &[0.0])
+        .unwrap();
+    let nlp = b.build().unwrap();
+    let solution = InteriorPointSolver::new(InteriorPointOptions::default())
+        .unwrap()
+        .solve(&nlp)
+        .unwrap();
+    println!(
+        "{:?} {} {:?}",
+        solution.status, solution.backend_status.name, solution.x
+    );
+    assert!(
+        solution.log.iter().any(|r| r.restoration),
+        "{:?}",
+        solution.log
+    );
+    assert_eq!(
+        solution.status,
+        SolveStatus::Infeasible,
+        "{:?}",
+        solution.backend_status
+    );
+    assert!(solution.x[0].abs() < 1e-3, "x = {:?}", solution.x);
+}
