@@ -165,6 +165,27 @@ impl Kkt {
     }
 }
 
+impl Kkt {
+    /// Solves the augmented system with the last factorisation in place (`rhs` in, the step
+    /// out), refined iteratively or not, the time recorded in `timing`; `false` when the solve
+    /// failed or gave a non-finite number.
+    pub(super) fn solve_step(
+        &mut self,
+        rhs: &mut [f64],
+        refine: bool,
+        timing: &mut CallbackTime,
+    ) -> bool {
+        let started = Instant::now();
+        let solved = if refine {
+            self.factor.solve(rhs)
+        } else {
+            self.factor.solve_unrefined(rhs)
+        };
+        record_kkt(timing, started);
+        solved.is_ok() && rhs.iter().all(|v| v.is_finite())
+    }
+}
+
 /// Ipopt's least-squares start of the constraint multipliers: `y` of
 /// `[I Aᵀ; A 0] (d, y) = (−(∇f − z_L + z_U), 0)`, kept only when `‖y‖∞ ≤ 1000` (Ipopt's
 /// `constr_mult_init_max`; otherwise `y = 0`).

@@ -1,8 +1,6 @@
 //! Ipopt's filter line search with one second-order correction.
 
-use std::time::Instant;
-
-use super::kkt::{record_kkt, Kkt};
+use super::kkt::Kkt;
 use super::state::{State, Stop};
 use super::step::primal_fraction_to_boundary;
 
@@ -167,10 +165,7 @@ pub(super) fn second_order_correction(
     let (n, m, nw) = (s.n, s.m, s.nw());
     let mut rhs = step.rhs_w.to_vec();
     rhs.extend((0..m).map(|i| -(soc.alpha * soc.c[i] + soc.trial_c[i])));
-    let started = Instant::now();
-    let solved = kkt.factor.solve(&mut rhs);
-    record_kkt(&mut s.timing.linear_solves, started);
-    if solved.is_err() || rhs.iter().any(|v| !v.is_finite()) {
+    if !kkt.solve_step(&mut rhs, true, &mut s.timing.linear_solves) {
         return Ok(None);
     }
     let d = &rhs[..nw];

@@ -230,10 +230,7 @@ pub(super) fn restore(
         rhs.extend(
             (0..m).map(|i| -(c[i] - el.p[i] + el.n[i]) - r_p[i] / sigma_p[i] + r_n[i] / sigma_n[i]),
         );
-        let started = Instant::now();
-        let solved = kkt.factor.solve(&mut rhs);
-        record_kkt(&mut s.timing.linear_solves, started);
-        if solved.is_err() || rhs.iter().any(|v| !v.is_finite()) {
+        if !kkt.solve_step(&mut rhs, true, &mut s.timing.linear_solves) {
             return Err(Stop::Done(
                 SolveStatus::NumericalFailure,
                 "Restoration_Failed",

@@ -5,9 +5,7 @@
 // index read as the formulas do, where zipping four or five iterators would not.
 #![allow(clippy::needless_range_loop)]
 
-use std::time::Instant;
-
-use super::kkt::{record_kkt, Kkt};
+use super::kkt::Kkt;
 use super::state::{State, Stop};
 use crate::nlp::SolveStatus;
 
@@ -199,13 +197,7 @@ fn solve(
     let mut rhs = Vec::with_capacity(nw + rhs_c.len());
     rhs.extend_from_slice(&rhs_w);
     rhs.extend_from_slice(rhs_c);
-    let started = Instant::now();
-    let solved = match refine {
-        Refine::Yes => kkt.factor.solve(&mut rhs),
-        Refine::No => kkt.factor.solve_unrefined(&mut rhs),
-    };
-    record_kkt(&mut s.timing.linear_solves, started);
-    if solved.is_err() || rhs.iter().any(|v| !v.is_finite()) {
+    if !kkt.solve_step(&mut rhs, refine == Refine::Yes, &mut s.timing.linear_solves) {
         return Err(Stop::Done(
             SolveStatus::NumericalFailure,
             "Error_In_Step_Computation",
