@@ -2,7 +2,7 @@
 #   make demo   installs what is missing, builds, runs the main example
 #   make test   installs what is missing, builds, runs fmt, clippy and every test
 SHELL := /bin/bash
-APT_PACKAGES := coinor-libipopt-dev libclang-dev pkg-config g++ valgrind
+APT_PACKAGES := coinor-libipopt-dev libclang-dev g++ valgrind
 VENV := .venv
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
@@ -17,7 +17,7 @@ CAPI_LIB_DIR := $(CURDIR)/target/debug
 CAPI_BUILD := target/capi
 CAPI_CXXFLAGS := -std=c++17 -O1 -g -Wall -Wextra -Wpedantic -Werror -Iinclude
 CAPI_SHARED_LINK := -L$(CAPI_LIB_DIR) -ltoppath -Wl,-rpath,$(CAPI_LIB_DIR)
-CAPI_STATIC_LINK := $(CAPI_LIB_DIR)/libtoppath.a -lipopt -lgcc_s -lutil -lrt -lpthread -lm -ldl -lc
+CAPI_STATIC_LINK := $(CAPI_LIB_DIR)/libtoppath.a -lgcc_s -lutil -lrt -lpthread -lm -ldl -lc
 # Memcheck: any error or definite/possible leak fails; examples/cpp/valgrind.supp silences
 # only third-party noise (see the file). --fair-sched=yes: MUMPS's SCOTCH ordering (the
 # free-space solves) spin-waits between its threads, which valgrind's default scheduler starves

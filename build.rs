@@ -1,20 +1,20 @@
-//! Build script: find the system Ipopt with pkg-config, generate the raw bindings of the
-//! project's own header `vendor-headers/toppath_ipopt.h` with bindgen, and generate the C
-//! header of the C API (`src/capi/`) with cbindgen into `OUT_DIR/toppath.h`.
+//! Build script: generate the raw bindings of the project's own header
+//! `vendor-headers/toppath_ipopt.h` with bindgen, as a loader of the system's libipopt at run
+//! time (nothing is linked: `src/solvers/ipopt/ffi.rs` loads the library when the first Ipopt
+//! solve runs), and generate the C header of the C API (`src/capi/`) with cbindgen into
+//! `OUT_DIR/toppath.h`.
 
 use std::env;
 use std::path::PathBuf;
 
 const INSTALL_HINT: &str = "install it with `make deps` (or `sudo apt-get install \
-coinor-libipopt-dev pkg-config libclang-dev`)";
+libclang-dev`)";
 
 fn main() {
     let header = "vendor-headers/toppath_ipopt.h";
     println!("cargo:rerun-if-changed={header}");
     println!("cargo:rerun-if-changed=build.rs");
-    println!("cargo:rerun-if-env-changed=IPOPT_LIB_DIR");
 
-    link_ipopt();
     generate_c_header();
 
     // bindgen loads libclang at run time and panics when it is missing: turn that into advice.
@@ -31,6 +31,9 @@ fn main() {
             )
             // A newtype, not a Rust enum: an unknown status value from C must not be UB.
             .newtype_enum("ApplicationReturnStatus|AlgorithmMode")
+            // A struct that opens the library and resolves every function at once.
+            .dynamic_library_name("IpoptLibrary")
+            .dynamic_link_require_all(true)
             .layout_tests(false)
             .generate()
     });
@@ -79,42 +82,6 @@ fn generate_c_header() {
                 .unwrap_or_else(|e| fail(&format!("cannot write {}: {e}", out.display())));
         }
     }
-}
-
-/// Links `libipopt` alone: Debian's ipopt.pc names `-llapack -lblas`, whose development symlinks
-/// are usually absent, while libipopt.so already carries those dependencies.
-fn link_ipopt() {
-    if let Ok(dir) = env::var("IPOPT_LIB_DIR") {
-        println!("cargo:rustc-link-search=native={dir}");
-        println!("cargo:rustc-link-lib=dylib=ipopt");
-        return;
-    }
-    match pkg_config::Config::new()
-        .atleast_version("3.11")
-        .cargo_metadata(false)
-        .probe("ipopt")
-    {
-        Ok(lib) => {
-            for dir in &lib.link_paths {
-                println!("cargo:rustc-link-search=native={}", dir.display());
-            }
-            println!("cargo:rustc-link-lib=dylib=ipopt");
-        }
-        Err(e) => {
-            let what = if which("pkg-config") {
-                "pkg-config found no Ipopt >= 3.11 (ipopt.pc)"
-            } else {
-                "pkg-config is not installed"
-            };
-            fail(&format!("{what}: {INSTALL_HINT}.\n  detail: {e}"));
-        }
-    }
-}
-
-fn which(program: &str) -> bool {
-    env::var_os("PATH")
-        .map(|paths| env::split_paths(&paths).any(|p| p.join(program).is_file()))
-        .unwrap_or(false)
 }
 
 fn fail(message: &str) -> ! {

@@ -364,6 +364,14 @@ pub enum SolveError {
     /// The problem is too large or malformed for the backend.
     #[error("the backend cannot take this problem: {0}")]
     Unsupported(String),
+    /// The backend cannot run here (e.g. its system library is not installed).
+    #[error("the {backend} backend is not available: {reason}")]
+    Unavailable {
+        /// The backend (`Ipopt`).
+        backend: &'static str,
+        /// Why, and what to do.
+        reason: String,
+    },
     /// One of our callbacks panicked or produced a non-finite value; the solve was stopped.
     #[error("solve failed in the {callback} callback after {iterations} iterations: {reason}")]
     CallbackFailed {

@@ -63,10 +63,10 @@ fn factors() -> MutexGuard<'static, Option<HashMap<usize, KktFactorization>>> {
 }
 
 /// Registers the entry points with libipopt (once per process).
-pub(super) fn register() {
+pub(super) fn register(lib: &ffi::IpoptLibrary) {
     REGISTER.call_once(|| {
         // SAFETY: the four functions have the exact C signatures of HSLLoader.h's typedefs.
-        unsafe { ffi::LSL_setMA27(Some(ma27ad), Some(ma27bd), Some(ma27cd), Some(ma27id)) }
+        unsafe { lib.LSL_setMA27(Some(ma27ad), Some(ma27bd), Some(ma27cd), Some(ma27id)) }
     });
 }
 

@@ -84,12 +84,15 @@ impl IpoptSolver {
 }
 
 /// Frees the Ipopt problem on every exit path.
-struct ProblemHandle(ffi::IpoptProblem);
+struct ProblemHandle {
+    lib: &'static ffi::IpoptLibrary,
+    raw: ffi::IpoptProblem,
+}
 
 impl Drop for ProblemHandle {
     fn drop(&mut self) {
         // SAFETY: the handle came from CreateIpoptProblem and is freed once.
-        unsafe { ffi::FreeIpoptProblem(self.0) }
+        unsafe { self.lib.FreeIpoptProblem(self.raw) }
     }
 }
 
@@ -107,10 +110,20 @@ impl ProblemHandle {
                 OptionValue::Str(v) => {
                     let v = CString::new(v.as_str())
                         .map_err(|_| invalid("the value contains a NUL byte"))?;
-                    ffi::AddIpoptStrOption(self.0, key.as_ptr() as *mut _, v.as_ptr() as *mut _)
+                    self.lib.AddIpoptStrOption(
+                        self.raw,
+                        key.as_ptr() as *mut _,
+                        v.as_ptr() as *mut _,
+                    )
                 }
-                OptionValue::Num(v) => ffi::AddIpoptNumOption(self.0, key.as_ptr() as *mut _, *v),
-                OptionValue::Int(v) => ffi::AddIpoptIntOption(self.0, key.as_ptr() as *mut _, *v),
+                OptionValue::Num(v) => {
+                    self.lib
+                        .AddIpoptNumOption(self.raw, key.as_ptr() as *mut _, *v)
+                }
+                OptionValue::Int(v) => {
+                    self.lib
+                        .AddIpoptIntOption(self.raw, key.as_ptr() as *mut _, *v)
+                }
             }
         };
         if accepted == 0 {
@@ -170,7 +183,11 @@ fn checked_sizes(nlp: &Nlp) -> Result<[ffi::Index; 4], SolveError> {
 
 impl ProblemHandle {
     /// `CreateIpoptProblem` with the NLP's bounds, sizes and our callbacks.
-    fn create(nlp: &Nlp, sizes: [ffi::Index; 4]) -> Result<Self, SolveError> {
+    fn create(
+        lib: &'static ffi::IpoptLibrary,
+        nlp: &Nlp,
+        sizes: [ffi::Index; 4],
+    ) -> Result<Self, SolveError> {
         let [n, m, nnz_jac, nnz_hess] = sizes;
         let mut bounds = [
             nlp.variable_lower().to_vec(),
@@ -181,7 +198,7 @@ impl ProblemHandle {
         // SAFETY: the arrays have the declared sizes and are copied by Ipopt.
         let raw = unsafe {
             let [xl, xu, gl, gu] = &mut bounds;
-            ffi::CreateIpoptProblem(
+            lib.CreateIpoptProblem(
                 n,
                 xl.as_mut_ptr(),
                 xu.as_mut_ptr(),
@@ -203,7 +220,7 @@ impl ProblemHandle {
                 "CreateIpoptProblem returned null (the problem has no variables?)".to_string(),
             ));
         }
-        Ok(Self(raw))
+        Ok(Self { lib, raw })
     }
 
     /// Passes the options, opens the log file and installs the intermediate callback.
@@ -218,7 +235,11 @@ impl ProblemHandle {
         if let Some(file) = log_file {
             let level = options.print_level.max(5) as i32;
             // SAFETY: valid handle and NUL-terminated path.
-            if unsafe { ffi::OpenIpoptOutputFile(self.0, file.as_ptr() as *mut _, level) } == 0 {
+            if unsafe {
+                self.lib
+                    .OpenIpoptOutputFile(self.raw, file.as_ptr() as *mut _, level)
+            } == 0
+            {
                 return Err(SolveError::InvalidOption {
                     name: "log_file".to_string(),
                     value: file.to_string_lossy().into_owned(),
@@ -227,7 +248,10 @@ impl ProblemHandle {
             }
         }
         // SAFETY: valid handle and a callback of the declared type.
-        unsafe { ffi::SetIntermediateCallback(self.0, Some(callbacks::intermediate)) };
+        unsafe {
+            self.lib
+                .SetIntermediateCallback(self.raw, Some(callbacks::intermediate))
+        };
         Ok(())
     }
 }
@@ -261,15 +285,16 @@ impl NlpSolver for IpoptSolver {
         let sizes = checked_sizes(nlp)?;
         let log_file = log_file_c(&self.options)?;
 
+        let lib = ffi::library()?;
         let _guard = IPOPT_LOCK
             .lock()
             .unwrap_or_else(|poisoned| poisoned.into_inner());
         if self.options.linear_solver == LinearSolver::Ldlt {
-            ma27::register();
+            ma27::register(lib);
         }
         ma27::take_timing();
         let started = Instant::now();
-        let problem = ProblemHandle::create(nlp, sizes)?;
+        let problem = ProblemHandle::create(lib, nlp, sizes)?;
         problem.configure(&self.options, log_file.as_ref())?;
 
         let mut ctx = CallbackContext {
@@ -286,8 +311,8 @@ impl NlpSolver for IpoptSolver {
         let mut objective = f64::NAN;
         // SAFETY: all arrays have the declared sizes; ctx outlives the call.
         let raw_status = unsafe {
-            ffi::IpoptSolve(
-                problem.0,
+            lib.IpoptSolve(
+                problem.raw,
                 x.as_mut_ptr(),
                 g.as_mut_ptr(),
                 &mut objective,
