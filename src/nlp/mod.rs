@@ -7,7 +7,9 @@
 //!
 //! - [`NlpBuilder`] collects variables (grouped and named for diagnostics), constraint blocks,
 //!   objective blocks and linear rows; [`NlpBuilder::build`] derives the sparsity of the
-//!   constraint Jacobian and of the lower triangle of the Hessian of the Lagrangian once.
+//!   constraint Jacobian and of the lower triangle of the Hessian of the Lagrangian once
+//!   (`pattern.rs`: the sorted distinct entries and each entry's slot, which the KKT matrices
+//!   of `crate::solvers::kkt` use too).
 //! - A [`Block`] owns a short list of variables and evaluates its outputs with one generic
 //!   function; [`Nlp`] evaluates it in `f64`, [`num_dual::Dual64`] and
 //!   [`num_dual::HyperDual64`] and scatters the dense block derivatives into triplets.
