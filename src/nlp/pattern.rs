@@ -17,8 +17,9 @@ pub(crate) fn sorted_slots(
     majors: usize,
     minors: usize,
 ) -> (Vec<(usize, usize)>, Vec<usize>) {
-    let by_minor = counting_order(keys.len(), minors, |e| keys[e].1, 0..keys.len());
-    let order = counting_order(keys.len(), majors, |e| keys[e].0, by_minor.into_iter());
+    let entries: Vec<usize> = (0..keys.len()).collect();
+    let by_minor = counting_order(&entries, minors, |e| keys[e].1);
+    let order = counting_order(&by_minor, majors, |e| keys[e].0);
     let mut unique: Vec<(usize, usize)> = Vec::new();
     let mut slot_of = vec![0; keys.len()];
     for e in order {
@@ -30,23 +31,17 @@ pub(crate) fn sorted_slots(
     (unique, slot_of)
 }
 
-/// The entries of `entries` (indices into a list of `len`) ordered by `key(entry) < range`,
-/// stably (a counting sort).
-fn counting_order(
-    len: usize,
-    range: usize,
-    key: impl Fn(usize) -> usize,
-    entries: impl Iterator<Item = usize> + Clone,
-) -> Vec<usize> {
+/// `entries` ordered by `key(entry) < range`, stably (a counting sort).
+fn counting_order(entries: &[usize], range: usize, key: impl Fn(usize) -> usize) -> Vec<usize> {
     let mut start = vec![0usize; range + 1];
-    for e in entries.clone() {
+    for &e in entries {
         start[key(e) + 1] += 1;
     }
     for k in 0..range {
         start[k + 1] += start[k];
     }
-    let mut order = vec![0; len];
-    for e in entries {
+    let mut order = vec![0; entries.len()];
+    for &e in entries {
         let place = &mut start[key(e)];
         order[*place] = e;
         *place += 1;

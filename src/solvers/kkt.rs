@@ -356,9 +356,13 @@ impl KktFactorization {
     /// [`KktError::NotFactored`] without a successful factorisation; [`KktError::ValueCount`]
     /// for a right-hand side of the wrong size.
     pub fn solve(&mut self, rhs: &mut [f64]) -> Result<(), KktError> {
-        if rhs.len() == self.rhs.len() {
-            self.rhs.copy_from_slice(rhs);
+        if rhs.len() != self.n {
+            return Err(KktError::ValueCount {
+                got: rhs.len(),
+                expected: self.n,
+            });
         }
+        self.rhs.copy_from_slice(rhs);
         self.solve_unrefined(rhs)?;
         let b = &self.rhs;
         let Some(factor) = &mut self.factor else {

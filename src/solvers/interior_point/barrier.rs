@@ -20,7 +20,7 @@ use super::state::State;
 use super::step::{average_complementarity, complementarity_spread, NewtonStep};
 use super::BarrierUpdate;
 
-const KAPPA_EPS: f64 = 10.0;
+pub(super) const KAPPA_EPS: f64 = 10.0;
 const KAPPA_MU: f64 = 0.2;
 const THETA_MU: f64 = 1.5;
 pub(super) const TAU_MIN: f64 = 0.99;
@@ -128,9 +128,7 @@ impl Barrier {
         let mut error = s.error(c, self.mu).0;
         let mut changed = false;
         while self.mu > self.floor && (error <= KAPPA_EPS * self.mu || progress.tiny_step) {
-            self.mu = self
-                .floor
-                .max((KAPPA_MU * self.mu).min(self.mu.powf(THETA_MU)));
+            self.mu = monotone_decrease(self.mu, self.floor);
             changed = true;
             if !repeat || progress.tiny_step {
                 break;
@@ -251,6 +249,11 @@ impl Barrier {
         self.mu = (sigma * average).clamp(self.floor, self.ceiling);
         aff.combined(cen, self.mu)
     }
+}
+
+/// Fiacco–McCormick's next barrier parameter, `max(floor, min(0.2 μ, μ^1.5))`.
+pub(super) fn monotone_decrease(mu: f64, floor: f64) -> f64 {
+    floor.max((KAPPA_MU * mu).min(mu.powf(THETA_MU)))
 }
 
 /// What the quality function reads: the current residual norms and the bound slacks,

@@ -14,9 +14,7 @@ use super::restoration::{restore, RestorationStart};
 use super::state::{inf_norm, State, Stop};
 use super::step::{newton_directions, newton_step, NewtonStep};
 use super::{BarrierUpdate, InteriorPointOptions};
-use crate::nlp::{Control, EvalKind, IterationRecord, SolveMonitor, SolveStatus};
-
-const KAPPA_SIGMA: f64 = 1e10;
+use crate::nlp::{Control, IterationRecord, SolveMonitor, SolveStatus};
 
 /// The iterations; `Ok((status, name))` when they end normally.
 pub(super) fn iterate(
@@ -58,7 +56,7 @@ pub(super) fn iterate(
         line_search_trials: 0,
         restoration: false,
     };
-    let (mut x, mut lambda, mut sigma) = (Vec::new(), Vec::new(), Vec::new());
+    let (mut lambda, mut sigma) = (Vec::new(), Vec::new());
     loop {
         // Restoration iterations are iterations too (they are in the log).
         let iteration = log.len();
@@ -77,14 +75,8 @@ pub(super) fn iterate(
         if err <= options.tolerance {
             return Ok((SolveStatus::Optimal, "Solve_Succeeded"));
         }
-        if iteration >= options.max_iterations {
-            return Ok((SolveStatus::IterationLimit, "Maximum_Iterations_Exceeded"));
-        }
-        if options
-            .max_seconds
-            .is_some_and(|t| s.started.elapsed().as_secs_f64() > t)
-        {
-            return Ok((SolveStatus::TimeLimit, "Maximum_CpuTime_Exceeded"));
+        if let Some(limit) = s.limit_reached(iteration, options) {
+            return Ok(limit);
         }
         let progress = Progress {
             error: err,
@@ -96,24 +88,10 @@ pub(super) fn iterate(
             filter.clear();
         }
         // The Newton system.
-        x.clear();
-        x.extend_from_slice(&s.w[..n]);
-        lambda.clear();
-        lambda.extend(s.y.iter().zip(&s.row_scale).map(|(y, r)| y * r));
-        let obj_scale = s.obj_scale;
-        s.timed(EvalKind::Hessian, |nlp, ws| {
-            nlp.hessian_values(&x, obj_scale, &lambda, &mut hess, ws)
-        })?;
+        s.hessian_into(s.obj_scale, &mut lambda, &mut hess)?;
         sigma.clear();
         sigma.resize(nw, 0.0);
-        for k in 0..nw {
-            if s.lower[k].is_finite() {
-                sigma[k] += s.zl[k] / (s.w[k] - s.lower[k]);
-            }
-            if s.upper[k].is_finite() {
-                sigma[k] += s.zu[k] / (s.upper[k] - s.w[k]);
-            }
-        }
+        s.add_bound_sigma(&mut sigma);
         kkt.fill(s, &hess, &sigma);
         let kkt_started = Instant::now();
         let delta_w = kkt.factor_corrected(nw, m, barrier.mu);
@@ -188,18 +166,7 @@ pub(super) fn iterate(
         for i in 0..m {
             s.y[i] += alpha * dy[i];
         }
-        for k in 0..nw {
-            if s.lower[k].is_finite() {
-                let d = s.w[k] - s.lower[k];
-                let z = s.zl[k] + alpha_z * dzl[k];
-                s.zl[k] = z.clamp(mu / (KAPPA_SIGMA * d), KAPPA_SIGMA * mu / d);
-            }
-            if s.upper[k].is_finite() {
-                let d = s.upper[k] - s.w[k];
-                let z = s.zu[k] + alpha_z * dzu[k];
-                s.zu[k] = z.clamp(mu / (KAPPA_SIGMA * d), KAPPA_SIGMA * mu / d);
-            }
-        }
+        s.step_bound_multipliers(alpha_z, (&dzl, &dzu), mu);
         s.derivatives()?;
         record.step_norm = alpha * inf_norm(&dw);
         record.regularization = delta_w;

@@ -29,11 +29,13 @@
 
 use std::time::Instant;
 
+use super::barrier::{monotone_decrease, KAPPA_EPS, TAU_MIN};
 use super::kkt::{record_kkt, Kkt};
 use super::line_search::{acceptable, LineSearchInput};
-use super::state::{inf_norm, State, Stop};
+use super::state::{clamped_multiplier, inf_norm, State, Stop};
+use super::step::{bound_multiplier_steps, dual_fraction_to_boundary, primal_fraction_to_boundary};
 use super::InteriorPointOptions;
-use crate::nlp::{Control, EvalKind, IterationRecord, SolveMonitor, SolveStatus};
+use crate::nlp::{Control, IterationRecord, SolveMonitor, SolveStatus};
 
 /// Ipopt's `resto_penalty_parameter`.
 const RHO: f64 = 1000.0;
@@ -41,13 +43,6 @@ const RHO: f64 = 1000.0;
 const KAPPA_RESTO: f64 = 0.9;
 /// Ipopt's `bound_mult_reset_threshold`.
 const BOUND_MULT_RESET: f64 = 1000.0;
-/// Ipopt's `kappa_sigma`: the bound multipliers stay within this factor of `μ / distance`.
-const KAPPA_SIGMA: f64 = 1e10;
-/// Ipopt's barrier update constants (`barrier_tol_factor`, `mu_linear_decrease_factor`,
-/// `mu_superlinear_decrease_power`).
-const KAPPA_EPS: f64 = 10.0;
-const KAPPA_MU: f64 = 0.2;
-const THETA_MU: f64 = 1.5;
 /// The smallest step size before the restoration's own line search gives up.
 const ALPHA_MIN: f64 = 1e-12;
 
@@ -98,6 +93,7 @@ pub(super) fn restore(
     s.y.iter_mut().for_each(|y| *y = 0.0);
     let mut filter: Vec<(f64, f64)> = Vec::new();
     let mut hess = vec![0.0; s.nlp.hessian_nnz()];
+    let (mut lambda, mut sigma): (Vec<f64>, Vec<f64>) = (Vec::new(), Vec::new());
     let proximity = |w: &[f64], zeta: f64| -> (f64, Vec<f64>) {
         // ζ/2 ‖D_R (w − w_R)‖² and its gradient ζ D_R² (w − w_R), with ζ = √μ (Ipopt's
         // `RestoIpoptNLP`: `eta_factor` 1, `eta_mu_exponent` 0.5)
@@ -132,20 +128,8 @@ pub(super) fn restore(
         if monitor.on_iteration(&record) == Control::Stop {
             return Err(Stop::Done(SolveStatus::Cancelled, "Cancelled"));
         }
-        if iteration >= options.max_iterations {
-            return Err(Stop::Done(
-                SolveStatus::IterationLimit,
-                "Maximum_Iterations_Exceeded",
-            ));
-        }
-        if options
-            .max_seconds
-            .is_some_and(|t| s.started.elapsed().as_secs_f64() > t)
-        {
-            return Err(Stop::Done(
-                SolveStatus::TimeLimit,
-                "Maximum_CpuTime_Exceeded",
-            ));
+        if let Some((status, name)) = s.limit_reached(iteration, options) {
+            return Err(Stop::Done(status, name));
         }
         // Back to the original problem once it is less infeasible and its filter accepts.
         if steps > 0 {
@@ -169,27 +153,16 @@ pub(super) fn restore(
         }
         // Fiacco–McCormick on the restoration problem.
         while el.error(s, &c, &grad_psi, mu) <= KAPPA_EPS * mu && mu > floor {
-            mu = floor.max((KAPPA_MU * mu).min(mu.powf(THETA_MU)));
+            mu = monotone_decrease(mu, floor);
             grad_psi = proximity(&s.w, mu.sqrt()).1;
             filter.clear();
         }
         let zeta = mu.sqrt();
         // The Newton system: the constraints' Hessian (no objective) and the proximity term.
-        let x = s.w[..n].to_vec();
-        let lambda: Vec<f64> = (0..m).map(|i| s.y[i] * s.row_scale[i]).collect();
-        s.timed(EvalKind::Hessian, |nlp, ws| {
-            nlp.hessian_values(&x, 0.0, &lambda, &mut hess, ws)
-        })?;
-        let mut sigma = vec![0.0; nw];
-        for k in 0..nw {
-            sigma[k] = zeta * d_r[k] * d_r[k];
-            if s.lower[k].is_finite() {
-                sigma[k] += s.zl[k] / (s.w[k] - s.lower[k]);
-            }
-            if s.upper[k].is_finite() {
-                sigma[k] += s.zu[k] / (s.upper[k] - s.w[k]);
-            }
-        }
+        s.hessian_into(0.0, &mut lambda, &mut hess)?;
+        sigma.clear();
+        sigma.extend(d_r.iter().map(|d| zeta * d * d));
+        s.add_bound_sigma(&mut sigma);
         let (sigma_p, sigma_n): (Vec<f64>, Vec<f64>) = (0..m)
             .map(|i| (el.zp[i] / el.p[i], el.zn[i] / el.n[i]))
             .unzip();
@@ -210,23 +183,8 @@ pub(super) fn restore(
         let r_p: Vec<f64> = (0..m).map(|i| RHO - s.y[i] - mu / el.p[i]).collect();
         let r_n: Vec<f64> = (0..m).map(|i| RHO + s.y[i] - mu / el.n[i]).collect();
         let mut grad_phi = grad_psi;
-        for k in 0..nw {
-            if s.lower[k].is_finite() {
-                grad_phi[k] -= mu / (s.w[k] - s.lower[k]);
-            }
-            if s.upper[k].is_finite() {
-                grad_phi[k] += mu / (s.upper[k] - s.w[k]);
-            }
-        }
-        let mut rhs: Vec<f64> = (0..nw)
-            .map(|k| {
-                if k < n && s.fixed[k] {
-                    0.0
-                } else {
-                    -(grad_phi[k] + s.aty[k])
-                }
-            })
-            .collect();
+        s.add_barrier_gradient(mu, &mut grad_phi);
+        let mut rhs = s.newton_rhs_w(&grad_phi);
         rhs.extend(
             (0..m).map(|i| -(c[i] - el.p[i] + el.n[i]) - r_p[i] / sigma_p[i] + r_n[i] / sigma_n[i]),
         );
@@ -247,32 +205,37 @@ pub(super) fn restore(
             dy,
             grad_phi,
         };
-        let tau = (1.0 - mu).max(super::barrier::TAU_MIN);
+        let tau = (1.0 - mu).max(TAU_MIN);
         let (alpha_max, alpha_z, dz) = step.fractions(s, &el, mu, tau);
-        // The restoration problem's filter line search.
-        let merit = |s: &mut State<'_>, w: &[f64], el_p: &[f64], el_n: &[f64], g: &mut [f64]| {
-            let f = s.values(&w[..n], g).ok()?;
+        // The restoration problem's constraint violation θ and barrier function φ at `w`
+        // (with its constraint values `g`) and `(p, n)`; `None` outside the bounds.
+        let measure = |s: &State<'_>, w: &[f64], g: &[f64], (p, q): (&[f64], &[f64])| {
             let mut ct = vec![0.0; m];
             s.residual_into(w, g, &mut ct);
-            let theta: f64 = (0..m).map(|i| (ct[i] - el_p[i] + el_n[i]).abs()).sum();
-            let mut phi =
-                RHO * (el_p.iter().sum::<f64>() + el_n.iter().sum::<f64>()) + proximity(w, zeta).0;
-            phi = s.barrier(phi, w, mu)?;
+            let theta: f64 = (0..m).map(|i| (ct[i] - p[i] + q[i]).abs()).sum();
+            let elastic = RHO * (p.iter().sum::<f64>() + q.iter().sum::<f64>());
+            let mut phi = s.barrier(elastic + proximity(w, zeta).0, w, mu)?;
             for i in 0..m {
-                if el_p[i] <= 0.0 || el_n[i] <= 0.0 {
+                if p[i] <= 0.0 || q[i] <= 0.0 {
                     return None;
                 }
-                phi -= mu * (el_p[i].ln() + el_n[i].ln());
+                phi -= mu * (p[i].ln() + q[i].ln());
             }
-            Some((f, theta, phi))
+            Some((theta, phi))
         };
-        let mut g = vec![0.0; m];
-        let Some((_, theta, phi)) = merit(s, &s.w.clone(), &el.p, &el.n, &mut g) else {
+        // The restoration problem's filter line search.
+        let merit = |s: &mut State<'_>, w: &[f64], pq: (&[f64], &[f64]), g: &mut [f64]| {
+            let f = s.values(&w[..n], g).ok()?;
+            measure(s, w, g, pq).map(|(theta, phi)| (f, theta, phi))
+        };
+        // θ and φ of the current point from its evaluations (taken when it was accepted).
+        let Some((theta, phi)) = measure(s, &s.w, &s.g, (&el.p, &el.n)) else {
             return Err(Stop::Done(
                 SolveStatus::NumericalFailure,
                 "Restoration_Failed",
             ));
         };
+        let mut g = vec![0.0; m];
         let slope = step.slope(&el, mu);
         let input = LineSearchInput {
             dw: &step.dw,
@@ -291,7 +254,7 @@ pub(super) fn restore(
             let w: Vec<f64> = (0..nw).map(|k| s.w[k] + alpha * step.dw[k]).collect();
             let p: Vec<f64> = (0..m).map(|i| el.p[i] + alpha * step.dp[i]).collect();
             let q: Vec<f64> = (0..m).map(|i| el.n[i] + alpha * step.dn[i]).collect();
-            if let Some((f, theta_t, phi_t)) = merit(s, &w, &p, &q, &mut g) {
+            if let Some((f, theta_t, phi_t)) = merit(s, &w, (&p, &q), &mut g) {
                 if acceptable(
                     (theta, phi),
                     (theta_t, phi_t),
@@ -322,18 +285,10 @@ pub(super) fn restore(
         for i in 0..m {
             s.y[i] += alpha * step.dy[i];
         }
-        let clamp = |z: f64, d: f64| z.clamp(mu / (KAPPA_SIGMA * d), KAPPA_SIGMA * mu / d);
-        for k in 0..nw {
-            if s.lower[k].is_finite() {
-                s.zl[k] = clamp(s.zl[k] + alpha_z * dz.zl[k], s.w[k] - s.lower[k]);
-            }
-            if s.upper[k].is_finite() {
-                s.zu[k] = clamp(s.zu[k] + alpha_z * dz.zu[k], s.upper[k] - s.w[k]);
-            }
-        }
+        s.step_bound_multipliers(alpha_z, (&dz.zl, &dz.zu), mu);
         for i in 0..m {
-            el.zp[i] = clamp(el.zp[i] + alpha_z * dz.zp[i], el.p[i]);
-            el.zn[i] = clamp(el.zn[i] + alpha_z * dz.zn[i], el.n[i]);
+            el.zp[i] = clamped_multiplier(el.zp[i] + alpha_z * dz.zp[i], el.p[i], mu);
+            el.zn[i] = clamped_multiplier(el.zn[i] + alpha_z * dz.zn[i], el.n[i], mu);
         }
         s.derivatives()?;
         if let Some(last) = log.last_mut() {
@@ -435,42 +390,27 @@ impl Step {
     /// The largest primal and dual step sizes within a fraction `tau` of the bounds, and the
     /// bound multipliers' steps.
     fn fractions(&self, s: &State<'_>, el: &Elastic, mu: f64, tau: f64) -> (f64, f64, BoundSteps) {
-        let (nw, m) = (s.nw(), s.m);
-        let mut alpha_p: f64 = 1.0;
+        let m = s.m;
+        let mut alpha_p = primal_fraction_to_boundary(s, &self.dw, tau);
         let cut = |alpha: &mut f64, value: f64, step: f64| {
             if step < 0.0 {
                 *alpha = alpha.min(-tau * value / step);
             }
         };
+        let (zl, zu) = bound_multiplier_steps(s, &self.dw, (mu, 1.0));
         let mut dz = BoundSteps {
-            zl: vec![0.0; nw],
-            zu: vec![0.0; nw],
+            zl,
+            zu,
             zp: vec![0.0; m],
             zn: vec![0.0; m],
         };
-        for k in 0..nw {
-            if s.lower[k].is_finite() {
-                let d = s.w[k] - s.lower[k];
-                cut(&mut alpha_p, d, self.dw[k]);
-                dz.zl[k] = mu / d - s.zl[k] - s.zl[k] / d * self.dw[k];
-            }
-            if s.upper[k].is_finite() {
-                let d = s.upper[k] - s.w[k];
-                cut(&mut alpha_p, d, -self.dw[k]);
-                dz.zu[k] = mu / d - s.zu[k] + s.zu[k] / d * self.dw[k];
-            }
-        }
         for i in 0..m {
             cut(&mut alpha_p, el.p[i], self.dp[i]);
             cut(&mut alpha_p, el.n[i], self.dn[i]);
             dz.zp[i] = mu / el.p[i] - el.zp[i] - el.zp[i] / el.p[i] * self.dp[i];
             dz.zn[i] = mu / el.n[i] - el.zn[i] - el.zn[i] / el.n[i] * self.dn[i];
         }
-        let mut alpha_z: f64 = 1.0;
-        for k in 0..nw {
-            cut(&mut alpha_z, s.zl[k], dz.zl[k]);
-            cut(&mut alpha_z, s.zu[k], dz.zu[k]);
-        }
+        let mut alpha_z = dual_fraction_to_boundary(s, (&dz.zl, &dz.zu), tau);
         for i in 0..m {
             cut(&mut alpha_z, el.zp[i], dz.zp[i]);
             cut(&mut alpha_z, el.zn[i], dz.zn[i]);

@@ -15,6 +15,14 @@ use crate::nlp::{
 /// Scale of the optimality error's dual and complementarity parts (Ipopt's `s_max`).
 const S_MAX: f64 = 100.0;
 
+/// Ipopt's `kappa_sigma`: a bound multiplier stays within this factor of `μ / distance`.
+const KAPPA_SIGMA: f64 = 1e10;
+
+/// `z` kept within a factor [`KAPPA_SIGMA`] of `μ / d` (`d` the distance to its bound).
+pub(super) fn clamped_multiplier(z: f64, d: f64, mu: f64) -> f64 {
+    z.clamp(mu / (KAPPA_SIGMA * d), KAPPA_SIGMA * mu / d)
+}
+
 /// Why a solve stopped inside the iteration.
 pub(super) enum Stop {
     Done(SolveStatus, &'static str),
@@ -145,6 +153,99 @@ impl<'a> State<'a> {
             }
         }
         Some(phi)
+    }
+
+    /// The Hessian of the scaled Lagrangian at the current `w`, `obj_factor ∇²f + Σ y_i ∇²c_i`
+    /// (the multipliers unscaled into `lambda`, a work vector), into `hess`.
+    pub(super) fn hessian_into(
+        &mut self,
+        obj_factor: f64,
+        lambda: &mut Vec<f64>,
+        hess: &mut [f64],
+    ) -> Result<(), EvalError> {
+        lambda.clear();
+        lambda.extend(self.y.iter().zip(&self.row_scale).map(|(y, r)| y * r));
+        let started = Instant::now();
+        let x = &self.w[..self.n];
+        let out = self
+            .nlp
+            .hessian_values(x, obj_factor, lambda, hess, &mut self.ws);
+        self.timing.record(EvalKind::Hessian, started.elapsed());
+        out
+    }
+
+    /// Adds the bound terms `z_L / (w − l) + z_U / (u − w)` of the Newton system's diagonal
+    /// to `sigma` (length `nw`).
+    pub(super) fn add_bound_sigma(&self, sigma: &mut [f64]) {
+        for k in 0..self.nw() {
+            if self.lower[k].is_finite() {
+                sigma[k] += self.zl[k] / (self.w[k] - self.lower[k]);
+            }
+            if self.upper[k].is_finite() {
+                sigma[k] += self.zu[k] / (self.upper[k] - self.w[k]);
+            }
+        }
+    }
+
+    /// Adds the barrier terms' gradient, `−μ / (w − l) + μ / (u − w)`, to `grad`.
+    pub(super) fn add_barrier_gradient(&self, mu: f64, grad: &mut [f64]) {
+        for k in 0..self.nw() {
+            if self.lower[k].is_finite() {
+                grad[k] -= mu / (self.w[k] - self.lower[k]);
+            }
+            if self.upper[k].is_finite() {
+                grad[k] += mu / (self.upper[k] - self.w[k]);
+            }
+        }
+    }
+
+    /// The first block of the Newton system's right-hand side, `−(∇φ + Aᵀy)` (0 for fixed
+    /// variables), for the barrier function's gradient `grad_phi`.
+    pub(super) fn newton_rhs_w(&self, grad_phi: &[f64]) -> Vec<f64> {
+        (0..self.nw())
+            .map(|k| {
+                if k < self.n && self.fixed[k] {
+                    0.0
+                } else {
+                    -(grad_phi[k] + self.aty[k])
+                }
+            })
+            .collect()
+    }
+
+    /// Moves the bound multipliers by `alpha` along `(dzl, dzu)`, each kept within
+    /// [`clamped_multiplier`]'s band around `μ / distance`.
+    pub(super) fn step_bound_multipliers(
+        &mut self,
+        alpha: f64,
+        (dzl, dzu): (&[f64], &[f64]),
+        mu: f64,
+    ) {
+        for k in 0..self.nw() {
+            if self.lower[k].is_finite() {
+                let d = self.w[k] - self.lower[k];
+                self.zl[k] = clamped_multiplier(self.zl[k] + alpha * dzl[k], d, mu);
+            }
+            if self.upper[k].is_finite() {
+                let d = self.upper[k] - self.w[k];
+                self.zu[k] = clamped_multiplier(self.zu[k] + alpha * dzu[k], d, mu);
+            }
+        }
+    }
+
+    /// The iteration or time limit of `options`, when reached at `iteration`.
+    pub(super) fn limit_reached(
+        &self,
+        iteration: usize,
+        options: &InteriorPointOptions,
+    ) -> Option<(SolveStatus, &'static str)> {
+        if iteration >= options.max_iterations {
+            return Some((SolveStatus::IterationLimit, "Maximum_Iterations_Exceeded"));
+        }
+        options
+            .max_seconds
+            .is_some_and(|t| self.started.elapsed().as_secs_f64() > t)
+            .then_some((SolveStatus::TimeLimit, "Maximum_CpuTime_Exceeded"))
     }
 
     /// Sets [`State::aty`] to `Aᵀ y` for the current Jacobian (of `c` in `w`) and `y`.

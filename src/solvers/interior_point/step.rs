@@ -26,17 +26,53 @@ impl NewtonStep {
     /// the bounds.
     pub(super) fn fraction_to_boundary(&self, s: &State<'_>, tau: f64) -> (f64, f64) {
         let alpha_p = primal_fraction_to_boundary(s, &self.dw, tau);
-        let mut alpha_d: f64 = 1.0;
-        for k in 0..s.nw() {
-            if self.dzl[k] < 0.0 {
-                alpha_d = alpha_d.min(-tau * s.zl[k] / self.dzl[k]);
-            }
-            if self.dzu[k] < 0.0 {
-                alpha_d = alpha_d.min(-tau * s.zu[k] / self.dzu[k]);
-            }
-        }
-        (alpha_p, alpha_d)
+        (
+            alpha_p,
+            dual_fraction_to_boundary(s, (&self.dzl, &self.dzu), tau),
+        )
     }
+}
+
+/// The largest step `α ≤ 1` along the bound multipliers' steps `(dzl, dzu)` that keeps a
+/// fraction `tau` of every multiplier.
+pub(super) fn dual_fraction_to_boundary(
+    s: &State<'_>,
+    (dzl, dzu): (&[f64], &[f64]),
+    tau: f64,
+) -> f64 {
+    let mut alpha: f64 = 1.0;
+    for k in 0..s.nw() {
+        if dzl[k] < 0.0 {
+            alpha = alpha.min(-tau * s.zl[k] / dzl[k]);
+        }
+        if dzu[k] < 0.0 {
+            alpha = alpha.min(-tau * s.zu[k] / dzu[k]);
+        }
+    }
+    alpha
+}
+
+/// The bound multipliers' steps for the primal step `dw`: `μ/d − ζ z − (z/d) dw` at lower and
+/// `μ/d − ζ z + (z/d) dw` at upper bounds (`d` the distance), 0 at infinite bounds; `(μ, ζ)`
+/// is `(μ, 1)` for a Newton step and `(1, 0)` for the centring direction.
+pub(super) fn bound_multiplier_steps(
+    s: &State<'_>,
+    dw: &[f64],
+    (mu, zeta): (f64, f64),
+) -> (Vec<f64>, Vec<f64>) {
+    let nw = s.nw();
+    let (mut dzl, mut dzu) = (vec![0.0; nw], vec![0.0; nw]);
+    for k in 0..nw {
+        if s.lower[k].is_finite() {
+            let d = s.w[k] - s.lower[k];
+            dzl[k] = mu / d - zeta * s.zl[k] - s.zl[k] / d * dw[k];
+        }
+        if s.upper[k].is_finite() {
+            let d = s.upper[k] - s.w[k];
+            dzu[k] = mu / d - zeta * s.zu[k] + s.zu[k] / d * dw[k];
+        }
+    }
+    (dzl, dzu)
 }
 
 /// The largest step `α ≤ 1` along `d` that keeps a fraction `tau` of every distance to a
@@ -97,27 +133,10 @@ fn step_at(
     c: &[f64],
     refine: Refine,
 ) -> Result<NewtonStep, Stop> {
-    let (n, nw) = (s.n, s.nw());
-    let aty = &s.aty;
-    let mut grad_phi = vec![0.0; nw];
-    for k in 0..nw {
-        grad_phi[k] = if k < n { s.grad[k] } else { 0.0 };
-        if s.lower[k].is_finite() {
-            grad_phi[k] -= mu / (s.w[k] - s.lower[k]);
-        }
-        if s.upper[k].is_finite() {
-            grad_phi[k] += mu / (s.upper[k] - s.w[k]);
-        }
-    }
-    let rhs_w: Vec<f64> = (0..nw)
-        .map(|k| {
-            if k < n && s.fixed[k] {
-                0.0
-            } else {
-                -(grad_phi[k] + aty[k])
-            }
-        })
-        .collect();
+    let mut grad_phi = s.grad.clone();
+    grad_phi.resize(s.nw(), 0.0);
+    s.add_barrier_gradient(mu, &mut grad_phi);
+    let rhs_w = s.newton_rhs_w(&grad_phi);
     let rhs_c: Vec<f64> = c.iter().map(|v| -v).collect();
     solve(s, kkt, grad_phi, rhs_w, &rhs_c, (mu, 1.0), refine)
 }
@@ -205,18 +224,7 @@ fn solve(
     }
     let dy = rhs.split_off(nw);
     let dw = rhs;
-    let mut dzl = vec![0.0; nw];
-    let mut dzu = vec![0.0; nw];
-    for k in 0..nw {
-        if s.lower[k].is_finite() {
-            let d = s.w[k] - s.lower[k];
-            dzl[k] = mu / d - zeta * s.zl[k] - s.zl[k] / d * dw[k];
-        }
-        if s.upper[k].is_finite() {
-            let d = s.upper[k] - s.w[k];
-            dzu[k] = mu / d - zeta * s.zu[k] + s.zu[k] / d * dw[k];
-        }
-    }
+    let (dzl, dzu) = bound_multiplier_steps(s, &dw, (mu, zeta));
     Ok(NewtonStep {
         dw,
         dy,

@@ -24,7 +24,7 @@ use crate::nlp::SolveError;
 include!(concat!(env!("OUT_DIR"), "/ipopt_bindings.rs"));
 
 /// The environment variable that names the library file to load instead of the default names.
-pub(crate) const LIBRARY_VARIABLE: &str = "TOPPATH_IPOPT_LIBRARY";
+const LIBRARY_VARIABLE: &str = "TOPPATH_IPOPT_LIBRARY";
 
 /// The file names tried in turn: Debian's `coinor-libipopt1v5` (Ipopt 3.11–3.12), Ipopt
 /// 3.13 and later, the development symlink, macOS.
