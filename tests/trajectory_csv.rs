@@ -137,3 +137,38 @@ fn a_failing_destination_is_a_write_error_with_its_io_source() {
         other => panic!("not an I/O error: {other:?} ({source})"),
     }
 }
+
+/// The motion's states at the controller rate are those its limit check computed (kept, not
+/// sampled again), bit for bit what a fresh sampling of the result's timing gives; a result
+/// whose timing was replaced after the check is sampled again.
+#[test]
+fn the_checked_states_are_the_motion_at_the_controller_rate() {
+    use toppath::scenario::Scenario;
+    use toppath::topp::controller_times;
+    let file = concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios/box_conveyor.toml");
+    let scenario = Scenario::from_path(std::path::Path::new(file)).unwrap();
+    let result = scenario.solve(&mut |_| {}).unwrap();
+    let robot = &result.robots[0];
+    let rate_hz = 1000.0; // the file's output.rate_hz
+    let fresh = |r: &toppath::scenario::RobotResult| {
+        controller_times(r.timing.duration(), rate_hz)
+            .into_iter()
+            .map(|t| r.joint_state_at_uncertified(t).unwrap())
+            .collect::<Vec<_>>()
+    };
+    let ticks = robot
+        .check
+        .ticks
+        .as_ref()
+        .expect("the check keeps its ticks");
+    assert_eq!(ticks.rate_hz, rate_hz);
+    let expected = fresh(robot);
+    assert_eq!(ticks.states, expected);
+    assert_eq!(robot.sample(rate_hz).unwrap(), expected);
+
+    let mut replaced = robot.clone();
+    replaced.timing = replaced.timing.clone().delayed(0.25).unwrap();
+    let resampled = replaced.sample_uncertified(rate_hz).unwrap();
+    assert_eq!(resampled.len(), expected.len() + 250);
+    assert_eq!(resampled, fresh(&replaced));
+}

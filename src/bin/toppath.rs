@@ -93,10 +93,12 @@ macro_rules! out {
     }};
 }
 
-/// `eprintln!` that does not panic when standard error is closed.
+/// `eprintln!` that does not panic when standard error is closed, and writes the line at once
+/// (standard error is unbuffered: `writeln!` on it makes one system call per formatted piece).
 macro_rules! err {
     ($($arg:tt)*) => {{
-        let _ = writeln!(std::io::stderr().lock(), $($arg)*);
+        let line = format!("{}\n", format_args!($($arg)*));
+        let _ = std::io::stderr().lock().write_all(line.as_bytes());
     }};
 }
 
@@ -141,21 +143,20 @@ fn reporter(quiet: bool) -> impl FnMut(&ProgressEvent) {
         if quiet {
             return;
         }
-        let mut err = std::io::stderr().lock();
-        let _ = match event {
-            ProgressEvent::Started { robot, phase } => writeln!(err, "[{robot}] {phase} ..."),
+        // One system call per line (standard error is unbuffered).
+        let line = match event {
+            ProgressEvent::Started { robot, phase } => format!("[{robot}] {phase} ...\n"),
             ProgressEvent::Finished {
                 robot,
                 phase,
                 summary,
-            } => writeln!(err, "[{robot}] {phase}: {summary}"),
+            } => format!("[{robot}] {phase}: {summary}\n"),
             ProgressEvent::Iteration {
                 robot,
                 round,
                 record: r,
-            } => writeln!(
-                err,
-                "[{robot}]   round {round} iter {:4}  obj {:+.6e}  inf_pr {:.1e}  inf_du {:.1e}  mu {:.1e}  alpha {:.2}{}",
+            } => format!(
+                "[{robot}]   round {round} iter {:4}  obj {:+.6e}  inf_pr {:.1e}  inf_du {:.1e}  mu {:.1e}  alpha {:.2}{}\n",
                 r.iteration,
                 r.objective,
                 r.primal_infeasibility,
@@ -165,6 +166,7 @@ fn reporter(quiet: bool) -> impl FnMut(&ProgressEvent) {
                 if r.restoration { "  (restoration)" } else { "" }
             ),
         };
+        let _ = std::io::stderr().lock().write_all(line.as_bytes());
     }
 }
 

@@ -1,5 +1,6 @@
 //! The result of solving a scenario: per robot the status, the motion and its diagnostics.
 
+use std::borrow::Cow;
 use std::sync::Arc;
 
 use crate::collision::{CollisionScene, PairClearance, RoundReport, StrategyReport};
@@ -187,13 +188,33 @@ impl RobotResult {
     /// # Errors
     /// As [`RobotResult::joint_state_at_uncertified`].
     pub fn sample_uncertified(&self, rate_hz: f64) -> Result<Vec<JointState>, SampleError> {
+        Ok(self.motion_states(rate_hz)?.into_owned())
+    }
+
+    /// [`RobotResult::sample_uncertified`], borrowed from the limit check when it sampled this
+    /// motion at this rate (the same states, computed once), else sampled here.
+    pub(crate) fn motion_states(&self, rate_hz: f64) -> Result<Cow<'_, [JointState]>, SampleError> {
         self.require_motion()?;
+        let times = controller_times(self.timing.duration(), rate_hz);
+        let checked = self.check.ticks.as_deref().filter(|ticks| {
+            ticks.rate_hz == rate_hz
+                && ticks.states.len() == times.len()
+                && ticks
+                    .states
+                    .iter()
+                    .zip(&times)
+                    .all(|(js, &t)| js.path == self.timing.state_at(t))
+        });
+        if let Some(ticks) = checked {
+            return Ok(Cow::Borrowed(&ticks.states));
+        }
         let path: &ScenarioPath = &self.path;
         let mut evaluator = MotionEvaluator::new(&self.model, path);
-        controller_times(self.timing.duration(), rate_hz)
+        times
             .into_iter()
             .map(|t| evaluator.joint_state(self.timing.state_at(t)))
-            .collect::<Result<_, _>>()
+            .collect::<Result<Vec<_>, _>>()
+            .map(Cow::Owned)
             .map_err(SampleError::Evaluation)
     }
 

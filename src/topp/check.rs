@@ -7,6 +7,8 @@
 //! margin left), zero on a limit, positive when violated. The report keeps the largest excess of
 //! each kind of limit, with where it happened.
 
+use std::sync::Arc;
+
 use super::error::ToppError;
 use super::limits::Limits;
 use super::rows::LimitKind;
@@ -72,7 +74,26 @@ pub struct CheckReport {
     pub acceleration: Option<WorstSample>,
     /// Worst sample of each Cartesian speed limit.
     pub cartesian_speed: Vec<WorstSample>,
+    /// The joint states the check computed at the controller ticks, for the motion's outputs
+    /// (its CSV and torque plot at the same rate are these states, not a second sampling);
+    /// `None` beyond [`MAX_KEPT_TICKS`] ticks.
+    #[serde(skip)]
+    pub ticks: Option<Arc<ControllerTicks>>,
 }
+
+/// The joint states of a motion at every controller tick from 0 to `T` ([`controller_times`]),
+/// as [`check_trajectory`] computed them.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ControllerTicks {
+    /// The controller rate (Hz).
+    pub rate_hz: f64,
+    /// One state per tick, in time order.
+    pub states: Vec<JointState>,
+}
+
+/// Most controller ticks whose states a [`CheckReport`] keeps (100 s at 1 kHz, about 35 MB for
+/// 7 joints); a longer motion is sampled again for its outputs.
+pub const MAX_KEPT_TICKS: usize = 100_000;
 
 impl CheckReport {
     /// The largest violation over all kinds (0 when every limit holds).
@@ -131,13 +152,24 @@ impl Tracker {
 /// The checker's sample times: every controller tick from 0 to `T` and `samples_per_interval`
 /// equally spaced times (ends included) in every grid interval, sorted (s).
 pub fn check_times(timing: &Timing, settings: &CheckSettings) -> Vec<f64> {
-    let mut times = controller_times(timing.duration(), settings.rate_hz);
+    check_samples(timing, settings)
+        .into_iter()
+        .map(|(t, _)| t)
+        .collect()
+}
+
+/// [`check_times`], each marked `true` when it is a controller tick.
+fn check_samples(timing: &Timing, settings: &CheckSettings) -> Vec<(f64, bool)> {
+    let mut times: Vec<(f64, bool)> = controller_times(timing.duration(), settings.rate_hz)
+        .into_iter()
+        .map(|t| (t, true))
+        .collect();
     let per = settings.samples_per_interval.max(2);
     for k in 0..timing.intervals() {
         let (t0, t1) = (timing.t[k], timing.t[k + 1]);
-        times.extend((0..per).map(|j| t0 + (t1 - t0) * j as f64 / (per - 1) as f64));
+        times.extend((0..per).map(|j| (t0 + (t1 - t0) * j as f64 / (per - 1) as f64, false)));
     }
-    times.sort_by(|a, b| a.total_cmp(b));
+    times.sort_by(|a, b| a.0.total_cmp(&b.0));
     times
 }
 
@@ -156,7 +188,9 @@ pub fn check_trajectory(
             reason: format!("{} must be a positive number", settings.rate_hz),
         });
     }
-    let times = check_times(timing, settings);
+    let times = check_samples(timing, settings);
+    let tick_count = times.iter().filter(|(_, tick)| *tick).count();
+    let mut ticks = (tick_count <= MAX_KEPT_TICKS).then(|| Vec::with_capacity(tick_count));
 
     let frames: Vec<AttachedFrame> = limits
         .cartesian_speed
@@ -180,8 +214,11 @@ pub fn check_trajectory(
     let mut acceleration = Tracker(None);
     let mut cartesian: Vec<Tracker> = frames.iter().map(|_| Tracker(None)).collect();
     let mut js = JointState::at(timing.state_at(0.0), model.dof());
-    for &t in &times {
+    for &(t, tick) in &times {
         evaluator.joint_state_into(timing.state_at(t), &mut js)?;
+        if let (true, Some(ticks)) = (tick, ticks.as_mut()) {
+            ticks.push(js.clone());
+        }
         let (t, s) = (js.path.t, js.path.s);
         for i in 0..model.dof() {
             torque.offer(
@@ -225,5 +262,11 @@ pub fn check_trajectory(
             .as_ref()
             .map(|_| acceleration.0.expect("samples")),
         cartesian_speed: cartesian.into_iter().map(some).collect(),
+        ticks: ticks.map(|states| {
+            Arc::new(ControllerTicks {
+                rate_hz: settings.rate_hz,
+                states,
+            })
+        }),
     })
 }

@@ -47,7 +47,10 @@ mod trajectory;
 pub mod transcription;
 
 pub use braking::{braking_profile, BrakingInfeasible};
-pub use check::{check_times, check_trajectory, CheckReport, CheckSettings, WorstSample};
+pub use check::{
+    check_times, check_trajectory, CheckReport, CheckSettings, ControllerTicks, WorstSample,
+    MAX_KEPT_TICKS,
+};
 pub use error::ToppError;
 pub use feasibility::{check_admissible, start_profile};
 pub use free_space::{solve_free_space, solve_free_space_warm, solve_free_space_with};

@@ -345,10 +345,20 @@ pub fn write_csv_states(
     model: &RobotModel,
     states: &[JointState],
 ) -> Result<(), CsvWriteError> {
-    let mut writer = csv::WriterBuilder::new()
-        .terminator(csv::Terminator::Any(b'\n'))
-        .from_writer(out);
-    writer.write_record(csv_header(model))?;
+    let builder = |quoting| {
+        let mut builder = csv::WriterBuilder::new();
+        builder
+            .terminator(csv::Terminator::Any(b'\n'))
+            .quote_style(quoting);
+        builder
+    };
+    // The header quoted where a joint name needs it; the numbers never do, so their writer
+    // does not scan them for characters to quote.
+    let mut header = builder(csv::QuoteStyle::Necessary).from_writer(&mut *out);
+    header.write_record(csv_header(model))?;
+    header.flush().map_err(csv::Error::from)?;
+    drop(header);
+    let mut writer = builder(csv::QuoteStyle::Never).from_writer(out);
     // The shortest decimal that reads back as the same f64 (ryu): lossless, and several times
     // faster than fixed-precision `format!`.
     let mut number = ryu::Buffer::new();

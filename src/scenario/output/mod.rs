@@ -6,6 +6,8 @@ mod plots;
 mod scene_picture;
 
 use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::Mutex;
 
 use serde_json::json;
 
@@ -45,7 +47,10 @@ impl ScenarioResult {
         uncertified: UncertifiedMotions,
     ) -> Result<Vec<(String, Vec<u8>)>, OutputError> {
         let o = &self.output;
-        let mut jobs: Vec<RenderJob<'_>> = Vec::new();
+        // Per robot with outputs: its CSV's name (when written), and its motion at the
+        // controller rate, sampled once for the CSV and the torque plot (the limit check's
+        // states when it sampled the motion at this rate).
+        let mut motions = Vec::new();
         for r in self.robots.iter().filter(|r| r.has_motion()) {
             let csv_name = match (r.is_certified(), uncertified) {
                 (true, _) => Some(motion_file_name(&r.name)),
@@ -58,22 +63,50 @@ impl ScenarioResult {
             if csv_name.is_none() && !o.plots {
                 continue;
             }
-            let (plots, rate_hz) = (o.plots, o.rate_hz);
-            jobs.push(Box::new(move || motion_files(r, csv_name, plots, rate_hz)));
-            if plots {
+            let file = csv_name
+                .clone()
+                .unwrap_or(format!("{}_torques.svg", r.name));
+            let states = r
+                .motion_states(o.rate_hz)
+                .map_err(|source| OutputError::Sample { file, source })?;
+            motions.push((r, csv_name, states));
+        }
+        let mut jobs: Vec<RenderJob<'_>> = Vec::new();
+        for (r, csv_name, states) in &motions {
+            let (r, states) = (*r, &states[..]);
+            if let Some(name) = csv_name {
                 jobs.push(Box::new(move || {
-                    let name = format!("{}_sdot.svg", r.name);
-                    let svg = plots::sdot_plot(r, &name)?;
+                    let mut buf = Vec::new();
+                    write_csv_states(&mut buf, &r.model, states).map_err(|source| {
+                        OutputError::Csv {
+                            file: name.clone(),
+                            source,
+                        }
+                    })?;
+                    Ok(vec![(name.clone(), buf)])
+                }));
+            }
+            if !o.plots {
+                continue;
+            }
+            if !r.scene.pairs().is_empty() {
+                let rate_hz = o.rate_hz;
+                jobs.push(Box::new(move || {
+                    let name = format!("{}_clearance.svg", r.name);
+                    let svg = plots::clearance_plot(r, rate_hz, &name)?;
                     Ok(vec![(name, svg.into_bytes())])
                 }));
-                if !r.scene.pairs().is_empty() {
-                    jobs.push(Box::new(move || {
-                        let name = format!("{}_clearance.svg", r.name);
-                        let svg = plots::clearance_plot(r, rate_hz, &name)?;
-                        Ok(vec![(name, svg.into_bytes())])
-                    }));
-                }
             }
+            jobs.push(Box::new(move || {
+                let name = format!("{}_torques.svg", r.name);
+                let svg = plots::torque_plots(r, states, &name)?;
+                Ok(vec![(name, svg.into_bytes())])
+            }));
+            jobs.push(Box::new(move || {
+                let name = format!("{}_sdot.svg", r.name);
+                let svg = plots::sdot_plot(r, &name)?;
+                Ok(vec![(name, svg.into_bytes())])
+            }));
         }
         if o.scene {
             jobs.push(Box::new(|| {
@@ -272,56 +305,48 @@ type Rendered = Result<Vec<(String, Vec<u8>)>, OutputError>;
 /// One rendering job: the files of one part of the outputs.
 type RenderJob<'a> = Box<dyn FnOnce() -> Rendered + Send + 'a>;
 
-/// Runs the rendering jobs on two threads, the first job (a robot's motion: its CSV and
-/// torque plot, the largest) on this one and the others in turn on a scoped second one, and
-/// returns their files in the jobs' order (the first error in that order, as one after the
-/// other would; a panic on the second thread is resumed here). box_conveyor: the CSV with the
-/// torque plot 36 M instructions, the `ṡ` plot 13 M, the clearance plot 16 M, the scene
-/// picture 6 M; the outputs took 5.9–6.0 ms instead of 7.5–7.7 ms one after the other, and
-/// 8.3–9.4 ms with a thread per job (each new thread's allocations start in a fresh malloc
-/// arena; BENCHMARKS.md §16).
-fn render_at_once(mut jobs: Vec<RenderJob<'_>>) -> Rendered {
-    // The first job on this thread, the others one after the other on a second one.
-    let rest = jobs.split_off(1.min(jobs.len()));
-    let results: Vec<Rendered> = std::thread::scope(|scope| {
-        let other = scope.spawn(move || rest.into_iter().map(|job| job()).collect::<Vec<_>>());
-        let mut results: Vec<Rendered> = jobs.into_iter().map(|job| job()).collect();
-        results.extend(
-            other
-                .join()
-                .unwrap_or_else(|panic| std::panic::resume_unwind(panic)),
-        );
-        results
+/// Runs the rendering jobs on two threads, this one and a scoped second one, each taking the
+/// next job not yet taken, and returns their files in the jobs' order (the first error in that
+/// order, as one after the other would; a panic on the second thread is resumed here).
+/// box_conveyor: the CSV 17 M instructions, the clearance plot 16 M, the torque plot 9.5 M, the
+/// scene picture 6 M, the `ṡ` plot 1 M. One thread per job was slower than two threads (each
+/// new thread's allocations start in a fresh malloc arena; BENCHMARKS.md §16).
+fn render_at_once(jobs: Vec<RenderJob<'_>>) -> Rendered {
+    let count = jobs.len();
+    let jobs: Vec<Mutex<Option<RenderJob<'_>>>> =
+        jobs.into_iter().map(|job| Mutex::new(Some(job))).collect();
+    let next = AtomicUsize::new(0);
+    let work = || {
+        let mut done = Vec::new();
+        loop {
+            let i = next.fetch_add(1, Ordering::Relaxed);
+            let Some(slot) = jobs.get(i) else {
+                return done;
+            };
+            let job = slot
+                .lock()
+                .unwrap_or_else(|poisoned| poisoned.into_inner())
+                .take()
+                .expect("each job is taken once");
+            done.push((i, job()));
+        }
+    };
+    let mut results: Vec<Option<Rendered>> = (0..count).map(|_| None).collect();
+    std::thread::scope(|scope| {
+        let other = scope.spawn(work);
+        for (i, result) in work() {
+            results[i] = Some(result);
+        }
+        let theirs = other
+            .join()
+            .unwrap_or_else(|panic| std::panic::resume_unwind(panic));
+        for (i, result) in theirs {
+            results[i] = Some(result);
+        }
     });
     let mut files = Vec::new();
     for result in results {
-        files.extend(result?);
-    }
-    Ok(files)
-}
-
-/// A robot's motion at the controller rate, sampled once for its CSV (`csv_name`, when it is
-/// written) and its torque plot (`ROBOT_torques.svg`, with `plots`).
-fn motion_files(r: &RobotResult, csv_name: Option<String>, plots: bool, rate_hz: f64) -> Rendered {
-    let torques = format!("{}_torques.svg", r.name);
-    let states = r
-        .sample_uncertified(rate_hz)
-        .map_err(|source| OutputError::Sample {
-            file: csv_name.clone().unwrap_or(torques.clone()),
-            source,
-        })?;
-    let mut files = Vec::new();
-    if let Some(csv_name) = csv_name {
-        let mut buf = Vec::new();
-        write_csv_states(&mut buf, &r.model, &states).map_err(|source| OutputError::Csv {
-            file: csv_name.clone(),
-            source,
-        })?;
-        files.push((csv_name, buf));
-    }
-    if plots {
-        let svg = plots::torque_plots(r, &states, &torques)?;
-        files.push((torques, svg.into_bytes()));
+        files.extend(result.expect("every job ran")?);
     }
     Ok(files)
 }
