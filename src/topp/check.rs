@@ -158,19 +158,35 @@ pub fn check_times(timing: &Timing, settings: &CheckSettings) -> Vec<f64> {
         .collect()
 }
 
-/// [`check_times`], each marked `true` when it is a controller tick.
+/// [`check_times`], each marked `true` when it is a controller tick: the ticks and the
+/// interval samples, each list in time order, merged (a tick first on a tie), which is what a
+/// stable sort of the two lists one after the other gives, in linear time.
 fn check_samples(timing: &Timing, settings: &CheckSettings) -> Vec<(f64, bool)> {
-    let mut times: Vec<(f64, bool)> = controller_times(timing.duration(), settings.rate_hz)
-        .into_iter()
-        .map(|t| (t, true))
-        .collect();
+    let ticks = controller_times(timing.duration(), settings.rate_hz);
     let per = settings.samples_per_interval.max(2);
+    let mut inner: Vec<f64> = Vec::with_capacity(timing.intervals() * per);
     for k in 0..timing.intervals() {
         let (t0, t1) = (timing.t[k], timing.t[k + 1]);
-        times.extend((0..per).map(|j| (t0 + (t1 - t0) * j as f64 / (per - 1) as f64, false)));
+        inner.extend((0..per).map(|j| t0 + (t1 - t0) * j as f64 / (per - 1) as f64));
     }
-    times.sort_by(|a, b| a.0.total_cmp(&b.0));
-    times
+    // An interval's last sample can round above the next one's first.
+    if !inner.is_sorted_by(|a, b| a.total_cmp(b).is_le()) {
+        inner.sort_by(|a, b| a.total_cmp(b));
+    }
+    let mut times = Vec::with_capacity(ticks.len() + inner.len());
+    let (mut ticks, mut inner) = (ticks.into_iter().peekable(), inner.into_iter().peekable());
+    loop {
+        let tick_first = match (ticks.peek(), inner.peek()) {
+            (Some(tick), Some(sample)) => tick.total_cmp(sample).is_le(),
+            (Some(_), None) => true,
+            (None, Some(_)) => false,
+            (None, None) => return times,
+        };
+        times.push(match tick_first {
+            true => (ticks.next().expect("peeked"), true),
+            false => (inner.next().expect("peeked"), false),
+        });
+    }
 }
 
 /// Samples the motion at every controller tick and at `samples_per_interval` points per grid
@@ -269,4 +285,44 @@ pub fn check_trajectory(
             })
         }),
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::topp::Grid;
+
+    /// The merge is the stable sort of the ticks followed by the interval samples (what the
+    /// checker did before it merged), on grids whose node times are not round numbers.
+    #[test]
+    fn the_samples_are_the_ticks_and_interval_samples_in_time_order() {
+        for (intervals, rate_hz) in [(7, 1000.0), (50, 333.0), (13, 29.0), (2, 1e4)] {
+            let grid = Grid::uniform(intervals).unwrap();
+            let b: Vec<f64> = (0..=intervals)
+                .map(|k| match k {
+                    0 => 0.0,
+                    k => 0.3 + 0.2 * ((k as f64) * 1.7).sin().abs(),
+                })
+                .collect();
+            let timing = Timing::new(&grid, &b).unwrap().delayed(0.0123).unwrap();
+            let settings = CheckSettings {
+                rate_hz,
+                samples_per_interval: 7,
+            };
+            let mut expected: Vec<(f64, bool)> = controller_times(timing.duration(), rate_hz)
+                .into_iter()
+                .map(|t| (t, true))
+                .collect();
+            for k in 0..timing.intervals() {
+                let (t0, t1) = (timing.t[k], timing.t[k + 1]);
+                expected.extend((0..7).map(|j| (t0 + (t1 - t0) * j as f64 / 6.0, false)));
+            }
+            expected.sort_by(|a, b| a.0.total_cmp(&b.0));
+            let merged = check_samples(&timing, &settings);
+            assert_eq!(merged.len(), expected.len());
+            for (m, e) in merged.iter().zip(&expected) {
+                assert_eq!((m.0.to_bits(), m.1), (e.0.to_bits(), e.1));
+            }
+        }
+    }
 }
