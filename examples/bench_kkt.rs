@@ -8,15 +8,19 @@
 //! toppath's LDLᵀ; inside "rest" for MUMPS), our callbacks and the rest of Ipopt, the whole
 //! certified pipeline, T and whether it is certified. Medians over the repeats.
 //!
-//! With `--scaling`, then box_conveyor row 1 at N = 50, 100, 200, 500 and 1000 (one run each).
+//! With `--scaling`, then box_conveyor row 1 at N = 50, 100, 200, 500 and 1000 (one run each);
+//! with `--large`, at N = 5000 with the default backend (native, then Ipopt; about 90 s) and
+//! Ipopt, whose work estimate refuses it (printed).
 //! With `--threads`, then two native solves of box_conveyor row 1 one after the other and in two
 //! threads at once (the native solver takes no global lock; Ipopt's solves are serialised).
 //!
-//! `cargo run --release --example bench_kkt [-- --repeats R] [--scaling] [--threads]`
+//! `cargo run --release --example bench_kkt [-- --repeats R] [--scaling] [--large] [--threads]`
 
 use std::process::ExitCode;
 
-use toppath::collision::{solve_collision, CollisionBackend, CollisionSettings, CollisionSolution};
+use toppath::collision::{
+    solve_collision, CollisionBackend, CollisionError, CollisionSettings, CollisionSolution,
+};
 use toppath::experiments::{box_conveyor, two_robots};
 use toppath::solvers::ipopt::LinearSolver;
 
@@ -123,6 +127,29 @@ fn run() -> Result<ExitCode, String> {
                 let run = solve_collision(&model, &path, &limits, &scene, &settings)
                     .map_err(|e| format!("N = {n}, {label}: {e}"))?;
                 row(&format!("box_conveyor row 1, N = {n}"), label, &[run]);
+            }
+        }
+    }
+    if args.iter().any(|a| a == "--large") {
+        let n = 5000;
+        // The default backend (native, then Ipopt) and Ipopt, whose estimate refuses it.
+        let large = solvers
+            .iter()
+            .filter(|(_, solver)| !matches!(solver, Solver::Native));
+        for &(label, solver) in large {
+            let settings = with_solver(
+                CollisionSettings {
+                    gamma_t: 1.0,
+                    ..CollisionSettings::with_intervals(n)
+                },
+                solver,
+            );
+            match solve_collision(&model, &path, &limits, &scene, &settings) {
+                Ok(run) => row(&format!("box_conveyor row 1, N = {n}"), label, &[run]),
+                Err(CollisionError::TooMuchWork(refused)) => {
+                    println!("box_conveyor row 1, N = {n}, {label}: refused: {refused}")
+                }
+                Err(e) => return Err(format!("N = {n}, {label}: {e}")),
             }
         }
     }

@@ -11,7 +11,7 @@
 use std::process::ExitCode;
 use std::time::Instant;
 
-use toppath::collision::{solve_collision, CollisionSettings, WorkEstimate, WorkLimit};
+use toppath::collision::{solve_collision, CollisionSettings, SolveBasis, WorkEstimate, WorkLimit};
 use toppath::experiments::box_conveyor;
 
 #[path = "support/mod.rs"]
@@ -69,7 +69,16 @@ fn run() -> Result<ExitCode, String> {
         if n < from {
             continue;
         }
-        let estimate = WorkEstimate::of(&scene, n, model.dof());
+        let settings = CollisionSettings {
+            gamma_t: 1.0,
+            work_limit: WorkLimit {
+                max_seconds: f64::INFINITY,
+                max_memory_bytes: f64::INFINITY,
+            },
+            ..CollisionSettings::with_intervals(n)
+        };
+        let basis = SolveBasis::of(&settings);
+        let estimate = WorkEstimate::of(&scene, n, model.dof(), basis);
         if n > up_to {
             println!(
                 "{n:>6} {:>9.1} {:>12} {:>9.0} {:>6} {:>8.0} {:>6} {:>6} {:>10.1} {:>12} {:>14}",
@@ -90,14 +99,6 @@ fn run() -> Result<ExitCode, String> {
             );
             continue;
         }
-        let settings = CollisionSettings {
-            gamma_t: 1.0,
-            work_limit: WorkLimit {
-                max_seconds: f64::INFINITY,
-                max_memory_bytes: f64::INFINITY,
-            },
-            ..CollisionSettings::with_intervals(n)
-        };
         let started = Instant::now();
         let solution = solve_collision(&model, &path, &limits, &scene, &settings)
             .map_err(|e| format!("N = {n}: {e}"))?;

@@ -77,4 +77,4 @@ pub use solve::{
     WarmStart,
 };
 pub use start::{collision_free_delay, collision_free_pause, collision_free_start};
-pub use work::{TooMuchWork, WorkEstimate, WorkLimit};
+pub use work::{SolveBasis, SolverSpeed, TooMuchWork, WorkEstimate, WorkLimit};

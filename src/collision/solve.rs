@@ -33,7 +33,7 @@ use super::solution::{CollisionSolution, CollisionStatus, ConstrainedPoint};
 use super::start::{PriorMotion, StartTiming};
 use super::strategies::{solve_from_starts, Answers};
 use super::unavoidable::unavoidable_moving_pair;
-use super::work::WorkEstimate;
+use super::work::{SolveBasis, WorkEstimate};
 
 /// Solves problem (13) by Algorithm I with the backend of `settings` (see
 /// [`solve_collision_prepared`]): prepares the problem and solves its free-space step first.
@@ -302,10 +302,13 @@ fn check_work(
     model: &RobotModel,
     settings: &CollisionSettings,
 ) -> Result<(), CollisionError> {
-    Ok(
-        WorkEstimate::of(scene, settings.free_space.grid.intervals(), model.dof())
-            .check(&settings.work_limit, settings.backend.max_iterations())?,
+    Ok(WorkEstimate::of(
+        scene,
+        settings.free_space.grid.intervals(),
+        model.dof(),
+        SolveBasis::of(settings),
     )
+    .check(&settings.work_limit, settings.backend.max_iterations())?)
 }
 
 /// Every moving pair of `scene`, not searched (no range).

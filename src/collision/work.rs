@@ -10,16 +10,26 @@
 //!   block-banded with one block of `k` rows per node;
 //! - memory: the factor of a block-banded LDLᵀ, `3 k²` numbers of 8 bytes per node (the block,
 //!   its coupling to the next node, and the solver's workspace);
-//! - time: Ipopt's iterations grow with the grid, `max(60, 1.2 N)` over all rounds, and an
-//!   iteration costs a fixed part plus a part per node that grows as `k³` (dense blocks) once
-//!   the blocks are larger than the box's.
+//! - time: the iterations grow with the grid, and an iteration costs a fixed part plus a part
+//!   per node that grows as `k³` (dense blocks) once the blocks are larger than the box's. Each
+//!   solver has its own measured constants ([`SolverSpeed`]).
 //!
-//! The constants were measured with Debian's Ipopt 3.11.9 + MUMPS on this project's 2-core
+//! Ipopt's constants were measured with Debian's Ipopt 3.11.9 + MUMPS on this project's 2-core
 //! machine (2026-12-17, `cargo run --release --example bench_collision -- --work`):
 //! box_conveyor (one pair, tube of 10 faces against a box of 6, `k = 37`) took 66 iterations
-//! and 0.21 s at N = 50, 1181 iterations and 42 s at N = 1000.
+//! and 0.21 s at N = 50, 1181 iterations and 42 s at N = 1000: `max(60, 1.2 N)` iterations.
+//! The native method's (2026-12-18, `bench_kkt --scaling`, box_conveyor row 1 from the
+//! 50-interval grid's motion): 335, 553, 601 and 1503 iterations at N = 200, 500, 1000 and
+//! 5000 (24, 25, 19 and 21 `√N`, the first fine round about two thirds of them), 5.6 ms per
+//! iteration at N = 1000 and 53 ms at N = 5000 (the factor outgrows the caches): `25 √N`
+//! iterations at 11 µs per node.
+//!
+//! With a coarse grid ([`super::CollisionSettings::coarse_grid`]) a fine round that stops at the
+//! iteration limit leaves the coarse grid's certified motion as the answer: such a solve does
+//! not fail late, and only its time and memory are limited.
 
 use super::scene::CollisionScene;
+use super::settings::{CollisionBackend, CollisionSettings};
 
 /// `0.2 s`, `17 min`, `3.1 h`.
 fn duration_text(seconds: f64) -> String {
@@ -32,22 +42,97 @@ fn duration_text(seconds: f64) -> String {
     }
 }
 
-/// Iterations of all rounds per grid interval (box_conveyor: 1181 at N = 1000, 66 at N = 50).
-const ITERATIONS_PER_INTERVAL: f64 = 1.2;
-/// The fewest iterations a collision solve takes.
-const MIN_ITERATIONS: f64 = 60.0;
-/// The share of all rounds' iterations that the first round takes (box_conveyor: N = 1000,
-/// FIRST_ROUND_MEASURED); a problem whose first round is estimated above Ipopt's iteration
-/// limit would run to that limit and fail (N = 2000: 1000 iterations, then `IterationLimit`).
-const FIRST_ROUND_SHARE: f64 = 0.6;
+/// Whose measured speed a [`WorkEstimate`] assumes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+pub enum SolverSpeed {
+    /// Ipopt with MUMPS (or the LDLᵀ registered as its MA27: fewer seconds, the same
+    /// iterations; the estimate keeps MUMPS's).
+    Ipopt,
+    /// toppath's interior-point method (alone, or with Ipopt as its fallback).
+    Native,
+}
+
+impl SolverSpeed {
+    /// The speed of `backend`: the native method's when it runs first.
+    pub fn of(backend: &CollisionBackend) -> Self {
+        match backend {
+            CollisionBackend::Ipopt(_) => SolverSpeed::Ipopt,
+            CollisionBackend::Native(_) | CollisionBackend::NativeThenIpopt(..) => {
+                SolverSpeed::Native
+            }
+        }
+    }
+
+    /// Solver iterations over all rounds on `intervals` grid intervals.
+    fn iterations(self, intervals: usize) -> f64 {
+        let n = intervals as f64;
+        match self {
+            // box_conveyor: 1181 at N = 1000, 66 at N = 50
+            SolverSpeed::Ipopt => (1.2 * n).max(60.0),
+            SolverSpeed::Native => (25.0 * n.sqrt()).max(60.0),
+        }
+    }
+
+    /// The share of all rounds' iterations that the first round takes (box_conveyor at
+    /// N = 1000: Ipopt 0.6; native 0.67, 0.64 at N = 5000); a problem whose first round is
+    /// estimated above the iteration limit would run to that limit and fail (Ipopt at
+    /// N = 2000: 1000 iterations, then `IterationLimit`).
+    fn first_round_share(self) -> f64 {
+        match self {
+            SolverSpeed::Ipopt => 0.6,
+            SolverSpeed::Native => 0.7,
+        }
+    }
+
+    /// Seconds of an iteration that do not grow with the grid (solver, callbacks).
+    fn seconds_per_iteration(self) -> f64 {
+        match self {
+            SolverSpeed::Ipopt => 2.2e-3,
+            // box_conveyor row 1 at N = 50: 0.23 ms per iteration in all
+            SolverSpeed::Native => 2e-4,
+        }
+    }
+
+    /// Seconds per node and iteration at blocks of [`REFERENCE_BLOCK`] rows or fewer.
+    fn seconds_per_node_iteration(self) -> f64 {
+        match self {
+            SolverSpeed::Ipopt => 3.3e-5,
+            // 53 ms per iteration at N = 5000 (5.6 ms at N = 1000)
+            SolverSpeed::Native => 1.1e-5,
+        }
+    }
+}
+
+/// What an estimate assumes about the solve: whose speed, and the coarse grid whose certified
+/// motion a fine grid falls back on ([`super::CollisionSettings::coarse_grid`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+pub struct SolveBasis {
+    /// The solver's speed.
+    pub speed: SolverSpeed,
+    /// The coarse grid (intervals), when there is one.
+    pub coarse_grid: Option<usize>,
+}
+
+impl SolveBasis {
+    /// The basis of a solve with `settings`.
+    pub fn of(settings: &CollisionSettings) -> Self {
+        SolveBasis {
+            speed: SolverSpeed::of(&settings.backend),
+            coarse_grid: settings.coarse_grid,
+        }
+    }
+
+    /// A fine grid of `intervals` starts from the coarse grid's motion, which stays the answer
+    /// when the fine rounds stop early (as [`super::coarse`] decides it).
+    fn falls_back(&self, intervals: usize) -> bool {
+        self.coarse_grid.is_some_and(|c| intervals > 2 * c)
+    }
+}
+
 /// A problem whose first round is estimated above the iteration limit is refused when reaching
 /// that limit takes longer than this (s): a deliberately small limit (a quick look at an
 /// unfinished solve) stays allowed, a solve that would run for minutes and then fail does not.
 const LONGEST_FAILING_SOLVE: f64 = 30.0;
-/// Seconds of an iteration that do not grow with the grid (Ipopt, callbacks).
-const SECONDS_PER_ITERATION: f64 = 2.2e-3;
-/// Seconds per node and iteration at blocks of [`REFERENCE_BLOCK`] rows or fewer.
-const SECONDS_PER_NODE_ITERATION: f64 = 3.3e-5;
 /// The KKT block of box_conveyor per node (rows): 3 + 7 limit rows + 10 + 6 + 3 duals + 8.
 const REFERENCE_BLOCK: f64 = 37.0;
 
@@ -101,8 +186,13 @@ const GIB: f64 = 1024.0 * 1024.0 * 1024.0;
 
 impl WorkEstimate {
     /// The estimate for the moving pairs of `scene` (its pairs whose obstacle is not at rest)
-    /// on `intervals` grid intervals, for a robot of `dof` joints.
-    pub fn of(scene: &CollisionScene, intervals: usize, dof: usize) -> WorkEstimate {
+    /// on `intervals` grid intervals, for a robot of `dof` joints, solved on `basis`.
+    pub fn of(
+        scene: &CollisionScene,
+        intervals: usize,
+        dof: usize,
+        basis: SolveBasis,
+    ) -> WorkEstimate {
         Self::for_pairs(
             scene
                 .pairs()
@@ -116,6 +206,7 @@ impl WorkEstimate {
                 }),
             intervals,
             dof,
+            basis,
         )
     }
 
@@ -124,6 +215,7 @@ impl WorkEstimate {
         face_counts: impl IntoIterator<Item = (usize, usize)>,
         intervals: usize,
         dof: usize,
+        basis: SolveBasis,
     ) -> WorkEstimate {
         let (mut moving_pairs, mut dual_variables) = (0, 0);
         for (robot_faces, obstacle_faces) in face_counts {
@@ -134,14 +226,15 @@ impl WorkEstimate {
             moving_pairs,
             dual_variables,
             dof,
+            basis,
         }
         .estimate(intervals)
     }
 
     /// `Err` with the estimate, the limit and the largest grid that fits when the estimate
-    /// exceeds `limit`: its time or memory, or a first round above `max_iterations` (Ipopt's
-    /// iteration limit, which would stop the solve without a solution) that takes more than
-    /// 30 s to reach.
+    /// exceeds `limit`: its time or memory, or (without a coarse grid to fall back on) a first
+    /// round above `max_iterations` (the solver's iteration limit, which would stop the solve
+    /// without a solution) that takes more than 30 s to reach.
     ///
     /// # Errors
     /// [`TooMuchWork`].
@@ -159,7 +252,8 @@ impl WorkEstimate {
 
     fn fits(&self, limit: &WorkLimit, max_iterations: usize) -> bool {
         let seconds_per_iteration = self.seconds / self.iterations;
-        let fails_late = self.first_round_iterations > max_iterations as f64
+        let fails_late = !self.counts.basis.falls_back(self.intervals)
+            && self.first_round_iterations > max_iterations as f64
             && max_iterations as f64 * seconds_per_iteration > LONGEST_FAILING_SOLVE;
         self.seconds <= limit.max_seconds
             && self.memory_bytes <= limit.max_memory_bytes
@@ -215,6 +309,7 @@ struct Counts {
     /// `λ`, `μ` and `w` of all moving pairs at one node.
     dual_variables: usize,
     dof: usize,
+    basis: SolveBasis,
 }
 
 impl Counts {
@@ -222,8 +317,9 @@ impl Counts {
         let nodes = intervals + 1;
         let block_rows = 3 + self.dof + self.dual_variables + 8 * self.moving_pairs;
         let k = block_rows as f64;
-        let iterations = (ITERATIONS_PER_INTERVAL * intervals as f64).max(MIN_ITERATIONS);
-        let per_node = SECONDS_PER_NODE_ITERATION * (k / REFERENCE_BLOCK).powi(3).max(1.0);
+        let speed = self.basis.speed;
+        let iterations = speed.iterations(intervals);
+        let per_node = speed.seconds_per_node_iteration() * (k / REFERENCE_BLOCK).powi(3).max(1.0);
         WorkEstimate {
             intervals,
             moving_pairs: self.moving_pairs,
@@ -232,8 +328,8 @@ impl Counts {
             block_rows,
             memory_bytes: 8.0 * nodes as f64 * 3.0 * k * k,
             iterations,
-            first_round_iterations: FIRST_ROUND_SHARE * iterations,
-            seconds: iterations * (SECONDS_PER_ITERATION + nodes as f64 * per_node),
+            first_round_iterations: speed.first_round_share() * iterations,
+            seconds: iterations * (speed.seconds_per_iteration() + nodes as f64 * per_node),
             counts: self,
         }
     }

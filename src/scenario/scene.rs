@@ -5,7 +5,7 @@ use super::error::ScenarioError;
 use super::resolve::ObstacleSource;
 use super::Scenario;
 use crate::algorithm::RobotData;
-use crate::collision::{CollisionScene, PairSpec, WorkEstimate};
+use crate::collision::{CollisionScene, PairSpec, SolveBasis, WorkEstimate};
 use crate::geometry::{Motion, Obstacle};
 use crate::path::{GeometricPath, PathPoint};
 use crate::topp::{controller_times, Timing};
@@ -47,7 +47,13 @@ impl Scenario {
                 faces.extend(moving_parts.iter().map(|&f| (part.num_faces(), f)));
             }
         }
-        Some(WorkEstimate::for_pairs(faces, intervals, robot.model.dof()))
+        let basis = SolveBasis::of(&self.collision);
+        Some(WorkEstimate::for_pairs(
+            faces,
+            intervals,
+            robot.model.dof(),
+            basis,
+        ))
     }
 
     /// The obstacles that follow robot `source`'s motion `timing`: one per selected body,
