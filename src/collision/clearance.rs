@@ -376,6 +376,10 @@ struct Scanner<'a> {
     /// The sample found short: the one that ended a [`Goal::FirstShortfall`] scan, the
     /// earliest of a [`Goal::EarliestShortfall`] scan.
     short_at: Option<usize>,
+    /// The sample whose obstacle poses `poses` holds, each computed when first asked for
+    /// (an obstacle is in several pairs, and a sample is bounded before it is measured).
+    poses_sample: usize,
+    poses: Vec<Option<Pose<f64>>>,
 }
 
 impl<'a> Scanner<'a> {
@@ -416,7 +420,18 @@ impl<'a> Scanner<'a> {
             goal,
             scan,
             short_at: None,
+            poses_sample: usize::MAX,
+            poses: vec![None; scene.obstacles().len()],
         }
+    }
+
+    /// Obstacle `obstacle`'s pose at sample `j` (time `t`).
+    fn obstacle_pose(&mut self, j: usize, t: f64, obstacle: usize) -> Pose<f64> {
+        if self.poses_sample != j {
+            self.poses_sample = j;
+            self.poses.fill(None);
+        }
+        *self.poses[obstacle].get_or_insert_with(|| self.scene.obstacles()[obstacle].pose_at(t))
     }
 
     /// The coarse pass, then the others in time order (nothing to measure without pairs).
@@ -425,22 +440,41 @@ impl<'a> Scanner<'a> {
             return Ok(Outcome::Complete);
         }
         let every_pair: Vec<usize> = (0..self.scene.pairs().len()).collect();
+        // Per coarse sample, each pair's latest measurement at or before it: a coarse sample
+        // is measured only for the pairs that the latest measurements do not prove (any
+        // measured sample bounds every other one), so where the pairs stay far apart most
+        // coarse samples take no distance at all.
         let mut coarse: Vec<Vec<Measured>> = Vec::new();
+        let mut latest: Vec<Measured> = Vec::new();
+        let mut pending = Vec::with_capacity(every_pair.len());
         // The samples after the earliest shortfall of the coarse pass do not change the
         // earliest one.
         let mut end = self.times.len();
         for j in (0..self.times.len()).step_by(COARSE_STRIDE) {
-            match self.measure(j, &every_pair)? {
-                Some(measured) => coarse.push(measured),
-                None => return Ok(Outcome::ShortfallFound),
+            if latest.is_empty() {
+                pending.clone_from(&every_pair);
+            } else {
+                self.unproven(j, &latest, None, &mut pending)?;
             }
+            if !pending.is_empty() {
+                let Some(measured) = self.measure(j, &pending)? else {
+                    return Ok(Outcome::ShortfallFound);
+                };
+                if latest.is_empty() {
+                    latest = measured;
+                } else {
+                    for (&i, m) in pending.iter().zip(measured) {
+                        latest[i] = m;
+                    }
+                }
+            }
+            coarse.push(latest.clone());
             if self.short_at.is_some() {
                 end = j;
                 break;
             }
         }
         let mut last: Vec<Measured> = Vec::new();
-        let mut pending = Vec::with_capacity(every_pair.len());
         for j in 0..end {
             if j % COARSE_STRIDE == 0 {
                 last.clone_from(&coarse[j / COARSE_STRIDE]);
@@ -478,9 +512,11 @@ impl<'a> Scanner<'a> {
     ) -> Result<(), CollisionError> {
         pending.clear();
         let state = self.timing.state_at(self.times[j]);
-        let q = self.evaluator.move_to(state.s)?;
-        for (i, p) in self.scene.pairs().iter().enumerate() {
-            let obstacle = self.scene.obstacles()[p.obstacle].pose_at(state.t);
+        self.evaluator.move_to(state.s)?;
+        let scene = self.scene;
+        for (i, p) in scene.pairs().iter().enumerate() {
+            let obstacle = self.obstacle_pose(j, state.t, p.obstacle);
+            let q = self.evaluator.point.q.as_slice();
             let lower = |m: &Measured| {
                 m.distance
                     - self.bound.robot(i, &m.q, q)
@@ -515,9 +551,10 @@ impl<'a> Scanner<'a> {
         self.evaluator.place_at(state.s)?;
         self.scan.measured += which.len();
         let mut measured = Vec::with_capacity(which.len());
+        let scene = self.scene;
         for &i in which {
-            let p = &self.scene.pairs()[i];
-            let obstacle = self.scene.obstacles()[p.obstacle].pose_at(state.t);
+            let p = &scene.pairs()[i];
+            let obstacle = self.obstacle_pose(j, state.t, p.obstacle);
             let d = self.evaluator.pair_distance_to(i, &obstacle);
             match self.goal {
                 Goal::FirstShortfall { tolerance } if d < p.eps - tolerance => {
