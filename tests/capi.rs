@@ -363,12 +363,18 @@ fn options_are_validated_and_applied_and_discard_results() {
             "toppath_status",
             &["call toppath_solve first"],
         );
-        // The iteration limit is Ipopt's: 3 iterations stop the solve without a solution.
+        // The iteration limit is Ipopt's (the free-space robot's solver with Ipopt as the
+        // solver): 3 iterations stop the solve without a solution.
+        assert_eq!(toppath_set_solver(h.0, 0), ToppathCode::Ok);
         assert_eq!(toppath_set_max_iterations(h.0, 3), ToppathCode::Ok);
     }
     solve(&h);
     assert_eq!(status(&h), ToppathStatus::SolverFailed);
-    unsafe { assert_eq!(toppath_set_max_iterations(h.0, 3000), ToppathCode::Ok) };
+    unsafe {
+        assert_eq!(toppath_set_max_iterations(h.0, 3000), ToppathCode::Ok);
+        // Back to the file's solver (native, then Ipopt).
+        assert_eq!(toppath_set_solver(h.0, 2), ToppathCode::Ok);
+    }
     solve(&h);
     let n30 = solve_text(&UR5.replace("intervals = 20", "intervals = 30"));
     assert_same_solve(duration(&h, 0), n30.duration);

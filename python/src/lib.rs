@@ -208,15 +208,26 @@ impl Scenario {
 
     /// Solves every robot in priority order and certifies each motion on the fine grid. The
     /// GIL is released meanwhile. `solver` chooses the backend of the free-space problems of
-    /// robots without collision pairs: `"ipopt"` (the default, with the file's `[solver]`
-    /// options), `"reachability"` or `"clarabel"`; collision problems are Ipopt's. Raises
-    /// `InvalidInput` (unknown solver), `Infeasible` or `SolverFailed`; an uncertified motion
-    /// is a status, not an exception.
+    /// robots without collision pairs: `"ipopt"` (with the file's `[solver]` options),
+    /// `"reachability"` or `"clarabel"`; by default the one that goes with the file's
+    /// `solver.backend` (the reachability analysis where it proves its profile optimal, else
+    /// Ipopt, for the default `"native_then_ipopt"`); collision problems go to
+    /// `solver.backend`. Raises `InvalidInput` (unknown solver), `Infeasible` or
+    /// `SolverFailed`; an uncertified motion is a status, not an exception.
     #[pyo3(signature = (solver = None))]
     fn solve(&self, py: Python<'_>, solver: Option<&str>) -> PyResult<ScenarioResult> {
         let mut scenario = self.inner.clone();
         match solver {
-            None | Some("ipopt") => {}
+            None => {}
+            Some("ipopt") => {
+                let options = scenario
+                    .free_space_settings()
+                    .backend
+                    .ipopt_options()
+                    .cloned()
+                    .unwrap_or_else(FreeSpaceBackend::default_ipopt);
+                scenario.set_free_space_backend(FreeSpaceBackend::Ipopt(options));
+            }
             Some("reachability") => scenario.set_free_space_backend(FreeSpaceBackend::Reachability),
             Some("clarabel") => scenario
                 .set_free_space_backend(FreeSpaceBackend::Clarabel(ClarabelOptions::default())),

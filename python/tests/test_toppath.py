@@ -334,7 +334,9 @@ def test_the_free_space_solver_can_be_chosen():
     scenario = toppath.Scenario.from_file(SCENARIOS / "ur5_free_space.toml")
     by = {name: scenario.solve(solver=name).robots[0] for name in ("ipopt", "reachability", "clarabel")}
     default = scenario.solve().robots[0]
-    assert default.duration == by["ipopt"].duration
+    # The default goes with solver.backend = "native_then_ipopt": the reachability profile,
+    # provably optimal here.
+    assert default.duration == by["reachability"].duration and default.iterations == 0
     for name, robot in by.items():
         assert robot.status == toppath.Status.Certified, name
         assert robot.duration == pytest.approx(default.duration, rel=1e-7), name

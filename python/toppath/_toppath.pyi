@@ -58,8 +58,10 @@ class Scenario:
     def set_gamma_e(self, gamma_e: float) -> None: ...
     def set_max_iterations(self, max_iterations: int) -> None: ...
     def solve(self, solver: Optional[str] = None) -> "ScenarioResult":
-        """Solves every robot (the GIL is released); solver: "ipopt" (default),
-        "reachability" or "clarabel" for free-space robots; raises Infeasible or SolverFailed."""
+        """Solves every robot (the GIL is released); solver: "ipopt", "reachability" or
+        "clarabel" for free-space robots (default: the one that goes with the file's
+        solver.backend, the reachability analysis where it proves its profile optimal, else
+        Ipopt); raises Infeasible or SolverFailed."""
 
 class ScenarioResult:
     @property

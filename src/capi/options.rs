@@ -128,7 +128,9 @@ pub unsafe extern "C" fn toppath_set_print_level(
 /// Sets the solver of the collision problems (the file's `solver.backend`):
 /// `TOPPATH_SOLVER_IPOPT`, `TOPPATH_SOLVER_NATIVE` (toppath's interior-point method) or
 /// `TOPPATH_SOLVER_NATIVE_THEN_IPOPT` (Ipopt where the native method fails; the default), keeping
-/// the iteration and time limits. Discards earlier results.
+/// the iteration and time limits. The free-space problems of robots without pairs follow it
+/// (Ipopt; the native reachability analysis; the reachability analysis where it proves its
+/// profile optimal, else Ipopt). Discards earlier results.
 ///
 /// Returns `TOPPATH_CODE_OK`, `TOPPATH_CODE_INVALID_ARGUMENT` (another value),
 /// `TOPPATH_CODE_NULL_POINTER`.

@@ -70,8 +70,8 @@ use crate::path::{GeometricPath, JointLine, PathError, PathPoint};
 use crate::robot::{builtin, ModelError, RobotModel, UrdfOptions};
 use crate::spatial::Pose;
 use crate::topp::{
-    check_times, controller_times, solve_free_space, CheckSettings, FreeSpaceSettings,
-    FreeSpaceSolution, Limits, Timing, ToppError,
+    check_times, controller_times, solve_free_space, CheckSettings, FreeSpaceBackend,
+    FreeSpaceSettings, FreeSpaceSolution, Limits, Timing, ToppError,
 };
 
 /// Start configuration of both robots, in their own base frames (rad).
@@ -435,7 +435,11 @@ pub fn solve_variant(
     let (leader, follower) = (variant.priority, variant.follower());
     let leader_model = robot(leader)?;
     let follower_model = robot(follower)?;
-    let free_settings = FreeSpaceSettings::with_intervals(INTERVALS);
+    // As the scenario file solves robots without pairs by default: the reachability profile
+    // where it is provably optimal (it is here), else Ipopt.
+    let free_settings = FreeSpaceSettings::with_intervals(INTERVALS).with_backend(
+        FreeSpaceBackend::ReachabilityThenIpopt(FreeSpaceBackend::default_ipopt()),
+    );
     let leader_free = solve_free_space(
         &leader_model,
         &path(leader),

@@ -536,7 +536,10 @@ pub struct SolverEntry {
     pub linear_solver: Option<LinearSolverEntry>,
     /// The solver of the collision problems (13): `"ipopt"`, `"native"` (toppath's own
     /// interior-point method, BENCHMARKS.md §13) or `"native_then_ipopt"` (Ipopt for each solve
-    /// the native method ends without a solution). Default `"native_then_ipopt"`.
+    /// the native method ends without a solution). Default `"native_then_ipopt"`. The
+    /// free-space problems (5) of the robots without pairs follow it: Ipopt, the native
+    /// reachability analysis, or the reachability analysis where it proves its profile optimal
+    /// and Ipopt elsewhere ([`crate::scenario::free_space_backend_for`]).
     #[serde(default)]
     pub backend: Option<BackendEntry>,
 }

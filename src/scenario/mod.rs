@@ -64,7 +64,7 @@ pub use output::{
 };
 pub use progress::{format_ranges, Phase, ProgressEvent};
 pub use result::{RobotResult, RobotStatus, SampleError, ScenarioResult};
-pub use settings::ScenarioSetting;
+pub use settings::{free_space_backend_for, ScenarioSetting};
 
 use crate::collision::CollisionSettings;
 use crate::geometry::RobotBody;

@@ -195,8 +195,17 @@ impl Scenario {
 
     /// Sets the solver of the collision problems (13) (the file's `solver.backend`), keeping
     /// the scenario's iteration limit, tolerance and time limit, and, where both the old and
-    /// the new backend run Ipopt, the file's Ipopt linear solver and print level.
+    /// the new backend run Ipopt, the file's Ipopt linear solver and print level. The
+    /// free-space problems (5) of the robots without pairs follow it
+    /// ([`free_space_backend_for`]; [`Scenario::set_free_space_backend`] sets another one).
     pub fn set_collision_backend(&mut self, mut backend: CollisionBackend) {
+        let options = self
+            .free_space
+            .backend
+            .ipopt_options()
+            .cloned()
+            .unwrap_or_else(FreeSpaceBackend::default_ipopt);
+        self.free_space.backend = free_space_backend_for(&backend, options);
         let old = &self.collision.backend;
         backend.set_max_iterations(old.max_iterations());
         backend.set_tolerance(old.tolerance());
@@ -209,7 +218,8 @@ impl Scenario {
     }
 
     /// Sets the backend of the free-space problems (5) of the robots without collision pairs
-    /// (default Ipopt with the file's `[solver]` options); Algorithm I's own free-space step is
+    /// (default: the one that goes with the collision backend, [`free_space_backend_for`], with
+    /// the file's `[solver]` options for Ipopt); Algorithm I's own free-space step is
     /// native either way, and problem (13) goes to the collision backend
     /// ([`Scenario::set_collision_backend`]). Every backend solves the same discretised problem
     /// (README, "Three backends").
@@ -250,4 +260,19 @@ pub(super) fn ipopt_options<'a>(
     ]
     .into_iter()
     .flatten()
+}
+
+/// Problem (5)'s backend for the robots without pairs that goes with the collision backend
+/// `backend` (`solver.backend`, the CLI's `--solver`): the reachability analysis alone for the
+/// native method, the reachability analysis then Ipopt (`options`) where its profile is not
+/// provably optimal for the native method with Ipopt's fallback (the default), Ipopt for Ipopt.
+pub fn free_space_backend_for(
+    backend: &CollisionBackend,
+    options: IpoptOptions,
+) -> FreeSpaceBackend {
+    match backend {
+        CollisionBackend::Native(_) => FreeSpaceBackend::Reachability,
+        CollisionBackend::NativeThenIpopt(..) => FreeSpaceBackend::ReachabilityThenIpopt(options),
+        CollisionBackend::Ipopt(_) => FreeSpaceBackend::Ipopt(options),
+    }
 }

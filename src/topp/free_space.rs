@@ -16,7 +16,7 @@ use super::settings::{FreeSpaceBackend, FreeSpaceSettings};
 use super::socp::solve_by_socp;
 use super::solution::{BackendOutcome, FreeSpaceSolution};
 use super::transcription::{build_free_space_nlp, FreeSpaceNlp};
-use crate::nlp::{NlpSolution, NlpSolver, NoMonitor, SolveMonitor, StartPoint};
+use crate::nlp::{NlpSolution, NlpSolver, NoMonitor, SolveMonitor, SolveStatus, StartPoint};
 use crate::path::GeometricPath;
 use crate::robot::RobotModel;
 use crate::solvers::ipopt::IpoptSolver;
@@ -79,6 +79,14 @@ impl FreeSpaceProblem<'_> {
             }
             FreeSpaceBackend::Clarabel(options) => solve_by_socp(self, options),
             FreeSpaceBackend::Reachability => solve_by_reachability(self),
+            FreeSpaceBackend::ReachabilityThenIpopt(options) => {
+                let greedy = solve_by_reachability(self)?;
+                if greedy.status == SolveStatus::Optimal {
+                    return Ok(greedy);
+                }
+                let solver = IpoptSolver::new(options.clone())?;
+                self.solve_with(&solver, &mut NoMonitor)
+            }
         }
     }
 

@@ -50,6 +50,12 @@ pub enum FreeSpaceBackend {
     /// The native reachability analysis of [`super::reachability`]; no external solver and no
     /// options (two passes, not an iterative method).
     Reachability,
+    /// The reachability analysis where it certifies its profile optimal for the discretised
+    /// problem ([`crate::nlp::SolveStatus::Optimal`]), else Ipopt with these options: the exact
+    /// answer without a solver where the greedy profile is provably optimal (every
+    /// time-optimal problem (5) of box_conveyor and two_robots), the reference solver where it
+    /// is not (e.g. midpoint speed rows of curved paths).
+    ReachabilityThenIpopt(IpoptOptions),
 }
 
 impl FreeSpaceBackend {
@@ -59,6 +65,7 @@ impl FreeSpaceBackend {
             FreeSpaceBackend::Ipopt(_) => "ipopt",
             FreeSpaceBackend::Clarabel(_) => "clarabel",
             FreeSpaceBackend::Reachability => "reachability",
+            FreeSpaceBackend::ReachabilityThenIpopt(_) => "reachability_then_ipopt",
         }
     }
 
@@ -89,18 +96,22 @@ impl FreeSpaceBackend {
         .with_nested_dissection()
     }
 
-    /// The Ipopt options, when this backend is Ipopt.
+    /// The Ipopt options, when this backend is (or falls back to) Ipopt.
     pub fn ipopt_options(&self) -> Option<&IpoptOptions> {
         match self {
-            FreeSpaceBackend::Ipopt(options) => Some(options),
+            FreeSpaceBackend::Ipopt(options) | FreeSpaceBackend::ReachabilityThenIpopt(options) => {
+                Some(options)
+            }
             _ => None,
         }
     }
 
-    /// The Ipopt options to change, when this backend is Ipopt.
+    /// The Ipopt options to change, when this backend is (or falls back to) Ipopt.
     pub fn ipopt_options_mut(&mut self) -> Option<&mut IpoptOptions> {
         match self {
-            FreeSpaceBackend::Ipopt(options) => Some(options),
+            FreeSpaceBackend::Ipopt(options) | FreeSpaceBackend::ReachabilityThenIpopt(options) => {
+                Some(options)
+            }
             _ => None,
         }
     }

@@ -7,7 +7,7 @@ use crate::collision::{CollisionBackend, CollisionSettings};
 use crate::scenario::file::{
     BackendEntry, LinearSolverEntry, PairEntry, ProblemEntry, SolverEntry,
 };
-use crate::scenario::settings::{check, ipopt_options};
+use crate::scenario::settings::{check, free_space_backend_for, ipopt_options};
 use crate::scenario::{ScenarioRobot, ScenarioSetting};
 use crate::solvers::ipopt::LinearSolver;
 use crate::topp::{FreeSpaceBackend, FreeSpaceSettings, GridSpec};
@@ -79,11 +79,14 @@ impl Resolver<'_> {
             }
         };
         let grid = GridSpec::Uniform(intervals);
+        // Robots without pairs: natively where the reachability profile is provably optimal,
+        // else Ipopt (the `[solver]` table's backend may say otherwise).
         let mut free_space = FreeSpaceSettings {
             grid,
             start_speed,
             end_speed,
             tolerance: limit_tolerance,
+            backend: FreeSpaceBackend::ReachabilityThenIpopt(FreeSpaceBackend::default_ipopt()),
             ..FreeSpaceSettings::default()
         };
         // Algorithm I's free-space step: the same problem, solved natively.
@@ -114,13 +117,16 @@ impl Resolver<'_> {
         collision: &mut CollisionSettings,
         free_space: &mut FreeSpaceSettings,
     ) -> R<()> {
-        match s.backend {
-            Some(BackendEntry::Native) => collision.backend = CollisionBackend::native(),
-            Some(BackendEntry::NativeThenIpopt) => {
-                collision.backend = CollisionBackend::native_then_ipopt()
-            }
-            Some(BackendEntry::Ipopt) => collision.backend = CollisionBackend::ipopt(),
-            None => {}
+        // The backend of problem (13), and with it that of problem (5) for the robots without
+        // pairs.
+        if let Some(entry) = s.backend {
+            collision.backend = match entry {
+                BackendEntry::Native => CollisionBackend::native(),
+                BackendEntry::NativeThenIpopt => CollisionBackend::native_then_ipopt(),
+                BackendEntry::Ipopt => CollisionBackend::ipopt(),
+            };
+            free_space.backend =
+                free_space_backend_for(&collision.backend, FreeSpaceBackend::default_ipopt());
         }
         if let Some(m) = s.max_iterations {
             let m = self.setting(
