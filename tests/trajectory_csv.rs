@@ -172,3 +172,30 @@ fn the_checked_states_are_the_motion_at_the_controller_rate() {
     assert_eq!(resampled.len(), expected.len() + 250);
     assert_eq!(resampled, fresh(&replaced));
 }
+
+/// A controller rate above the checker's 1 kHz: the checks sample at it, so every row of the
+/// motion's CSV is a checked sample (and the written states are the checked ones).
+#[test]
+fn a_finer_output_rate_is_the_rate_the_motion_is_checked_at() {
+    use toppath::scenario::Scenario;
+    use toppath::topp::controller_times;
+    let file = concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios/box_conveyor.toml");
+    let text = std::fs::read_to_string(file)
+        .unwrap()
+        .replace("rate_hz = 1000.0", "rate_hz = 2000.0");
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios");
+    let scenario = Scenario::from_str(&text, &dir, "box_2khz.toml").unwrap();
+    assert_eq!(
+        scenario.collision_settings().free_space.check.rate_hz,
+        2000.0
+    );
+    assert_eq!(scenario.free_space_settings().check.rate_hz, 2000.0);
+    let result = scenario.solve(&mut |_| {}).unwrap();
+    let robot = &result.robots[0];
+    assert!(robot.is_certified(), "{}", robot.message);
+    let rows = controller_times(robot.timing.duration(), 2000.0);
+    let ticks = robot.check.ticks.as_ref().expect("kept");
+    assert_eq!((ticks.rate_hz, ticks.states.len()), (2000.0, rows.len()));
+    assert!(robot.check.samples >= rows.len());
+    assert_eq!(robot.sample(2000.0).unwrap(), ticks.states);
+}

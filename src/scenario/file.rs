@@ -570,7 +570,9 @@ pub enum LinearSolverEntry {
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields, expecting = "a table of output options", default)]
 pub struct OutputEntry {
-    /// Controller rate of the trajectory CSV (Hz, > 0). Default 1000.
+    /// Controller rate of the trajectory CSV (Hz, > 0, at most 100 000). Default 1000. Above
+    /// 1000 the limit and clearance checks sample at this rate too, so that every row of the
+    /// CSV is a checked sample.
     pub rate_hz: f64,
     /// Per robot `ROBOT.csv`. Default true.
     pub trajectory_csv: bool,

@@ -27,6 +27,7 @@ use super::settings::check;
 use super::{MeshUse, OutputSettings, Scenario};
 use crate::mesh::PackagePaths;
 use crate::spatial::Pose;
+use crate::topp::CheckSettings;
 
 pub(crate) use names::{name_problem, MAX_NAME_LEN};
 pub(crate) use obstacle::{ObstacleSource, ObstacleSpec};
@@ -165,9 +166,14 @@ impl Resolver<'_> {
             .collect::<R<Vec<_>>>()?;
         let obstacles = self.obstacles(&doc.obstacles, &robots)?;
         let order = self.order(&obstacles, &robots)?;
-        let (eps, collision, free_space, pairs) =
+        let (eps, mut collision, mut free_space, pairs) =
             self.problem(&doc.problem, &doc.solver, &robots, &obstacles)?;
         let output = self.output(&doc.output)?;
+        // Every row of a motion's CSV is a sample of its checks (limits and clearances): they
+        // sample at the output rate where it is finer than their 1 kHz.
+        let rate_hz = output.rate_hz.max(CheckSettings::default().rate_hz);
+        collision.free_space.check.rate_hz = rate_hz;
+        free_space.check.rate_hz = rate_hz;
         Ok(Scenario {
             name: doc.name.clone().unwrap_or_else(|| default_name.to_string()),
             file: self.src.file.to_string(),
