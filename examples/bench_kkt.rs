@@ -114,16 +114,20 @@ fn run() -> Result<ExitCode, String> {
             .collect::<Result<_, _>>()?;
         row("two_robots B (intervals)", label, &runs);
     }
+    // box_conveyor, Table I row 1, on `n` intervals with `solver`.
+    let row_one = |n: usize, solver: Solver| {
+        with_solver(
+            CollisionSettings {
+                gamma_t: 1.0,
+                ..CollisionSettings::with_intervals(n)
+            },
+            solver,
+        )
+    };
     if args.iter().any(|a| a == "--scaling") {
         for n in [50, 100, 200, 500, 1000] {
             for (label, solver) in solvers {
-                let settings = with_solver(
-                    CollisionSettings {
-                        gamma_t: 1.0,
-                        ..CollisionSettings::with_intervals(n)
-                    },
-                    solver,
-                );
+                let settings = row_one(n, solver);
                 let run = solve_collision(&model, &path, &limits, &scene, &settings)
                     .map_err(|e| format!("N = {n}, {label}: {e}"))?;
                 row(&format!("box_conveyor row 1, N = {n}"), label, &[run]);
@@ -137,13 +141,7 @@ fn run() -> Result<ExitCode, String> {
             .iter()
             .filter(|(_, solver)| !matches!(solver, Solver::Native));
         for &(label, solver) in large {
-            let settings = with_solver(
-                CollisionSettings {
-                    gamma_t: 1.0,
-                    ..CollisionSettings::with_intervals(n)
-                },
-                solver,
-            );
+            let settings = row_one(n, solver);
             match solve_collision(&model, &path, &limits, &scene, &settings) {
                 Ok(run) => row(&format!("box_conveyor row 1, N = {n}"), label, &[run]),
                 Err(CollisionError::TooMuchWork(refused)) => {

@@ -343,8 +343,12 @@ fn a_warm_start_from_the_solution_converges_at_once() {
 fn a_locally_infeasible_problem_ends_infeasible_through_restoration() {
     use toppath::nlp::{Block, NlpBuilder};
     use toppath::scalar::Scalar;
-    struct SquarePlusOne;
-    impl Block for SquarePlusOne {
+    /// `(x − centre)² + offset`.
+    struct ShiftedSquare {
+        centre: f64,
+        offset: f64,
+    }
+    impl Block for ShiftedSquare {
         fn num_inputs(&self) -> usize {
             1
         }
@@ -352,29 +356,33 @@ fn a_locally_infeasible_problem_ends_infeasible_through_restoration() {
             1
         }
         fn eval<S: Scalar>(&self, x: &[S], out: &mut [S]) {
-            out[0] = x[0] * x[0] + 1.0;
+            out[0] = (x[0] - self.centre) * (x[0] - self.centre) + self.offset;
         }
     }
-    struct Distance;
-    impl Block for Distance {
-        fn num_inputs(&self) -> usize {
-            1
-        }
-        fn num_outputs(&self) -> usize {
-            1
-        }
-        fn eval<S: Scalar>(&self, x: &[S], out: &mut [S]) {
-            out[0] = (x[0] - 2.0) * (x[0] - 2.0);
-        }
-    }
+    let (distance, square_plus_one) = (
+        ShiftedSquare {
+            centre: 2.0,
+            offset: 0.0,
+        },
+        ShiftedSquare {
+            centre: 0.0,
+            offset: 1.0,
+        },
+    );
     let mut b = NlpBuilder::new();
     let x = b
         .add_variables("x", 1, f64::NEG_INFINITY, f64::INFINITY, 3.0)
         .unwrap();
-    b.add_objective_block("distance", Distance, &[x.at(0)])
+    b.add_objective_block("distance", distance, &[x.at(0)])
         .unwrap();
-    b.add_constraint_block("square_plus_one", SquarePlusOne, &[x.at(0)], &[0.0], &[0.0])
-        .unwrap();
+    b.add_constraint_block(
+        "square_plus_one",
+        square_plus_one,
+        &[x.at(0)],
+        &[0.0],
+        &[0.0],
+    )
+    .unwrap();
     let nlp = b.build().unwrap();
     let solution = InteriorPointSolver::new(InteriorPointOptions::default())
         .unwrap()

@@ -143,20 +143,19 @@ fn reporter(quiet: bool) -> impl FnMut(&ProgressEvent) {
         if quiet {
             return;
         }
-        // One system call per line (standard error is unbuffered).
-        let line = match event {
-            ProgressEvent::Started { robot, phase } => format!("[{robot}] {phase} ...\n"),
+        match event {
+            ProgressEvent::Started { robot, phase } => err!("[{robot}] {phase} ..."),
             ProgressEvent::Finished {
                 robot,
                 phase,
                 summary,
-            } => format!("[{robot}] {phase}: {summary}\n"),
+            } => err!("[{robot}] {phase}: {summary}"),
             ProgressEvent::Iteration {
                 robot,
                 round,
                 record: r,
-            } => format!(
-                "[{robot}]   round {round} iter {:4}  obj {:+.6e}  inf_pr {:.1e}  inf_du {:.1e}  mu {:.1e}  alpha {:.2}{}\n",
+            } => err!(
+                "[{robot}]   round {round} iter {:4}  obj {:+.6e}  inf_pr {:.1e}  inf_du {:.1e}  mu {:.1e}  alpha {:.2}{}",
                 r.iteration,
                 r.objective,
                 r.primal_infeasibility,
@@ -165,8 +164,7 @@ fn reporter(quiet: bool) -> impl FnMut(&ProgressEvent) {
                 r.alpha_primal,
                 if r.restoration { "  (restoration)" } else { "" }
             ),
-        };
-        let _ = std::io::stderr().lock().write_all(line.as_bytes());
+        }
     }
 }
 

@@ -49,12 +49,12 @@ pub(crate) fn coarse_start(
     settings: &CollisionSettings,
     monitor: &mut dyn SolveMonitor,
 ) -> Result<Option<PriorStart>, CollisionError> {
-    let Some(intervals) = settings.coarse_grid else {
+    let Some(intervals) = settings
+        .coarse_grid
+        .filter(|_| starts_from_coarse_grid(problem.grid().intervals(), settings.coarse_grid))
+    else {
         return Ok(None);
     };
-    if problem.grid().intervals() <= 2 * intervals {
-        return Ok(None);
-    }
     let mut coarse = settings.clone();
     coarse.free_space.grid = GridSpec::Uniform(intervals);
     coarse.coarse_grid = None;
@@ -94,6 +94,13 @@ pub(crate) fn coarse_start(
         start: Some(start),
         seed: Seed::default(),
     }))
+}
+
+/// A grid of `intervals` starts from the certified motion of the coarse grid `coarse_grid`
+/// (intervals), which stays the answer when its own rounds certify nothing shorter: with a
+/// coarse grid, for a grid of more than twice as many intervals.
+pub(crate) fn starts_from_coarse_grid(intervals: usize, coarse_grid: Option<usize>) -> bool {
+    coarse_grid.is_some_and(|c| intervals > 2 * c)
 }
 
 /// The start of the rounds from a motion known before the solve (`motion`, a timing of the same

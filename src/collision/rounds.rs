@@ -93,10 +93,9 @@ struct RoundState<'a> {
 
 /// Runs the rounds on the moving pairs of `scene` from `start` (`clear`: it keeps every
 /// clearance as it is, so it is the answer where the rounds find nothing shorter), constraining
-/// each pair at the
-/// nodes inside its `intervals` first, and at the places `seed` (pair, path parameter `s`)
-/// where a previous solve of a neighbouring problem constrained it (a re-plan's previous plan:
-/// the node, or both nodes of the interval and an interior point at `s`).
+/// each pair at the nodes inside its `intervals` first, and at the places `seed` (pair, path
+/// parameter `s`) where a previous solve of a neighbouring problem constrained it (a re-plan's
+/// previous plan: the node, or both nodes of the interval and an interior point at `s`).
 ///
 /// # Errors
 /// [`CollisionError::Solver`] when the solver cannot run, evaluation and NLP build errors.

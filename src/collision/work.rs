@@ -28,6 +28,7 @@
 //! iteration limit leaves the coarse grid's certified motion as the answer: such a solve does
 //! not fail late, and only its time and memory are limited.
 
+use super::coarse::starts_from_coarse_grid;
 use super::scene::CollisionScene;
 use super::settings::{CollisionBackend, CollisionSettings};
 
@@ -120,12 +121,6 @@ impl SolveBasis {
             speed: SolverSpeed::of(&settings.backend),
             coarse_grid: settings.coarse_grid,
         }
-    }
-
-    /// A fine grid of `intervals` starts from the coarse grid's motion, which stays the answer
-    /// when the fine rounds stop early (as [`super::coarse`] decides it).
-    fn falls_back(&self, intervals: usize) -> bool {
-        self.coarse_grid.is_some_and(|c| intervals > 2 * c)
     }
 }
 
@@ -252,7 +247,10 @@ impl WorkEstimate {
 
     fn fits(&self, limit: &WorkLimit, max_iterations: usize) -> bool {
         let seconds_per_iteration = self.seconds / self.iterations;
-        let fails_late = !self.counts.basis.falls_back(self.intervals)
+        // A fine grid that starts from the coarse grid's motion keeps it as the answer when
+        // the fine rounds stop early.
+        let falls_back = starts_from_coarse_grid(self.intervals, self.counts.basis.coarse_grid);
+        let fails_late = !falls_back
             && self.first_round_iterations > max_iterations as f64
             && max_iterations as f64 * seconds_per_iteration > LONGEST_FAILING_SOLVE;
         self.seconds <= limit.max_seconds

@@ -11,12 +11,15 @@ use super::error::ToppError;
 use super::feasibility::start_profile;
 use super::limits::Limits;
 use super::problem::FreeSpaceProblem;
-use super::reachability::{reachability_profile, solve_by_reachability};
+use super::reachability::{
+    greedy_profile, reachability_profile, reachability_solution, solve_by_reachability,
+    GreedyOptimality,
+};
 use super::settings::{FreeSpaceBackend, FreeSpaceSettings};
 use super::socp::solve_by_socp;
 use super::solution::{BackendOutcome, FreeSpaceSolution};
 use super::transcription::{build_free_space_nlp, FreeSpaceNlp};
-use crate::nlp::{NlpSolution, NlpSolver, NoMonitor, SolveMonitor, SolveStatus, StartPoint};
+use crate::nlp::{NlpSolution, NlpSolver, NoMonitor, SolveMonitor, StartPoint};
 use crate::path::GeometricPath;
 use crate::robot::RobotModel;
 use crate::solvers::ipopt::IpoptSolver;
@@ -80,9 +83,10 @@ impl FreeSpaceProblem<'_> {
             FreeSpaceBackend::Clarabel(options) => solve_by_socp(self, options),
             FreeSpaceBackend::Reachability => solve_by_reachability(self),
             FreeSpaceBackend::ReachabilityThenIpopt(options) => {
-                let greedy = solve_by_reachability(self)?;
-                if greedy.status == SolveStatus::Optimal {
-                    return Ok(greedy);
+                // Decided on the profile, before its check: Ipopt's solution is checked instead.
+                let (profile, started) = greedy_profile(self)?;
+                if profile.optimality == GreedyOptimality::Certified {
+                    return reachability_solution(self, profile, started);
                 }
                 let solver = IpoptSolver::new(options.clone())?;
                 self.solve_with(&solver, &mut NoMonitor)

@@ -390,6 +390,14 @@ pub fn reachability_profile(
 pub(crate) fn solve_by_reachability(
     problem: &FreeSpaceProblem,
 ) -> Result<FreeSpaceSolution, ToppError> {
+    let (profile, started) = greedy_profile(problem)?;
+    reachability_solution(problem, profile, started)
+}
+
+/// The reachability profile of `problem` ([`reachability_profile`]) and when its passes started.
+pub(crate) fn greedy_profile(
+    problem: &FreeSpaceProblem,
+) -> Result<(ReachabilityProfile, Instant), ToppError> {
     let started = Instant::now();
     let profile = reachability_profile(
         problem.grid(),
@@ -397,6 +405,16 @@ pub(crate) fn solve_by_reachability(
         problem.start_speed(),
         problem.end_speed(),
     )?;
+    Ok((profile, started))
+}
+
+/// The solution of `problem` by its reachability `profile`, whose passes began at `started`
+/// (as [`solve_by_reachability`] describes it; the independent check runs here).
+pub(crate) fn reachability_solution(
+    problem: &FreeSpaceProblem,
+    profile: ReachabilityProfile,
+    started: Instant,
+) -> Result<FreeSpaceSolution, ToppError> {
     let seconds = started.elapsed().as_secs_f64();
     let status = match profile.optimality {
         GreedyOptimality::Certified => SolveStatus::Optimal,

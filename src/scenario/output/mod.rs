@@ -91,30 +91,20 @@ impl ScenarioResult {
             }
             if !r.scene.pairs().is_empty() {
                 let rate_hz = o.rate_hz;
-                jobs.push(Box::new(move || {
-                    let name = format!("{}_clearance.svg", r.name);
-                    let svg = plots::clearance_plot(r, rate_hz, &name)?;
-                    Ok(vec![(name, svg.into_bytes())])
+                jobs.push(svg_job(format!("{}_clearance.svg", r.name), move |name| {
+                    plots::clearance_plot(r, rate_hz, name)
                 }));
             }
-            jobs.push(Box::new(move || {
-                let name = format!("{}_torques.svg", r.name);
-                let svg = plots::torque_plots(r, states, &name)?;
-                Ok(vec![(name, svg.into_bytes())])
+            jobs.push(svg_job(format!("{}_torques.svg", r.name), move |name| {
+                plots::torque_plots(r, states, name)
             }));
-            jobs.push(Box::new(move || {
-                let name = format!("{}_sdot.svg", r.name);
-                let svg = plots::sdot_plot(r, &name)?;
-                Ok(vec![(name, svg.into_bytes())])
+            jobs.push(svg_job(format!("{}_sdot.svg", r.name), move |name| {
+                plots::sdot_plot(r, name)
             }));
         }
         if o.scene {
-            jobs.push(Box::new(|| {
-                let svg = scene_picture::scene_picture(self)?;
-                Ok(vec![(
-                    scene_picture::SCENE_FILE.to_string(),
-                    svg.into_bytes(),
-                )])
+            jobs.push(svg_job(scene_picture::SCENE_FILE.to_string(), |_| {
+                scene_picture::scene_picture(self)
             }));
         }
         let mut files = render_at_once(jobs)?;
@@ -304,6 +294,17 @@ type Rendered = Result<Vec<(String, Vec<u8>)>, OutputError>;
 
 /// One rendering job: the files of one part of the outputs.
 type RenderJob<'a> = Box<dyn FnOnce() -> Rendered + Send + 'a>;
+
+/// The job that renders the picture `name` by `render` (given the name, for its errors).
+fn svg_job<'a>(
+    name: String,
+    render: impl FnOnce(&str) -> Result<String, OutputError> + Send + 'a,
+) -> RenderJob<'a> {
+    Box::new(move || {
+        let svg = render(&name)?;
+        Ok(vec![(name, svg.into_bytes())])
+    })
+}
 
 /// Runs the rendering jobs on two threads, this one and a scoped second one, each taking the
 /// next job not yet taken, and returns their files in the jobs' order (the first error in that

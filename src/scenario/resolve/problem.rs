@@ -79,14 +79,12 @@ impl Resolver<'_> {
             }
         };
         let grid = GridSpec::Uniform(intervals);
-        // Robots without pairs: natively where the reachability profile is provably optimal,
-        // else Ipopt (the `[solver]` table's backend may say otherwise).
+        // The robots without pairs; their backend goes with the collision backend (`solver`).
         let mut free_space = FreeSpaceSettings {
             grid,
             start_speed,
             end_speed,
             tolerance: limit_tolerance,
-            backend: FreeSpaceBackend::ReachabilityThenIpopt(FreeSpaceBackend::default_ipopt()),
             ..FreeSpaceSettings::default()
         };
         // Algorithm I's free-space step: the same problem, solved natively.
@@ -125,9 +123,9 @@ impl Resolver<'_> {
                 BackendEntry::NativeThenIpopt => CollisionBackend::native_then_ipopt(),
                 BackendEntry::Ipopt => CollisionBackend::ipopt(),
             };
-            free_space.backend =
-                free_space_backend_for(&collision.backend, FreeSpaceBackend::default_ipopt());
         }
+        free_space.backend =
+            free_space_backend_for(&collision.backend, FreeSpaceBackend::default_ipopt());
         if let Some(m) = s.max_iterations {
             let m = self.setting(
                 ScenarioSetting::MaxIterations,
