@@ -35,15 +35,18 @@ fn a_fine_grid_answers_no_longer_than_the_coarse_one() {
     assert!(fine.is_certified(), "{}", fine.message);
     assert_eq!(fine.strategies[0].start, "coarse solve on 50 intervals");
     assert_eq!(fine.strategies[0].duration, coarse.duration);
-    // The fine rounds from the coarse motion converge (tightening adds a constraint where the
-    // closest approach slides along an interval, src/collision/tightening.rs): N = 200 answers
-    // its own optimum, 1.556487 s, shorter than the coarse 1.557235 s.
+    // The fine rounds from the coarse motion converge: N = 200 answers its own optimum,
+    // 1.556470 s, shorter than the coarse 1.557235 s. The robot waits for the box inside one
+    // interval, where the shortfall is a moment of the box's motion: tightening constrains that
+    // moment (a point on the time clock, src/collision/tightening.rs) and the second round
+    // certifies (with points at fixed places of the path only, six rounds and 1.556487 s).
     assert!(
         fine.duration < coarse.duration * (1.0 - 1e-4),
         "N = 200: T = {} against the coarse {}",
         fine.duration,
         coarse.duration
     );
+    assert!(fine.strategies[1].rounds <= 2, "{:?}", fine.strategies[1]);
     // the coarse solve's iterations count in the total
     let spent: usize = fine.strategies.iter().map(|s| s.iterations).sum();
     assert_eq!(fine.iterations, spent);

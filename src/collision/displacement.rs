@@ -91,6 +91,14 @@ impl DisplacementBound {
     }
 }
 
+/// How far (m) any point of `part` (in its body's frame) can be from where it was when the
+/// body moves from pose `a` to pose `b`, the bound of the module documentation for one rigid
+/// motion: exact for the two poses, not for a path between them.
+pub(crate) fn rigid_displacement(part: &ConvexPolyhedron, a: &Pose<f64>, b: &Pose<f64>) -> f64 {
+    let rotation = (b.rotation - a.rotation).norm() / std::f64::consts::SQRT_2;
+    rotation * radius(part, &Pose::identity()) + (b.translation - a.translation).norm()
+}
+
 /// Per joint `j` of `model`: the bound `R_j` for a part on body `m` whose vertices are at most
 /// `part_radius` from the body frame's origin.
 fn joint_radii(model: &RobotModel, m: usize, part_radius: f64) -> Vec<f64> {

@@ -30,7 +30,9 @@
 //! certification on a fine time grid ([`scan_clearance`]) and local tightening where the
 //! clearance falls short: missing nodes are added, and where the motion is short between two
 //! constrained nodes, a constraint at the closest approach inside the interval (its time an
-//! exact expression of the interval's speeds, [`transcription::InteriorPoint`]); until
+//! exact expression of the interval's speeds, [`transcription::InteriorPoint`]; where the robot
+//! waits in the interval while the obstacle passes, at that moment of the interval's
+//! duration, [`transcription::PointClock`]); until
 //! certified or a clear status says which pair, where and by how much. On a fine grid the
 //! rounds start from the certified motion of a coarse one (`coarse.rs`,
 //! [`CollisionSettings::coarse_grid`]).

@@ -11,14 +11,18 @@ use crate::spatial::Pose;
 use crate::topp::{check_times, FreeSpaceProblem, Timing, ToppError};
 
 use super::clearance::{scan_clearance, ClearanceEvaluator, ClearanceScan};
+use super::displacement::rigid_displacement;
 use super::error::CollisionError;
 use super::intervals::{nodes_in_ranges, CriticalRanges};
 use super::scene::CollisionScene;
 use super::settings::CollisionSettings;
 use super::solution::{CollisionStatus, RoundReport};
-use super::tightening::{constraint_key, tighten, ConstraintKey, InteriorConstraint};
+use super::tightening::{
+    constraint_key, tighten, time_fraction, ConstraintKey, InteriorConstraint,
+};
 use super::transcription::{
     build_collision_nlp, ActiveConstraint, CollisionNlp, CollisionProblemData, InteriorPoint,
+    PointClock,
 };
 
 /// How the rounds ended: the status, the final timing and, when the last round scanned it, its
@@ -241,7 +245,7 @@ fn rounds(
             return Ok(outcome);
         }
         let margin = scan.worst_margin();
-        let changed = state.tighten(&scan)?;
+        let changed = state.tighten(&scan, &outcome.timing)?;
         outcome.scan = Some(scan);
         if !changed {
             outcome.status = CollisionStatus::Certified;
@@ -325,9 +329,12 @@ impl<'a> RoundState<'a> {
             let p = &scene.pairs()[i];
             let time = match point {
                 None => current.t[k],
-                Some(point) => {
-                    point.time(current.t[k], current.b[k].sqrt(), current.b[k + 1].sqrt())
-                }
+                Some(point) => match point.clock {
+                    PointClock::Path => {
+                        point.time(&[current.t[k], current.b[k].sqrt(), current.b[k + 1].sqrt()])
+                    }
+                    PointClock::Time { .. } => point.time(&[current.t[k], current.t[k + 1]]),
+                },
             };
             let robot_part = scene.robot_part(p);
             let robot_pose = &poses[p.body];
@@ -446,7 +453,11 @@ impl<'a> RoundState<'a> {
                 self.interior.push(InteriorConstraint {
                     pair,
                     interval: k,
-                    point: InteriorPoint { theta, ds },
+                    point: InteriorPoint {
+                        theta,
+                        ds,
+                        clock: PointClock::Path,
+                    },
                     poses,
                     extra_eps: 0.0,
                 });
@@ -465,30 +476,74 @@ impl<'a> RoundState<'a> {
             .collect()
     }
 
-    fn tighten(&mut self, scan: &ClearanceScan) -> Result<bool, CollisionError> {
+    fn tighten(&mut self, scan: &ClearanceScan, timing: &Timing) -> Result<bool, CollisionError> {
         let grid = self.problem.grid();
+        let (scene, node_poses) = (self.scene, &self.node_poses);
+        let place = |pair: usize, k: usize, s: f64| {
+            point_placement(scene, node_poses, timing, (pair, k, s))
+        };
         let tightening = tighten(
             scan,
             self.scene,
             self.settings,
             grid,
-            &mut self.active,
-            &mut self.extra_eps,
+            (&mut self.active, &mut self.extra_eps),
             &mut self.interior,
+            &place,
         );
         let mut evaluator =
             ClearanceEvaluator::new(self.problem.model(), self.problem.path(), self.scene);
-        for (pair, interval, point) in tightening.new_interior {
-            let s = grid.nodes()[interval] + point.theta * point.ds;
+        for new in tightening.new_interior {
+            let s = grid.nodes()[new.interval] + new.point.theta * new.point.ds;
             let poses = evaluator.place_at(s)?.to_vec();
             self.interior.push(InteriorConstraint {
-                pair,
-                interval,
-                point,
+                pair: new.pair,
+                interval: new.interval,
+                point: new.point,
                 poses,
-                extra_eps: 0.0,
+                extra_eps: new.extra_eps,
             });
         }
         Ok(tightening.changed)
+    }
+}
+
+/// A robot part that moves less than this fraction of its obstacle's travel over an interval
+/// waits there: a shortfall inside it is a moment of the obstacle's motion, and its interior
+/// point goes on the time clock.
+const WAITING: f64 = 0.1;
+
+/// The clock of a shortfall's interior point in interval `k` of pair `pair` at path parameter
+/// `s` along `timing`, with the distance it asks for beyond `ε` (m): on the time clock, at the
+/// shortfall's fraction of the interval's duration, where the robot part moves less than
+/// [`WAITING`] times the obstacle over the interval and at most `ε`, asking for the part's own
+/// travel over the interval more; else on the path clock, asking for nothing more. (A part
+/// that travels more than `ε` while the obstacle passes would ask for more than twice the
+/// clearance: box_conveyor from the paper's colliding start, whose rounds wait 3 cm of the
+/// tube's travel inside one interval, then ended locally infeasible.)
+fn point_placement(
+    scene: &CollisionScene,
+    node_poses: &[Vec<Pose<f64>>],
+    timing: &Timing,
+    (pair, k, s): (usize, usize, f64),
+) -> (PointClock, f64) {
+    let p = &scene.pairs()[pair];
+    let (t_k, t_next) = (timing.t[k], timing.t[k + 1]);
+    let robot = rigid_displacement(
+        scene.robot_part(p),
+        &node_poses[k][p.body],
+        &node_poses[k + 1][p.body],
+    );
+    let motion = scene.obstacles()[p.obstacle].motion();
+    let obstacle = rigid_displacement(
+        scene.obstacle_part(p),
+        &motion.pose_at(t_k),
+        &motion.pose_at(t_next),
+    );
+    if robot < WAITING * obstacle && robot <= p.eps {
+        let phi = time_fraction(timing.time_at_s(s), t_k, t_next);
+        (PointClock::Time { phi }, robot)
+    } else {
+        (PointClock::Path, 0.0)
     }
 }

@@ -22,7 +22,8 @@ use crate::spatial::Pose;
 
 /// The dual constraints of eq. (12) without the norm: outputs
 /// `(−b_rᵀλ − b_o(t)ᵀμ, A_rᵀλ + A_o(t)ᵀμ)` (4 values) on inputs `(λ, μ, t)` at a node, or
-/// `(λ, μ, t_k, e_k, e_{k+1})` at a point inside interval `k` (see [`InteriorPoint`]).
+/// `(λ, μ, t_k, e_k, e_{k+1})` at a point inside interval `k` on the path clock, or
+/// `(λ, μ, t_k, t_{k+1})` on the time clock (see [`InteriorPoint`]).
 pub(crate) struct DualSeparation {
     /// World normals of the robot part at this node (rows of `A_r`).
     pub robot_normals: Vec<Vector3<f64>>,
@@ -36,33 +37,64 @@ pub(crate) struct DualSeparation {
     pub interior: Option<InteriorPoint>,
 }
 
-/// A point `s_k + θ Δs_k` inside interval `k`. With constant `s̈` in the interval, the robot
-/// reaches it at `t = t_k + 2θΔs / (e_k + √((1 − θ) e_k² + θ e_{k+1}²))` (the speed there is
-/// `√((1 − θ) b_k + θ b_{k+1})`), an expression in the variables `t_k, e_k, e_{k+1}`.
+/// A point inside interval `k`: the robot part placed at `s_k + θ Δs_k`, the obstacle at the
+/// point's time, which follows the variables by its [`PointClock`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct InteriorPoint {
-    /// Fraction `θ ∈ (0, 1)` of the interval.
+    /// Fraction `θ ∈ (0, 1)` of the interval where the robot part is placed.
     pub theta: f64,
     /// Interval length `Δs_k`.
     pub ds: f64,
+    /// How the point's time follows the variables.
+    pub clock: PointClock,
+}
+
+/// How the time of an [`InteriorPoint`] follows the variables of its interval.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum PointClock {
+    /// The time the robot reaches `θ`: with constant `s̈` in the interval,
+    /// `t = t_k + 2θΔs / (e_k + √((1 − θ) e_k² + θ e_{k+1}²))` (the speed there is
+    /// `√((1 − θ) b_k + θ b_{k+1})`), on inputs `(t_k, e_k, e_{k+1})`. Right where the robot
+    /// sweeps past the obstacle.
+    Path,
+    /// A fixed fraction `φ ∈ (0, 1)` of the interval's duration, `t = t_k + φ (t_{k+1} − t_k)`,
+    /// on inputs `(t_k, t_{k+1})`: for an interval the robot crawls through while the obstacle
+    /// moves past (it waits there), where the closest approach is a moment of the obstacle's
+    /// motion and the time of a fixed `θ` moves by seconds as the crawl's speeds change. The
+    /// robot part stays at `θ`; the constraint asks for the distance its part can move within
+    /// the interval more, so that it holds wherever the robot is in the interval then.
+    Time {
+        /// Fraction `φ` of the interval's duration.
+        phi: f64,
+    },
 }
 
 impl InteriorPoint {
-    /// The time at the point from `(t_k, e_k, e_{k+1})`.
-    pub fn time<S: Scalar>(&self, t_k: S, e_k: S, e_next: S) -> S {
-        let theta = self.theta;
-        let speed = (e_k * e_k * (1.0 - theta) + e_next * e_next * theta).sqrt();
-        t_k + (e_k + speed + 1e-300).recip() * (2.0 * theta * self.ds)
+    /// Number of time inputs: 3 for [`PointClock::Path`], 2 for [`PointClock::Time`].
+    pub fn time_inputs(&self) -> usize {
+        match self.clock {
+            PointClock::Path => 3,
+            PointClock::Time { .. } => 2,
+        }
+    }
+
+    /// The time at the point from its time inputs (see [`PointClock`]).
+    pub fn time<S: Scalar>(&self, inputs: &[S]) -> S {
+        match self.clock {
+            PointClock::Path => {
+                let (t_k, e_k, e_next) = (inputs[0], inputs[1], inputs[2]);
+                let theta = self.theta;
+                let speed = (e_k * e_k * (1.0 - theta) + e_next * e_next * theta).sqrt();
+                t_k + (e_k + speed + 1e-300).recip() * (2.0 * theta * self.ds)
+            }
+            PointClock::Time { phi } => inputs[0] + (inputs[1] - inputs[0]) * phi,
+        }
     }
 }
 
 impl DualSeparation {
     fn time_inputs(&self) -> usize {
-        if self.interior.is_some() {
-            3
-        } else {
-            1
-        }
+        self.interior.map_or(1, |p| p.time_inputs())
     }
 }
 
@@ -79,7 +111,7 @@ impl Block for DualSeparation {
         let (mu, t) = rest.split_at(mo);
         let time = match &self.interior {
             None => t[0],
-            Some(point) => point.time(t[0], t[1], t[2]),
+            Some(point) => point.time(t),
         };
         let pose: Pose<S> = self.motion.pose_at(time);
         let mut bound = S::zero();
@@ -195,7 +227,7 @@ struct FaceTerms {
     value: Vec<[f64; 4]>,
     first: Vec<[f64; 4]>,
     second: Vec<[f64; 4]>,
-    /// `∂τ/∂t_a` for the time inputs (1 or 3).
+    /// `∂τ/∂t_a` for the time inputs (1, 2 or 3).
     time_gradient: [f64; 3],
     /// `∂²τ/∂t_a∂t_b`.
     time_hessian: [[f64; 3]; 3],
@@ -213,8 +245,9 @@ impl DualSeparation {
                 time_inputs[0]
             }
             Some(point) => {
+                let inputs = point.time_inputs();
                 let at = |a: Option<usize>, b: Option<usize>| {
-                    let v: Vec<HyperDual64> = (0..3)
+                    let v: Vec<HyperDual64> = (0..inputs)
                         .map(|k| {
                             HyperDual64::new(
                                 time_inputs[k],
@@ -224,9 +257,9 @@ impl DualSeparation {
                             )
                         })
                         .collect();
-                    point.time(v[0], v[1], v[2])
+                    point.time(&v)
                 };
-                for a in 0..3 {
+                for a in 0..inputs {
                     for b in 0..=a {
                         let d = at(Some(a), Some(b));
                         time_gradient[a] = d.eps1;
@@ -311,12 +344,20 @@ mod tests {
         let inside = Some(InteriorPoint {
             theta: 0.35,
             ds: 0.02,
+            clock: PointClock::Path,
+        });
+        let waiting = Some(InteriorPoint {
+            theta: 0.35,
+            ds: 0.02,
+            clock: PointClock::Time { phi: 0.6 },
         });
         for (motion, interior) in [
             (rotating.clone(), None),
-            (rotating, inside),
+            (rotating.clone(), inside),
+            (rotating, waiting),
             (recorded.clone(), None),
-            (recorded, inside),
+            (recorded.clone(), inside),
+            (recorded, waiting),
         ] {
             let b = block(motion, interior);
             let n_in = b.num_inputs();

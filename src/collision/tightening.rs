@@ -7,15 +7,24 @@ use crate::topp::Grid;
 use super::clearance::ClearanceScan;
 use super::scene::CollisionScene;
 use super::settings::CollisionSettings;
-use super::transcription::InteriorPoint;
+use super::transcription::{InteriorPoint, PointClock};
 
 /// What [`tighten`] asks for.
 pub(crate) struct Tightening {
     /// Something changed (constraints added or tightened); `false` means nothing falls short:
     /// certified clearances.
     pub changed: bool,
-    /// New interior constraints `(pair, interval, point)`.
-    pub new_interior: Vec<(usize, usize, InteriorPoint)>,
+    /// New interior constraints.
+    pub new_interior: Vec<NewInterior>,
+}
+
+/// A new interior constraint of [`tighten`].
+pub(crate) struct NewInterior {
+    pub pair: usize,
+    pub interval: usize,
+    pub point: InteriorPoint,
+    /// Distance asked for beyond the pair's `ε` (m).
+    pub extra_eps: f64,
 }
 
 /// A constraint at a point inside an interval (see [`InteriorPoint`]).
@@ -29,16 +38,34 @@ pub(crate) struct InteriorConstraint {
     pub extra_eps: f64,
 }
 
-/// Key of a constraint's last duals: pair, node, and `θ` in millionths (0 at the node).
-pub(crate) type ConstraintKey = (usize, usize, u32);
+/// Key of a constraint's last duals: pair, node, `θ` in millionths (0 at the node) and `φ`
+/// in millionths (0 on the path clock).
+pub(crate) type ConstraintKey = (usize, usize, u32, u32);
 
 pub(crate) fn constraint_key(
     pair: usize,
     node: usize,
     point: Option<InteriorPoint>,
 ) -> ConstraintKey {
-    let theta = point.map_or(0, |p| (p.theta * 1e6).round() as u32);
-    (pair, node, theta)
+    let millionths = |v: f64| (v * 1e6).round() as u32;
+    let theta = point.map_or(0, |p| millionths(p.theta));
+    let phi = match point.map(|p| p.clock) {
+        Some(PointClock::Time { phi }) => millionths(phi),
+        _ => 0,
+    };
+    (pair, node, theta, phi)
+}
+
+/// Where a shortfall inside an interval gets its interior point: the clock of the point and the
+/// distance it asks for beyond `ε` from the start (m), from the pair, the interval and the
+/// shortfall's path parameter `s`.
+pub(crate) type PointPlacement<'a> = &'a dyn Fn(usize, usize, f64) -> (PointClock, f64);
+
+/// The fraction of the interval's duration of a moment `t` inside it, kept off its ends.
+pub(crate) fn time_fraction(t: f64, t_k: f64, t_next: f64) -> f64 {
+    let span = t_next - t_k;
+    let phi = if span > 0.0 { (t - t_k) / span } else { 0.5 };
+    phi.clamp(AT_NODE, 1.0 - AT_NODE)
 }
 
 /// Interior points closer than this (as a fraction of the interval) are the same point. Where
@@ -56,22 +83,25 @@ const AT_NODE: f64 = 1e-3;
 
 /// Adds or tightens constraints where the fine scan falls short: an interval whose nodes are
 /// not both constrained gets them (and their neighbours); an interval constrained at both nodes
-/// but short between them gets a constraint at the closest approach (an interior point, whose
-/// time is tied to the interval's speeds; at a node itself, the node asks for the shortfall
-/// more); an interval short again although it has interior points asks for the shortfall more
-/// at every constraint it has (nodes and interior points), and gets the new point too.
+/// but short between them gets a constraint at the closest approach (an interior point,
+/// `place`d on its clock; at a node itself, the node asks for the shortfall more); an interval
+/// short again although it has interior points asks for the shortfall more at every interior
+/// point of the new point's clock it has, and gets the new point too; on the path clock its
+/// nodes ask for more as well (the closest approach slides along the interval as the motion
+/// changes), on the time clock they do not (the robot waits inside the interval: what falls
+/// short is a moment of the obstacle's motion, not the nodes).
 pub(crate) fn tighten(
     scan: &ClearanceScan,
     scene: &CollisionScene,
     settings: &CollisionSettings,
     grid: &Grid,
-    active: &mut [Vec<bool>],
-    extra_eps: &mut [Vec<f64>],
+    (active, extra_eps): (&mut [Vec<bool>], &mut [Vec<f64>]),
     interior: &mut [InteriorConstraint],
+    place: PointPlacement,
 ) -> Tightening {
     let nodes = grid.nodes();
     let mut changed = false;
-    let mut new_interior: Vec<(usize, usize, InteriorPoint)> = Vec::new();
+    let mut new_interior: Vec<NewInterior> = Vec::new();
     for (i, p) in scene.pairs().iter().enumerate() {
         for (k, &d) in scan.per_interval[i].iter().enumerate() {
             let shortfall = p.eps - settings.clearance_tolerance - d;
@@ -95,38 +125,54 @@ pub(crate) fn tighten(
             } else {
                 0.5
             };
-            if !(AT_NODE..=1.0 - AT_NODE).contains(&theta) {
+            let (clock, extra) = place(i, k, nodes[k] + theta.clamp(0.0, 1.0) * ds);
+            let on_path = clock == PointClock::Path;
+            if on_path && !(AT_NODE..=1.0 - AT_NODE).contains(&theta) {
                 // Short at the node itself (to the solver's tolerance): ask for more there.
                 let node = if theta < 0.5 { k } else { k + 1 };
                 extra_eps[i][node] += more;
                 continue;
             }
-            // An interval short again although it already has interior points: the closest
-            // approach slides along it as the motion changes. Its constraints all ask for the
-            // shortfall more (eps raised locally), besides the new point.
-            let repeat = interior.iter().any(|c| c.pair == i && c.interval == k);
-            if repeat {
-                extra_eps[i][k] += more;
-                extra_eps[i][k + 1] += more;
+            let theta = theta.clamp(AT_NODE, 1.0 - AT_NODE);
+            let point = InteriorPoint { theta, ds, clock };
+            // An interval short again although it already has interior points of this clock:
+            // they all ask for the shortfall more (eps raised locally), besides the new point.
+            let mine = |c: &InteriorConstraint| {
+                c.pair == i && c.interval == k && (c.point.clock == PointClock::Path) == on_path
+            };
+            if interior.iter().any(mine) {
+                if on_path {
+                    extra_eps[i][k] += more;
+                    extra_eps[i][k + 1] += more;
+                }
                 interior
                     .iter_mut()
-                    .filter(|c| c.pair == i && c.interval == k)
+                    .filter(|c| mine(c))
                     .for_each(|c| c.extra_eps += more);
             }
-            let same = interior.iter().any(|c| {
-                c.pair == i && c.interval == k && (c.point.theta - theta).abs() < SAME_POINT
-            });
-            if !same
-                && !new_interior
-                    .iter()
-                    .any(|&(pair, interval, _)| pair == i && interval == k)
-            {
-                new_interior.push((i, k, InteriorPoint { theta, ds }));
+            let same = interior
+                .iter()
+                .any(|c| mine(c) && same_point(&c.point, &point));
+            if !same && !new_interior.iter().any(|n| n.pair == i && n.interval == k) {
+                new_interior.push(NewInterior {
+                    pair: i,
+                    interval: k,
+                    point,
+                    extra_eps: extra,
+                });
             }
         }
     }
     Tightening {
         changed,
         new_interior,
+    }
+}
+
+/// Two points of one interval and clock are the same within [`SAME_POINT`] of their fraction.
+fn same_point(a: &InteriorPoint, b: &InteriorPoint) -> bool {
+    match (a.clock, b.clock) {
+        (PointClock::Time { phi: x }, PointClock::Time { phi: y }) => (x - y).abs() < SAME_POINT,
+        _ => (a.theta - b.theta).abs() < SAME_POINT,
     }
 }

@@ -12,7 +12,10 @@
 //! - Collision (eq. 12) at node `k`, with the robot part's world H-form `(A_r, b_r)` at `q(s_k)`
 //!   (constants: the path is known) and the obstacle part's `(A_o(t_k), b_o(t_k))` at the time
 //!   variable `t_k` (through the obstacle's motion, differentiated by AD):
-//!   `−b_rᵀλ − b_oᵀμ ≥ ε`, `A_rᵀλ + A_oᵀμ = 0`, `‖A_rᵀλ‖² ≤ 1`.
+//!   `−b_rᵀλ − b_oᵀμ ≥ ε`, `A_rᵀλ + A_oᵀμ = 0`, `‖A_rᵀλ‖² ≤ 1`; the same at points inside
+//!   an interval that certification added, the obstacle at the time the robot reaches the
+//!   point or, where the robot waits in the interval, at a fraction of its duration
+//!   ([`InteriorPoint`], [`PointClock`]).
 //! - Objective: `t_N + γ_t Δs Σ_k t_k + γ_E Σ_k Σ_i (τ_ik / τ_max,i)² (t_{k+1} − t_k)` with the
 //!   torques at interval midpoints.
 
@@ -27,7 +30,7 @@ use crate::topp::{add_limit_rows, Grid, LoweredLimits, PathSamples};
 
 use super::error::CollisionError;
 use super::separation::DualSeparation;
-pub use super::separation::InteriorPoint;
+pub use super::separation::{InteriorPoint, PointClock};
 
 /// `(t_{k+1} − t_k)(e_k + e_{k+1}) − 2Δs` on inputs `(t_k, t_{k+1}, e_k, e_{k+1})`.
 struct IntervalTime {
@@ -310,7 +313,19 @@ fn add_separation(
     let inf = f64::INFINITY;
     let label = match c.interior {
         None => format!("pair{}_node{}", c.pair, c.node),
-        Some(p) => format!("pair{}_interval{}_theta{:.3}", c.pair, c.node, p.theta),
+        Some(InteriorPoint {
+            theta,
+            clock: PointClock::Path,
+            ..
+        }) => format!("pair{}_interval{}_theta{theta:.3}", c.pair, c.node),
+        Some(InteriorPoint {
+            theta,
+            clock: PointClock::Time { phi },
+            ..
+        }) => format!(
+            "pair{}_interval{}_theta{theta:.3}_phi{phi:.3}",
+            c.pair, c.node
+        ),
     };
     let faces = c.robot_normals.len();
     let lambda = builder.add_variables(&format!("lambda[{label}]"), faces, 0.0, inf, 0.0)?;
@@ -324,7 +339,14 @@ fn add_separation(
     let mut vars: Vec<usize> = lambda.indices().chain(mu.indices()).collect();
     match c.interior {
         None => vars.push(t.at(c.node)),
-        Some(_) => vars.extend([t.at(c.node), e.at(c.node), e.at(c.node + 1)]),
+        Some(InteriorPoint {
+            clock: PointClock::Path,
+            ..
+        }) => vars.extend([t.at(c.node), e.at(c.node), e.at(c.node + 1)]),
+        Some(InteriorPoint {
+            clock: PointClock::Time { .. },
+            ..
+        }) => vars.extend([t.at(c.node), t.at(c.node + 1)]),
     }
     let block = DualSeparation {
         robot_normals: c.robot_normals.clone(),
@@ -409,10 +431,19 @@ mod tests {
                 ActiveConstraint {
                     pair: 0,
                     node: k,
-                    interior: (k == 6).then_some(InteriorPoint {
-                        theta: 0.3,
-                        ds: grid.step(k),
-                    }),
+                    interior: match k {
+                        6 => Some(InteriorPoint {
+                            theta: 0.3,
+                            ds: grid.step(k),
+                            clock: PointClock::Path,
+                        }),
+                        4 => Some(InteriorPoint {
+                            theta: 0.6,
+                            ds: grid.step(k),
+                            clock: PointClock::Time { phi: 0.4 },
+                        }),
+                        _ => None,
+                    },
                     eps: pair.eps,
                     robot_normals: robot.normals().to_vec(),
                     robot_offsets: robot.offsets().to_vec(),
