@@ -62,6 +62,45 @@ fn a_fine_grid_answers_no_longer_than_the_coarse_one() {
     );
 }
 
+/// With γ_t > 0 the optimum waits for the box as far along the path as keeps clear, finer than
+/// the coarse grid can place it: the rounds start from the coarse motion with its wait moved
+/// to a fine interval (src/collision/coarse.rs) and certify the fine optimum.
+#[test]
+fn the_coarse_wait_is_moved_to_the_fine_grid() {
+    let coarse = row_1(50, Some(50));
+    let fine = row_1(500, Some(50));
+    assert!(fine.is_certified(), "{}", fine.message);
+    let moved = &fine.strategies[1];
+    assert!(
+        moved.start.contains("its wait moved to s = 0.49"),
+        "{}",
+        moved.start
+    );
+    assert!(moved.start_clear);
+    // N = 500's own optimum, 1.556354 s, against the coarse 1.557235 s.
+    assert!(
+        fine.duration < coarse.duration * (1.0 - 5e-4),
+        "N = 500: T = {} against the coarse {}",
+        fine.duration,
+        coarse.duration
+    );
+    // 260 iterations with the coarse solve's 66 (the rounds from the coarse motion itself
+    // took 408).
+    assert!(fine.iterations <= 300, "{} iterations", fine.iterations);
+    // With γ_t = 0 the place of the wait does not change T: the coarse motion is the start.
+    let row_2 = solve(&CollisionSettings {
+        coarse_grid: Some(50),
+        backend: CollisionBackend::native(),
+        ..CollisionSettings::with_intervals(500)
+    })
+    .unwrap();
+    assert!(row_2.is_certified());
+    assert_eq!(
+        row_2.strategies[1].start,
+        "certified motion of the 50-interval grid"
+    );
+}
+
 #[test]
 fn a_coarse_grid_of_one_interval_is_refused_by_name() {
     let err = solve(&CollisionSettings {

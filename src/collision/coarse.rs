@@ -6,22 +6,27 @@
 //! fine node), which the coarse certification checked on the same fine time grid. The fine
 //! rounds start from it; where they certify nothing shorter, the coarse motion itself,
 //! certified again on the fine grid, is the answer. So a finer grid never answers worse than
-//! the coarse one: box_conveyor row 1 at N = 500 and 1000 answers T = 1.557235 s (the
-//! 50-interval optimum, where the fine rounds end at a worse local solution) and at N = 200 its
-//! own optimum, 1.556487 s, where it answered 1.5696 s (the delayed free-space motion) before
-//! (BENCHMARKS.md §13).
+//! the coarse one. Where the coarse motion waits for an obstacle and the objective weighs the
+//! cumulative time, the rounds start from it with the wait moved to the fine place that the
+//! coarse grid cannot resolve ([`wait_moved`]). box_conveyor row 1 answers its own optimum at
+//! every N: 1.556470 s at N = 200, 1.556354 s at 500, 1.556402 s at 1000, against the coarse
+//! 1.557235 s (BENCHMARKS.md §18).
 
 use crate::nlp::{NlpSolver, SolveMonitor};
-use crate::topp::{check_times, FreeSpaceProblem, GridSpec, Timing};
+use crate::topp::{
+    check_times, reachability_profile, FreeSpaceProblem, GridSpec, LoweredLimits, Timing,
+};
 
-use super::clearance::clears_within;
+use super::clearance::{clears_within, keeps_clear, ShortfallHint};
 use super::error::CollisionError;
 use super::rounds::Seed;
 use super::scene::CollisionScene;
 use super::settings::CollisionSettings;
+use super::solution::StartPause;
 use super::solution::StrategyReport;
 use super::solve::solve_collision_prepared;
-use super::start::{PriorMotion, StartTiming};
+use super::start::{smallest_clear, PriorMotion, StartTiming};
+use super::transcription::cumulative_time_weight;
 
 /// A motion known before the rounds: what the coarse solve spent (a strategy of the fine solve's
 /// report) and, when it certified a motion (or a motion was given), the fine start from it.
@@ -30,6 +35,9 @@ pub(crate) struct PriorStart {
     /// The coarse solve's report (`None` for a given motion, which took no solve).
     pub report: Option<StrategyReport>,
     pub start: Option<StartTiming>,
+    /// A clear motion that is an answer as it is but that the rounds do not start from (the
+    /// coarse motion, when they start from it with its wait moved).
+    pub also_clear: Option<StartTiming>,
     /// What a given motion's solve leaves its rounds (nothing for a coarse grid's motion).
     pub seed: Seed,
 }
@@ -79,6 +87,7 @@ pub(crate) fn coarse_start(
         return Ok(Some(PriorStart {
             report: Some(report),
             start: None,
+            also_clear: None,
             seed: Seed::default(),
         }));
     }
@@ -89,11 +98,170 @@ pub(crate) fn coarse_start(
         &solution.timing,
         PriorMotion::CoarseGrid(intervals),
     )?;
+    // Where the coarse motion waits for an obstacle and the objective has a cumulative time
+    // term, the rounds start from it with the wait moved to one fine interval; the coarse
+    // motion stays a clear answer as it is. (T_cum makes the optimum wait as far along the
+    // path as keeps clear, a place the coarse grid cannot resolve finer than its interval;
+    // with γ_t = 0 every place of the wait gives the same T, and the rounds from the coarse
+    // motion took fewer iterations: 60, 51, 48 against 82, 66, 61 at N = 200, 500, 1000.)
+    let moved = if start.clear && settings.gamma_t > 0.0 {
+        wait_moved(problem, moving, settings, &start, 1.0 / intervals as f64)?
+    } else {
+        None
+    };
+    let (start, also_clear) = match moved {
+        Some(moved) => (moved, Some(start)),
+        None => (start, None),
+    };
     Ok(Some(PriorStart {
         report: Some(report),
         start: Some(start),
+        also_clear,
         seed: Seed::default(),
     }))
+}
+
+/// A fine interval that the robot crosses more than this many times slower than its speed
+/// bound allows is part of a wait.
+const WAIT_SLOWDOWN: f64 = 10.0;
+
+/// The crawl durations tried at a place, in coarse wait durations (the first that keeps clear
+/// is bisected against the one before).
+const CRAWL_FACTORS: [f64; 6] = [0.5, 0.75, 1.0, 1.25, 1.5, 2.0];
+
+/// The coarse motion `coarse` (on the fine grid of `problem`) with its wait for an obstacle
+/// moved to one fine interval, at the place of the lowest objective that keeps every clearance
+/// of `moving` on the fine time grid: `None` when it does not wait, or no place keeps clear.
+///
+/// On a coarse grid the robot waits by crawling across a whole coarse interval
+/// (`coarse_step`, in `s`); the fine optimum stops at a fine node and eases across the next
+/// fine interval, often further on (box_conveyor row 1: the coarse motion crawls over
+/// s = 0.46 … 0.48, the 1000-interval optimum waits at 0.494). Its rounds from the coarse
+/// motion spent most of their iterations moving the wait there: 404 in the first round at
+/// N = 1000, 71 from the wait moved to 0.493 (BENCHMARKS.md §18).
+///
+/// The wait is the longest run of fine intervals crossed [`WAIT_SLOWDOWN`] times slower than
+/// their speed bound allows. A moved motion is the fastest (reachability passes) that follows
+/// the coarse motion's speeds more than a coarse interval away from the wait, is free of them
+/// nearer, stops at the place and eases across its interval in the shortest crawl that keeps
+/// clear ([`CRAWL_FACTORS`] times the coarse wait, bisected). The places run back from one
+/// coarse interval past the wait to its start; the search stops where the objective of the
+/// clear motions rises again (earlier places wait further behind).
+fn wait_moved(
+    problem: &FreeSpaceProblem,
+    moving: &CollisionScene,
+    settings: &CollisionSettings,
+    coarse: &StartTiming,
+    coarse_step: f64,
+) -> Result<Option<StartTiming>, CollisionError> {
+    let (grid, timing) = (problem.grid(), &coarse.timing);
+    let nodes = grid.nodes();
+    let lowered = problem.lowered();
+    let slowdown = |k: usize| {
+        let fastest = grid.step(k) / lowered.b_max[k].min(lowered.b_max[k + 1]).sqrt();
+        (timing.t[k + 1] - timing.t[k]) / fastest
+    };
+    let n = grid.intervals();
+    let Some(slowest) = (0..n).max_by(|&a, &b| slowdown(a).total_cmp(&slowdown(b))) else {
+        return Ok(None);
+    };
+    if slowdown(slowest) < WAIT_SLOWDOWN {
+        return Ok(None);
+    }
+    let first = (0..=slowest)
+        .rev()
+        .take_while(|&k| slowdown(k) >= WAIT_SLOWDOWN)
+        .last()
+        .unwrap_or(slowest);
+    let last = (slowest..n)
+        .take_while(|&k| slowdown(k) >= WAIT_SLOWDOWN)
+        .last()
+        .unwrap_or(slowest);
+    let seconds = timing.t[last + 1] - timing.t[first];
+    let (free_from, free_to) = (nodes[first] - coarse_step, nodes[last + 1] + coarse_step);
+    let mut capped = lowered.clone();
+    for (k, cap) in capped.b_max.iter_mut().enumerate() {
+        if nodes[k] < free_from || nodes[k] > free_to {
+            *cap = cap.min(timing.b[k]);
+        }
+    }
+    let latest = grid.interval_of(free_to.min(1.0)).min(n - 2);
+    let (model, path) = (problem.model(), problem.path());
+    let mut hint = ShortfallHint::default();
+    let mut best: Option<(StartTiming, f64)> = None;
+    for k in (first.max(1)..=latest).rev() {
+        let clear = |crawl: f64| -> Result<Option<Timing>, CollisionError> {
+            let Some(candidate) = waiting_at(problem, &mut capped, k, crawl)
+                .and_then(|c| c.delayed(coarse.delay).ok())
+            else {
+                return Ok(None);
+            };
+            let times = check_times(&candidate, &settings.free_space.check);
+            let kc = keeps_clear(model, path, (&candidate, &times), moving, &mut hint)?;
+            Ok(kc.then_some(candidate))
+        };
+        let crawls = CRAWL_FACTORS.iter().map(|f| f * seconds);
+        let close = |below: f64, above: f64| above - below <= seconds / 40.0;
+        let Some((timing, crawl)) = smallest_clear(crawls, 0.0, close, clear)? else {
+            continue;
+        };
+        let value = objective(problem, settings, &timing);
+        if best.as_ref().is_some_and(|(_, v)| value >= *v) {
+            // Earlier places wait longer on the path behind: the objective rises from here.
+            break;
+        }
+        let start = StartTiming {
+            delay: coarse.delay,
+            timing,
+            slowdown: f64::NAN,
+            pause: Some(StartPause {
+                s: nodes[k],
+                seconds: crawl,
+            }),
+            clear: true,
+            prior: coarse.prior,
+        };
+        best = Some((start, value));
+    }
+    Ok(best.map(|(start, _)| start))
+}
+
+/// The fastest timing of `problem` within the node bounds `capped` (restored after) that comes
+/// to a stop at node `k` and crosses interval `[k, k + 1]` from rest in `seconds` (`b_k ≈ 0`,
+/// `b_{k+1} ≤ (2Δs/seconds)²`): the robot waits at `s_k` and eases into the interval, as the
+/// fine optimum does; `None` when the limits do not allow it.
+fn waiting_at(
+    problem: &FreeSpaceProblem,
+    capped: &mut LoweredLimits,
+    k: usize,
+    seconds: f64,
+) -> Option<Timing> {
+    let grid = problem.grid();
+    let ds = grid.step(k);
+    let kept = (capped.b_max[k], capped.b_max[k + 1]);
+    capped.b_max[k] = kept.0.min(STOPPED * (ds / seconds).powi(2));
+    capped.b_max[k + 1] = kept.1.min((2.0 * ds / seconds).powi(2));
+    let profile = reachability_profile(grid, capped, problem.start_speed(), problem.end_speed());
+    (capped.b_max[k], capped.b_max[k + 1]) = kept;
+    Timing::new(grid, &profile.ok()?.b).ok()
+}
+
+/// `b` at the node where the moved wait stops, in units of `(Δs / crawl)²` (not zero: the
+/// interval times stay finite).
+const STOPPED: f64 = 1e-6;
+
+/// The objective of problem (13) at `timing`: `T + γ_t T_cum + γ_E E`.
+fn objective(problem: &FreeSpaceProblem, settings: &CollisionSettings, timing: &Timing) -> f64 {
+    let grid = problem.grid();
+    let cumulative: f64 = (0..=grid.intervals())
+        .map(|k| cumulative_time_weight(grid, k) * timing.t[k])
+        .sum();
+    let energy = if settings.gamma_e == 0.0 {
+        0.0
+    } else {
+        problem.energy_of(timing)
+    };
+    timing.duration() + settings.gamma_t * cumulative + settings.gamma_e * energy
 }
 
 /// A grid of `intervals` starts from the certified motion of the coarse grid `coarse_grid`

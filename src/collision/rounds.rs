@@ -424,8 +424,6 @@ impl<'a> RoundState<'a> {
         }
     }
 
-    /// Tightens where `scan` falls short ([`tighten`]) and places the new interior points;
-    /// `false` when nothing falls short.
     /// Constrains each `(pair, s)` of `seed`: the node at `s`, or both nodes of the interval
     /// that holds `s` and an interior point there.
     fn seed(&mut self, seed: &[(usize, f64)]) -> Result<(), CollisionError> {
@@ -476,6 +474,8 @@ impl<'a> RoundState<'a> {
             .collect()
     }
 
+    /// Tightens where `scan` falls short ([`tighten`]) and places the new interior points;
+    /// `false` when nothing falls short.
     fn tighten(&mut self, scan: &ClearanceScan, timing: &Timing) -> Result<bool, CollisionError> {
         let grid = self.problem.grid();
         let (scene, node_poses) = (self.scene, &self.node_poses);

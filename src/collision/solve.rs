@@ -206,6 +206,7 @@ fn algorithm_one(
     let prior = match warm {
         Some(warm) => Some(PriorStart {
             report: None,
+            also_clear: None,
             start: Some(prior_start(
                 problem,
                 moving,

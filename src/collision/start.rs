@@ -56,7 +56,11 @@ impl StartTiming {
     pub fn describe(&self) -> String {
         match self.prior {
             Some(PriorMotion::CoarseGrid(intervals)) => {
-                return format!("certified motion of the {intervals}-interval grid")
+                let grid = format!("certified motion of the {intervals}-interval grid");
+                return match self.pause {
+                    Some(p) => format!("{grid}, its wait moved to s = {:.3}", p.s),
+                    None => grid,
+                };
             }
             Some(PriorMotion::Given) => return "the given motion (previous plan)".to_string(),
             None => {}
@@ -391,7 +395,7 @@ fn paused(
 /// The search of the start families: the first of `candidates` (increasing) at which `clear`
 /// gives a timing, then bisected against the last colliding one (`below` before the first)
 /// until `close(below, above)`. Returns the timing and its parameter.
-fn smallest_clear(
+pub(crate) fn smallest_clear(
     candidates: impl IntoIterator<Item = f64>,
     mut below: f64,
     close: impl Fn(f64, f64) -> bool,

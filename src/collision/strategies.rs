@@ -62,6 +62,7 @@ pub(crate) fn solve_from_starts<'a>(
     let PriorStart {
         report,
         start: prior_start,
+        also_clear,
         seed,
     } = prior.unwrap_or_default();
     let mut attempts = Attempts {
@@ -77,6 +78,7 @@ pub(crate) fn solve_from_starts<'a>(
         starts: Vec::new(),
         seed,
     };
+    attempts.starts.extend(also_clear);
     if let Some(start) = prior_start {
         let given = start.prior == Some(PriorMotion::Given);
         attempts.run(start)?;

@@ -258,6 +258,12 @@ fn add_timing(
     Ok(TimingVariables { b, e, t })
 }
 
+/// The weight of node `k`'s time in `T_cum = Σ_k Δs t_k` (the scenario's definition): `Δs` of
+/// the node's interval (the last node's, of the last interval).
+pub(crate) fn cumulative_time_weight(grid: &Grid, k: usize) -> f64 {
+    grid.step(k.min(grid.intervals() - 1))
+}
+
 /// `T + γ_t T_cum + γ_E E`.
 fn add_objective(
     builder: &mut NlpBuilder,
@@ -268,9 +274,8 @@ fn add_objective(
     let n = grid.intervals();
     let mut linear = vec![(t.at(n), 1.0)];
     if data.gamma_t != 0.0 {
-        // T_cum = Δs Σ_k t_k (the scenario's definition; Δs of the node's interval).
         for k in 0..=n {
-            let ds = grid.step(k.min(n - 1));
+            let ds = cumulative_time_weight(grid, k);
             if k == n {
                 linear[0].1 += data.gamma_t * ds;
             } else {
