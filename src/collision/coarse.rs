@@ -35,8 +35,9 @@ pub(crate) struct PriorStart {
     /// The coarse solve's report (`None` for a given motion, which took no solve).
     pub report: Option<StrategyReport>,
     pub start: Option<StartTiming>,
-    /// A clear motion that is an answer as it is but that the rounds do not start from (the
-    /// coarse motion, when they start from it with its wait moved).
+    /// A clear motion that is an answer as it is, and the rounds' second start when those from
+    /// `start` certify nothing shorter than it (the coarse motion, when they start from it
+    /// with its wait moved).
     pub also_clear: Option<StartTiming>,
     /// What a given motion's solve leaves its rounds (nothing for a coarse grid's motion).
     pub seed: Seed,
@@ -100,7 +101,7 @@ pub(crate) fn coarse_start(
     )?;
     // Where the coarse motion waits for an obstacle and the objective has a cumulative time
     // term, the rounds start from it with the wait moved to one fine interval; the coarse
-    // motion stays a clear answer as it is. (T_cum makes the optimum wait as far along the
+    // motion stays a clear answer as it is, and the next start. (T_cum makes the optimum wait as far along the
     // path as keeps clear, a place the coarse grid cannot resolve finer than its interval;
     // with γ_t = 0 every place of the wait gives the same T, and the rounds from the coarse
     // motion took fewer iterations: 60, 51, 48 against 82, 66, 61 at N = 200, 500, 1000.)

@@ -78,7 +78,6 @@ pub(crate) fn solve_from_starts<'a>(
         starts: Vec::new(),
         seed,
     };
-    attempts.starts.extend(also_clear);
     if let Some(start) = prior_start {
         let given = start.prior == Some(PriorMotion::Given);
         attempts.run(start)?;
@@ -86,6 +85,16 @@ pub(crate) fn solve_from_starts<'a>(
             // A given motion (the previous plan of a re-plan) is close to the optimum: the
             // rounds from it are the answer, without the other families' searches.
             return attempts.finish();
+        }
+    }
+    if let Some(coarse) = also_clear {
+        // The rounds from the moved wait certified nothing shorter than the coarse motion
+        // (panda_meshes at N = 200: 1.592663 s against 1.591130 s): the rounds from the
+        // coarse motion itself too (1.590350 s there).
+        if attempts.limit() < coarse.timing.duration() {
+            attempts.starts.push(coarse);
+        } else {
+            attempts.run(coarse)?;
         }
     }
     for family in StartFamily::of(settings) {
