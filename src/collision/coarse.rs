@@ -13,9 +13,7 @@
 //! 1.557235 s (BENCHMARKS.md §18).
 
 use crate::nlp::{NlpSolver, SolveMonitor};
-use crate::topp::{
-    check_times, reachability_profile, FreeSpaceProblem, GridSpec, LoweredLimits, Timing,
-};
+use crate::topp::{check_times, FreeSpaceProblem, GridSpec, LoweredLimits, Timing};
 
 use super::clearance::{clears_within, keeps_clear, ShortfallHint};
 use super::error::CollisionError;
@@ -25,7 +23,7 @@ use super::settings::CollisionSettings;
 use super::solution::StartPause;
 use super::solution::StrategyReport;
 use super::solve::solve_collision_prepared;
-use super::start::{smallest_clear, PriorMotion, StartTiming};
+use super::start::{capped_at, smallest_clear, PriorMotion, StartTiming};
 use super::transcription::cumulative_time_weight;
 
 /// A motion known before the rounds: what the coarse solve spent (a strategy of the fine solve's
@@ -227,8 +225,8 @@ fn wait_moved(
     Ok(best.map(|(start, _)| start))
 }
 
-/// The fastest timing of `problem` within the node bounds `capped` (restored after) that comes
-/// to a stop at node `k` and crosses interval `[k, k + 1]` from rest in `seconds` (`b_k ≈ 0`,
+/// The fastest timing of `problem` within the node bounds `capped` that comes to a stop at node
+/// `k` and crosses interval `[k, k + 1]` from rest in `seconds` (`b_k ≈ 0`,
 /// `b_{k+1} ≤ (2Δs/seconds)²`): the robot waits at `s_k` and eases into the interval, as the
 /// fine optimum does; `None` when the limits do not allow it.
 fn waiting_at(
@@ -237,14 +235,12 @@ fn waiting_at(
     k: usize,
     seconds: f64,
 ) -> Option<Timing> {
-    let grid = problem.grid();
-    let ds = grid.step(k);
-    let kept = (capped.b_max[k], capped.b_max[k + 1]);
-    capped.b_max[k] = kept.0.min(STOPPED * (ds / seconds).powi(2));
-    capped.b_max[k + 1] = kept.1.min((2.0 * ds / seconds).powi(2));
-    let profile = reachability_profile(grid, capped, problem.start_speed(), problem.end_speed());
-    (capped.b_max[k], capped.b_max[k + 1]) = kept;
-    Timing::new(grid, &profile.ok()?.b).ok()
+    let ds = problem.grid().step(k);
+    let caps = [
+        STOPPED * (ds / seconds).powi(2),
+        (2.0 * ds / seconds).powi(2),
+    ];
+    capped_at(problem, capped, k, caps)
 }
 
 /// `b` at the node where the moved wait stops, in units of `(Δs / crawl)²` (not zero: the

@@ -374,19 +374,30 @@ fn pause_before(
 }
 
 /// The time-optimal timing of `problem` that crosses grid interval `[k, k + 1]` in `seconds`
-/// (at most; its node bounds `b_max` in `lowered`, a copy of the problem's, are capped there and
-/// restored): `None` when the limits do not allow it.
+/// (at most): `None` when the limits do not allow it.
 fn paused(
     problem: &FreeSpaceProblem,
     lowered: &mut LoweredLimits,
     k: usize,
     seconds: f64,
 ) -> Option<Timing> {
+    let cap = (problem.grid().step(k) / seconds).powi(2);
+    capped_at(problem, lowered, k, [cap, cap])
+}
+
+/// The time-optimal timing of `problem` within the node bounds `b_max` of `lowered` (a copy of
+/// the problem's), with those of nodes `k` and `k + 1` capped at `caps` (and restored after):
+/// `None` when the limits do not allow it.
+pub(crate) fn capped_at(
+    problem: &FreeSpaceProblem,
+    lowered: &mut LoweredLimits,
+    k: usize,
+    caps: [f64; 2],
+) -> Option<Timing> {
     let grid = problem.grid();
-    let cap = (grid.step(k) / seconds).powi(2);
     let kept = (lowered.b_max[k], lowered.b_max[k + 1]);
-    lowered.b_max[k] = kept.0.min(cap);
-    lowered.b_max[k + 1] = kept.1.min(cap);
+    lowered.b_max[k] = kept.0.min(caps[0]);
+    lowered.b_max[k + 1] = kept.1.min(caps[1]);
     let profile = reachability_profile(grid, lowered, problem.start_speed(), problem.end_speed());
     (lowered.b_max[k], lowered.b_max[k + 1]) = kept;
     Timing::new(grid, &profile.ok()?.b).ok()
