@@ -99,10 +99,11 @@ pub(crate) fn coarse_start(
     )?;
     // Where the coarse motion waits for an obstacle and the objective has a cumulative time
     // term, the rounds start from it with the wait moved to one fine interval; the coarse
-    // motion stays a clear answer as it is, and the next start. (T_cum makes the optimum wait as far along the
-    // path as keeps clear, a place the coarse grid cannot resolve finer than its interval;
-    // with γ_t = 0 every place of the wait gives the same T, and the rounds from the coarse
-    // motion took fewer iterations: 60, 51, 48 against 82, 66, 61 at N = 200, 500, 1000.)
+    // motion stays a clear answer as it is, and the next start. (T_cum makes the optimum wait
+    // as far along the path as keeps clear, a place the coarse grid cannot resolve finer than
+    // its interval; with γ_t = 0 every place of the wait gives the same T, and the rounds from
+    // the coarse motion took fewer iterations: 60, 51, 48 against 82, 66, 61 at N = 200, 500,
+    // 1000.)
     let moved = if start.clear && settings.gamma_t > 0.0 {
         wait_moved(problem, moving, settings, &start, 1.0 / intervals as f64)?
     } else {
@@ -156,26 +157,27 @@ fn wait_moved(
     let (grid, timing) = (problem.grid(), &coarse.timing);
     let nodes = grid.nodes();
     let lowered = problem.lowered();
-    let slowdown = |k: usize| {
-        let fastest = grid.step(k) / lowered.b_max[k].min(lowered.b_max[k + 1]).sqrt();
-        (timing.t[k + 1] - timing.t[k]) / fastest
-    };
     let n = grid.intervals();
-    let Some(slowest) = (0..n).max_by(|&a, &b| slowdown(a).total_cmp(&slowdown(b))) else {
+    // Per interval: its duration over the fastest crossing its speed bounds allow.
+    let slowdown: Vec<f64> = (0..n)
+        .map(|k| {
+            let fastest = grid.step(k) / lowered.b_max[k].min(lowered.b_max[k + 1]).sqrt();
+            (timing.t[k + 1] - timing.t[k]) / fastest
+        })
+        .collect();
+    let Some(slowest) = (0..n).max_by(|&a, &b| slowdown[a].total_cmp(&slowdown[b])) else {
         return Ok(None);
     };
-    if slowdown(slowest) < WAIT_SLOWDOWN {
+    if slowdown[slowest] < WAIT_SLOWDOWN {
         return Ok(None);
     }
+    let waits = |k: &usize| slowdown[*k] >= WAIT_SLOWDOWN;
     let first = (0..=slowest)
         .rev()
-        .take_while(|&k| slowdown(k) >= WAIT_SLOWDOWN)
+        .take_while(waits)
         .last()
         .unwrap_or(slowest);
-    let last = (slowest..n)
-        .take_while(|&k| slowdown(k) >= WAIT_SLOWDOWN)
-        .last()
-        .unwrap_or(slowest);
+    let last = (slowest..n).take_while(waits).last().unwrap_or(slowest);
     let seconds = timing.t[last + 1] - timing.t[first];
     let (free_from, free_to) = (nodes[first] - coarse_step, nodes[last + 1] + coarse_step);
     let mut capped = lowered.clone();

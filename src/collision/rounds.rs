@@ -329,12 +329,9 @@ impl<'a> RoundState<'a> {
             let p = &scene.pairs()[i];
             let time = match point {
                 None => current.t[k],
-                Some(point) => match point.clock {
-                    PointClock::Path => {
-                        point.time(&[current.t[k], current.b[k].sqrt(), current.b[k + 1].sqrt()])
-                    }
-                    PointClock::Time { .. } => point.time(&[current.t[k], current.t[k + 1]]),
-                },
+                Some(point) => {
+                    point.time(&point.time_inputs_of(k, |j| current.t[j], |j| current.b[j].sqrt()))
+                }
             };
             let robot_part = scene.robot_part(p);
             let robot_pose = &poses[p.body];

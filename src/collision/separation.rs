@@ -78,6 +78,21 @@ impl InteriorPoint {
         }
     }
 
+    /// The time inputs of the point in interval `k` from the node times `t` and speeds `e`
+    /// (the NLP's variable indices, or their values): `(t_k, e_k, e_{k+1})` on the path clock,
+    /// `(t_k, t_{k+1})` on the time clock.
+    pub fn time_inputs_of<T>(
+        &self,
+        k: usize,
+        t: impl Fn(usize) -> T,
+        e: impl Fn(usize) -> T,
+    ) -> Vec<T> {
+        match self.clock {
+            PointClock::Path => vec![t(k), e(k), e(k + 1)],
+            PointClock::Time { .. } => vec![t(k), t(k + 1)],
+        }
+    }
+
     /// The time at the point from its time inputs (see [`PointClock`]).
     pub fn time<S: Scalar>(&self, inputs: &[S]) -> S {
         match self.clock {

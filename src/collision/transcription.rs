@@ -318,19 +318,13 @@ fn add_separation(
     let inf = f64::INFINITY;
     let label = match c.interior {
         None => format!("pair{}_node{}", c.pair, c.node),
-        Some(InteriorPoint {
-            theta,
-            clock: PointClock::Path,
-            ..
-        }) => format!("pair{}_interval{}_theta{theta:.3}", c.pair, c.node),
-        Some(InteriorPoint {
-            theta,
-            clock: PointClock::Time { phi },
-            ..
-        }) => format!(
-            "pair{}_interval{}_theta{theta:.3}_phi{phi:.3}",
-            c.pair, c.node
-        ),
+        Some(p) => {
+            let phi = match p.clock {
+                PointClock::Path => String::new(),
+                PointClock::Time { phi } => format!("_phi{phi:.3}"),
+            };
+            format!("pair{}_interval{}_theta{:.3}{phi}", c.pair, c.node, p.theta)
+        }
     };
     let faces = c.robot_normals.len();
     let lambda = builder.add_variables(&format!("lambda[{label}]"), faces, 0.0, inf, 0.0)?;
@@ -344,14 +338,7 @@ fn add_separation(
     let mut vars: Vec<usize> = lambda.indices().chain(mu.indices()).collect();
     match c.interior {
         None => vars.push(t.at(c.node)),
-        Some(InteriorPoint {
-            clock: PointClock::Path,
-            ..
-        }) => vars.extend([t.at(c.node), e.at(c.node), e.at(c.node + 1)]),
-        Some(InteriorPoint {
-            clock: PointClock::Time { .. },
-            ..
-        }) => vars.extend([t.at(c.node), t.at(c.node + 1)]),
+        Some(p) => vars.extend(p.time_inputs_of(c.node, |k| t.at(k), |k| e.at(k))),
     }
     let block = DualSeparation {
         robot_normals: c.robot_normals.clone(),
