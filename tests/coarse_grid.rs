@@ -84,9 +84,11 @@ fn the_coarse_wait_is_moved_to_the_fine_grid() {
         fine.duration,
         coarse.duration
     );
-    // 260 iterations with the coarse solve's 66 (the rounds from the coarse motion itself
-    // took 408).
-    assert!(fine.iterations <= 300, "{} iterations", fine.iterations);
+    // One round: the wait's moment is constrained from the first (src/collision/coarse.rs
+    // wait_moments); 127 iterations with the coarse solve's 66 (260 in two rounds without the
+    // moment, 408 from the coarse motion itself).
+    assert_eq!(moved.rounds, 1, "{moved:?}");
+    assert!(fine.iterations <= 160, "{} iterations", fine.iterations);
     // With γ_t = 0 the place of the wait does not change T: the coarse motion is the start.
     let row_2 = solve(&CollisionSettings {
         coarse_grid: Some(50),
@@ -98,6 +100,29 @@ fn the_coarse_wait_is_moved_to_the_fine_grid() {
     assert_eq!(
         row_2.strategies[1].start,
         "certified motion of the 50-interval grid"
+    );
+}
+
+/// Issue 13's grid independence: N = 1000 certifies its own optimum in one fine round, in at
+/// most twice the iterations of N = 50 (66 there; 112 here, 66 of them the coarse solve's).
+#[test]
+fn a_thousand_intervals_take_at_most_twice_the_iterations_of_fifty() {
+    let coarse = row_1(50, Some(50));
+    let fine = row_1(1000, Some(50));
+    assert!(fine.is_certified(), "{}", fine.message);
+    // N = 1000's own optimum, 1.556402 s, against the coarse 1.557235 s.
+    assert!(
+        fine.duration < coarse.duration * (1.0 - 5e-4),
+        "N = 1000: T = {} against the coarse {}",
+        fine.duration,
+        coarse.duration
+    );
+    assert_eq!(fine.strategies[1].rounds, 1, "{:?}", fine.strategies[1]);
+    assert!(
+        fine.iterations <= 2 * coarse.iterations,
+        "{} iterations against {} at N = 50",
+        fine.iterations,
+        coarse.iterations
     );
 }
 

@@ -8,22 +8,28 @@
 //! certified again on the fine grid, is the answer. So a finer grid never answers worse than
 //! the coarse one. Where the coarse motion waits for an obstacle and the objective weighs the
 //! cumulative time, the rounds start from it with the wait moved to the fine place that the
-//! coarse grid cannot resolve ([`wait_moved`]). box_conveyor row 1 answers its own optimum at
-//! every N: 1.556470 s at N = 200, 1.556354 s at 500, 1.556402 s at 1000, against the coarse
-//! 1.557235 s (BENCHMARKS.md §18).
+//! coarse grid cannot resolve ([`wait_moved`]), and the moment of the wait where the obstacle
+//! comes closest is constrained from their first round ([`wait_moments`]). box_conveyor row 1
+//! answers its own optimum at every N: 1.556470 s at N = 200, 1.556355 s at 500, 1.556402 s at
+//! 1000, against the coarse 1.557235 s, in 169, 127 and 112 iterations, the coarse solve's 66
+//! included (BENCHMARKS.md §18, §19).
 
 use crate::nlp::{NlpSolver, SolveMonitor};
 use crate::topp::{check_times, FreeSpaceProblem, GridSpec, LoweredLimits, Timing};
 
-use super::clearance::{clears_within, keeps_clear, ShortfallHint};
+use super::clearance::{
+    clears_within, keeps_clear, scan_at_rest, ClearanceEvaluator, ShortfallHint,
+};
+use super::displacement::rigid_displacement;
 use super::error::CollisionError;
-use super::rounds::Seed;
+use super::rounds::{Seed, WaitMoment};
 use super::scene::CollisionScene;
 use super::settings::CollisionSettings;
 use super::solution::StartPause;
 use super::solution::StrategyReport;
 use super::solve::solve_collision_prepared;
 use super::start::{capped_at, smallest_clear, PriorMotion, StartTiming};
+use super::tightening::time_fraction;
 use super::transcription::cumulative_time_weight;
 
 /// A motion known before the rounds: what the coarse solve spent (a strategy of the fine solve's
@@ -138,7 +144,8 @@ const CRAWL_FACTORS: [f64; 6] = [0.5, 0.75, 1.0, 1.25, 1.5, 2.0];
 /// fine interval, often further on (box_conveyor row 1: the coarse motion crawls over
 /// s = 0.46 … 0.48, the 1000-interval optimum waits at 0.494). Its rounds from the coarse
 /// motion spent most of their iterations moving the wait there: 404 in the first round at
-/// N = 1000, 71 from the wait moved to 0.493 (BENCHMARKS.md §18).
+/// N = 1000, 71 from the wait moved to 0.493 (BENCHMARKS.md §18), and 46 in its only round
+/// with the wait's moment constrained from the start ([`wait_moments`], §19).
 ///
 /// The wait is the longest run of fine intervals crossed [`WAIT_SLOWDOWN`] times slower than
 /// their speed bound allows. A moved motion is the fastest (reachability passes) that follows
@@ -325,3 +332,65 @@ fn refined(coarse: &Timing, problem: &FreeSpaceProblem) -> Result<Timing, Collis
         .collect();
     Ok(Timing::new(problem.grid(), &b)?.delayed(coarse.t[0])?)
 }
+
+/// The moments of the moved wait of `start` to constrain from the first round, on the time
+/// clock. The start stops at a fine node and eases out across the next interval while the
+/// obstacle passes; the optimum of the rounds eases into a stop one interval further on and
+/// waits there (box_conveyor row 1 at N = 500 and 1000), where its first round fell short
+/// inside that interval (0.8 mm at N = 1000, at 86 % of its duration) and a second round, from
+/// cold, took 112 iterations. So each pair of `moving` that comes within twice its `ε` of its
+/// obstacle while the robot rests at the far node of the start's wait, over the wait's times,
+/// gets a point in the interval after the wait, at the fraction of the wait's duration where it
+/// comes closest. Only where the robot part moves at most [`SEEDED_TRAVEL`] of `ε` across that
+/// interval: the point asks for that travel more (as tightening's points on the time clock do),
+/// and asking more than 1.5 `ε` sent N = 150 to a longer optimum (1.560274 s against 1.556474 s).
+pub(crate) fn wait_moments(
+    problem: &FreeSpaceProblem,
+    moving: &CollisionScene,
+    settings: &CollisionSettings,
+    start: &StartTiming,
+) -> Result<Vec<WaitMoment>, CollisionError> {
+    let (grid, timing) = (problem.grid(), &start.timing);
+    let Some(pause) = start.pause else {
+        return Ok(Vec::new());
+    };
+    let wait = grid.interval_of(pause.s);
+    let next = wait + 1;
+    if next >= grid.intervals() {
+        return Ok(Vec::new());
+    }
+    let (t_k, t_next) = (timing.t[wait], timing.t[next]);
+    let times: Vec<f64> = check_times(timing, &settings.free_space.check)
+        .into_iter()
+        .filter(|t| (t_k..=t_next).contains(t))
+        .collect();
+    let (model, path, nodes) = (problem.model(), problem.path(), grid.nodes());
+    let at_rest = scan_at_rest(model, path, moving, nodes[next], &times)?;
+    let mut evaluator = ClearanceEvaluator::new(model, path, moving);
+    let poses = [
+        evaluator.place_at(nodes[next])?.to_vec(),
+        evaluator.place_at(nodes[next + 1])?.to_vec(),
+    ];
+    let mut moments = Vec::new();
+    for (pair, (p, closest)) in moving.pairs().iter().zip(&at_rest).enumerate() {
+        let part = moving.robot_part(p);
+        let travel = rigid_displacement(part, &poses[0][p.body], &poses[1][p.body]);
+        if closest.min_distance < 2.0 * p.eps
+            && closest.t.is_finite()
+            && travel <= SEEDED_TRAVEL * p.eps
+        {
+            moments.push(WaitMoment {
+                pair,
+                interval: next,
+                theta: 0.5,
+                phi: time_fraction(closest.t, t_k, t_next),
+                extra_eps: travel,
+            });
+        }
+    }
+    Ok(moments)
+}
+
+/// A seeded moment of a wait needs the robot part to move at most this fraction of the pair's
+/// `ε` across its interval.
+const SEEDED_TRAVEL: f64 = 0.5;

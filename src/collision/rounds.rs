@@ -48,8 +48,24 @@ pub(crate) struct RoundsOutcome {
 #[derive(Debug, Clone, Default)]
 pub(crate) struct Seed {
     pub points: Vec<(usize, f64)>,
+    /// Moments of a wait inside an interval to constrain from the first round, on the time
+    /// clock (the moved wait of a coarse motion, [`super::coarse::wait_moments`]).
+    pub moments: Vec<WaitMoment>,
     pub multipliers: Option<NamedMultipliers>,
     pub intervals: Vec<Option<CriticalRanges>>,
+}
+
+/// A moment of a wait to constrain from the first round: pair `pair` in grid interval
+/// `interval`, its robot part placed at the fraction `theta` of the interval, its obstacle at
+/// the fraction `phi` of the interval's duration ([`PointClock::Time`]), asking for
+/// `extra_eps` (m) beyond the pair's `ε` (the robot part's travel across the interval).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct WaitMoment {
+    pub pair: usize,
+    pub interval: usize,
+    pub theta: f64,
+    pub phi: f64,
+    pub extra_eps: f64,
 }
 
 /// A round improves the worst margin by more than this (m), or it makes no progress.
@@ -114,6 +130,7 @@ pub(crate) fn solve_rounds(
     let start_delay = start.start_delay() > 0.0;
     let mut state = RoundState::new(problem, scene, settings, intervals, start_delay)?;
     state.seed(&seed.points)?;
+    state.seed_moments(&seed.moments)?;
     let initial = seed.multipliers.as_ref();
     let mut outcome = rounds(&mut state, solver, (start, clear, initial), monitor)?;
     outcome.constrained = state.constrained_points();
@@ -457,6 +474,39 @@ impl<'a> RoundState<'a> {
                     extra_eps: 0.0,
                 });
             }
+        }
+        Ok(())
+    }
+
+    /// Constrains each moment of `moments` from the first round: both nodes of its interval and
+    /// a point on the time clock there.
+    fn seed_moments(&mut self, moments: &[WaitMoment]) -> Result<(), CollisionError> {
+        if moments.is_empty() {
+            return Ok(());
+        }
+        let grid = self.problem.grid();
+        let mut evaluator =
+            ClearanceEvaluator::new(self.problem.model(), self.problem.path(), self.scene);
+        for m in moments {
+            let (pair, k) = (m.pair, m.interval);
+            if pair >= self.active.len() || k >= grid.intervals() {
+                continue;
+            }
+            self.active[pair][k] = true;
+            self.active[pair][k + 1] = true;
+            let ds = grid.step(k);
+            let poses = evaluator.place_at(grid.nodes()[k] + m.theta * ds)?.to_vec();
+            self.interior.push(InteriorConstraint {
+                pair,
+                interval: k,
+                point: InteriorPoint {
+                    theta: m.theta,
+                    ds,
+                    clock: PointClock::Time { phi: m.phi },
+                },
+                poses,
+                extra_eps: m.extra_eps,
+            });
         }
         Ok(())
     }

@@ -224,6 +224,7 @@ fn algorithm_one(
                         Some((pair, c.s))
                     })
                     .collect(),
+                moments: Vec::new(),
                 multipliers: warm.multipliers.cloned(),
                 intervals: if warm.intervals.len() == scene.pairs().len() {
                     split

@@ -13,7 +13,7 @@ use crate::topp::{FreeSpaceProblem, Timing};
 use super::barrier::blocking_barrier;
 use super::certify::Certifier;
 use super::clearance::ClearanceEvaluator;
-use super::coarse::PriorStart;
+use super::coarse::{wait_moments, PriorStart};
 use super::error::CollisionError;
 use super::intervals::{collision_ranges_except, everywhere, CriticalRanges};
 use super::lazy_scan::LazyScan;
@@ -196,11 +196,18 @@ impl Attempts<'_, '_> {
     /// The rounds from `start`, certified.
     fn run(&mut self, start: StartTiming) -> Result<(), CollisionError> {
         let intervals = self.intervals(&start)?;
+        let moved_wait;
         let none = Seed::default();
-        let seed = if start.prior == Some(PriorMotion::Given) {
-            &self.seed
-        } else {
-            &none
+        let seed = match (start.prior, start.pause) {
+            (Some(PriorMotion::Given), _) => &self.seed,
+            (Some(PriorMotion::CoarseGrid(_)), Some(_)) => {
+                moved_wait = Seed {
+                    moments: wait_moments(self.problem, self.moving, self.settings, &start)?,
+                    ..Seed::default()
+                };
+                &moved_wait
+            }
+            _ => &none,
         };
         let outcome = solve_rounds(
             self.solver,
