@@ -5,7 +5,7 @@
 use std::collections::HashMap;
 use std::sync::Arc;
 
-use crate::geometry::separating_duals_placed;
+use crate::geometry::{separating_duals_placed, ConvexPolyhedron};
 use crate::nlp::{NamedMultipliers, NlpSolver, SolveMonitor, SolveStatus, StartPoint};
 use crate::spatial::Pose;
 use crate::topp::{check_times, FreeSpaceProblem, Timing, ToppError};
@@ -107,6 +107,8 @@ struct RoundState<'a> {
     /// Per node, per robot body: its world pose.
     node_poses: Vec<Vec<Pose<f64>>>,
     torque_scale: Vec<f64>,
+    /// Per pair: its obstacle part, shared by the pair's constraints of every round.
+    obstacle_parts: Vec<Arc<ConvexPolyhedron>>,
     /// The robot may wait at rest at `s = 0` first (`t_0` is a variable).
     start_delay: bool,
 }
@@ -322,6 +324,11 @@ impl<'a> RoundState<'a> {
             last_duals: NodeDuals::new(),
             node_poses,
             torque_scale,
+            obstacle_parts: scene
+                .pairs()
+                .iter()
+                .map(|p| Arc::new(scene.obstacle_part(p).clone()))
+                .collect(),
             start_delay,
         })
     }
@@ -405,10 +412,10 @@ impl<'a> RoundState<'a> {
             start_delay: self.start_delay,
         };
         let obstacle_of = |pair: usize| {
-            let p = &scene.pairs()[pair];
+            let obstacle = &scene.obstacles()[scene.pairs()[pair].obstacle];
             (
-                Arc::new(scene.obstacle_part(p).clone()),
-                Arc::new(scene.obstacles()[p.obstacle].motion().clone()),
+                Arc::clone(&self.obstacle_parts[pair]),
+                obstacle.shared_motion(),
             )
         };
         build_collision_nlp(&data, &current.b, &current.t, constraints, &obstacle_of)

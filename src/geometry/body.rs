@@ -1,6 +1,8 @@
 //! Collision bodies: robot bodies (unions of convex polyhedra attached to a robot frame) and
 //! obstacles (unions of convex polyhedra with a motion in time).
 
+use std::sync::Arc;
+
 use super::error::GeometryError;
 use super::motion::Motion;
 use super::polyhedron::ConvexPolyhedron;
@@ -115,7 +117,9 @@ impl RobotBody {
 pub struct Obstacle {
     name: String,
     parts: Vec<ConvexPolyhedron>,
-    motion: Motion,
+    /// Shared: every constraint of problem (13) on this obstacle holds it, and a sampled
+    /// motion (another robot's link at the controller rate) is thousands of poses.
+    motion: Arc<Motion>,
 }
 
 impl Obstacle {
@@ -137,7 +141,7 @@ impl Obstacle {
         Ok(Self {
             name: name.into(),
             parts,
-            motion,
+            motion: Arc::new(motion),
         })
     }
 
@@ -156,12 +160,17 @@ impl Obstacle {
         &self.motion
     }
 
+    /// The motion of the obstacle frame, shared (no copy).
+    pub fn shared_motion(&self) -> Arc<Motion> {
+        Arc::clone(&self.motion)
+    }
+
     /// The same obstacle following `motion` instead (e.g. an updated estimate).
     pub fn with_motion(&self, motion: Motion) -> Obstacle {
         Obstacle {
             name: self.name.clone(),
             parts: self.parts.clone(),
-            motion,
+            motion: Arc::new(motion),
         }
     }
 
