@@ -5,8 +5,10 @@
 //! motion evaluated at the fine nodes is the same motion (exactly, where every coarse node is a
 //! fine node), which the coarse certification checked on the same fine time grid. The fine
 //! rounds start from it; where they certify nothing shorter, the coarse motion itself,
-//! certified again on the fine grid, is the answer. So a finer grid never answers worse than
-//! the coarse one. Where the coarse motion waits for an obstacle and the objective weighs the
+//! certified again on the fine grid, is the answer. So a finer grid that holds every coarse
+//! node never answers worse than the coarse one. (One that does not can lose the coarse
+//! motion's wait at a coarse node inside a fine interval: N = 120 from 50 answers 1.567 s,
+//! BENCHMARKS.md §19.) Where the coarse motion waits for an obstacle and the objective weighs the
 //! cumulative time, the rounds start from it with the wait moved to the fine place that the
 //! coarse grid cannot resolve ([`wait_moved`]), and the moment of the wait where the obstacle
 //! comes closest is constrained from their first round ([`wait_moments`]). box_conveyor row 1

@@ -42,9 +42,11 @@ pub(crate) struct RoundsOutcome {
     pub multipliers: Option<NamedMultipliers>,
 }
 
-/// What a neighbouring problem's solve (a re-plan's previous plan) gives the rounds from its
-/// motion: where it constrained the pairs (`(pair, s)`), its multipliers by name, and per pair
-/// the collision intervals that still apply (`None`: searched again; empty: none known).
+/// What the rounds know before their first solve beyond the start: from a neighbouring
+/// problem's solve (a re-plan's previous plan) where it constrained the pairs (`(pair, s)`),
+/// its multipliers by name, and per pair the collision intervals that still apply (`None`:
+/// searched again; empty: none known); from a start that waits, the moments of the wait to
+/// constrain.
 #[derive(Debug, Clone, Default)]
 pub(crate) struct Seed {
     pub points: Vec<(usize, f64)>,
