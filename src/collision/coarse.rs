@@ -8,12 +8,13 @@
 //! certified again on the fine grid, is the answer. So a finer grid that holds every coarse
 //! node never answers worse than the coarse one. (One that does not can lose the coarse
 //! motion's wait at a coarse node inside a fine interval: N = 120 from 50 answers 1.567 s,
-//! BENCHMARKS.md §19.) Where the coarse motion waits for an obstacle and the objective weighs the
-//! cumulative time, the rounds start from it with the wait moved to the fine place that the
-//! coarse grid cannot resolve ([`wait_moved`]), and the moment of the wait where the obstacle
-//! comes closest is constrained from their first round ([`wait_moments`]). box_conveyor row 1
-//! answers its own optimum at every N: 1.556470 s at N = 200, 1.556355 s at 500, 1.556402 s at
-//! 1000, against the coarse 1.557235 s, in 169, 127 and 112 iterations, the coarse solve's 66
+//! BENCHMARKS.md §19.) Where the coarse motion waits for an obstacle and the objective weighs
+//! the cumulative time, the rounds start from it with the wait moved to the fine place that
+//! the coarse grid cannot resolve ([`wait_moved`]), and the moment of the wait where the
+//! obstacle comes closest is constrained from their first round ([`wait_moments`]).
+//! box_conveyor row 1 answers its own optimum at every N: 1.556470 s at N = 200, 1.556355 s at
+//! 500, 1.556402 s at 1000, against the coarse 1.557235 s, in 169, 127 and 112 iterations, the
+//! coarse solve's 66
 //! included (BENCHMARKS.md §18, §19).
 
 use crate::nlp::{NlpSolver, SolveMonitor};
@@ -51,9 +52,9 @@ pub(crate) struct PriorStart {
 
 /// The coarse solve on `settings.coarse_grid` uniform intervals and the start of the fine rounds
 /// from its certified motion; `None` without a coarse grid, for a fine grid of at most twice
-/// as many intervals, or when the coarse free-space step fails. `scene` is the whole scene (the coarse solve
-/// splits it again), `moving` its moving pairs, which the start must keep clear of on the fine
-/// time grid of `problem`.
+/// as many intervals, or when the coarse free-space step fails. `scene` is the whole scene (the
+/// coarse solve splits it again), `moving` its moving pairs, which the start must keep clear of
+/// on the fine time grid of `problem`.
 ///
 /// # Errors
 /// As [`super::solve_collision_prepared`].
@@ -285,8 +286,8 @@ pub(crate) fn starts_from_coarse_grid(intervals: usize, coarse_grid: Option<usiz
 /// fine time grid (then it is a candidate answer as it is).
 ///
 /// # Errors
-/// As [`super::scan_clearance`]; a motion that cannot be put on the grid (zero speed at both ends of
-/// an interval) is [`CollisionError::FreeSpace`].
+/// As [`super::scan_clearance`]; a motion that cannot be put on the grid (zero speed at both
+/// ends of an interval) is [`CollisionError::FreeSpace`].
 pub(crate) fn prior_start(
     problem: &FreeSpaceProblem,
     moving: &CollisionScene,
@@ -340,12 +341,13 @@ fn refined(coarse: &Timing, problem: &FreeSpaceProblem) -> Result<Timing, Collis
 /// obstacle passes; the optimum of the rounds eases into a stop one interval further on and
 /// waits there (box_conveyor row 1 at N = 500 and 1000), where its first round fell short
 /// inside that interval (0.8 mm at N = 1000, at 86 % of its duration) and a second round, from
-/// cold, took 112 iterations. So each pair of `moving` that comes within twice its `ε` of its
-/// obstacle while the robot rests at the far node of the start's wait, over the wait's times,
-/// gets a point in the interval after the wait, at the fraction of the wait's duration where it
-/// comes closest. Only where the robot part moves at most [`SEEDED_TRAVEL`] of `ε` across that
-/// interval: the point asks for that travel more (as tightening's points on the time clock do),
-/// and asking more than 1.5 `ε` sent N = 150 to a longer optimum (1.560274 s against 1.556474 s).
+/// cold, took 112 iterations. So each pair of `moving` that comes within [`WAIT_NEAR`] times
+/// its `ε` of its obstacle while the robot rests at the far node of the start's wait, over the
+/// wait's times, gets a point in the interval after the wait, at the fraction of the wait's
+/// duration where it comes closest. Only where the robot part moves at most [`SEEDED_TRAVEL`]
+/// of `ε` across that interval: the point asks for that travel more (as tightening's points on
+/// the time clock do), and asking more than 1.5 `ε` sent N = 150 to a longer optimum (1.560274 s
+/// against 1.556474 s).
 pub(crate) fn wait_moments(
     problem: &FreeSpaceProblem,
     moving: &CollisionScene,
@@ -377,7 +379,7 @@ pub(crate) fn wait_moments(
     for (pair, (p, closest)) in moving.pairs().iter().zip(&at_rest).enumerate() {
         let part = moving.robot_part(p);
         let travel = rigid_displacement(part, &poses[0][p.body], &poses[1][p.body]);
-        if closest.min_distance < 2.0 * p.eps
+        if closest.min_distance < WAIT_NEAR * p.eps
             && closest.t.is_finite()
             && travel <= SEEDED_TRAVEL * p.eps
         {
@@ -392,6 +394,10 @@ pub(crate) fn wait_moments(
     }
     Ok(moments)
 }
+
+/// A pair is constrained at a wait's moment when it comes within this many times its `ε` of
+/// its obstacle while the robot rests there.
+const WAIT_NEAR: f64 = 2.0;
 
 /// A seeded moment of a wait needs the robot part to move at most this fraction of the pair's
 /// `ε` across its interval.

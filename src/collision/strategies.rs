@@ -33,10 +33,12 @@ pub(crate) struct Answers<'c, 'a> {
 
 /// Solves from the motion known before the rounds first (`prior`: a given motion, or the
 /// certified motion of the coarse grid, [`super::coarse`]; when it is a given motion and its
-/// rounds certify, that is the answer), then from the start of every family of [`StartFamily::of`] in turn
-/// (after a certified motion or a clear start, only from a start shorter than it). When no family clears, the
-/// answer is `blocked(proof)` if the obstacles block every motion ([`blocking_barrier`] up to
-/// [`BARRIER_HORIZON`] times the free-space duration), else the rounds run from the slow start
+/// rounds certify, that is the answer), then from the start of every family of
+/// [`StartFamily::of`] in turn (after a certified motion or a clear start, only from a start
+/// shorter than it); a moved wait's rounds constrain its moment from the first
+/// ([`super::coarse::wait_moments`]). When no family clears, the answer is `blocked(proof)` if
+/// the obstacles block every motion ([`blocking_barrier`] up to [`BARRIER_HORIZON`] times the
+/// free-space duration), else the rounds run from the slow start
 /// of [`StartFamily::Slowed`]. While no solve has certified a motion, the free-space motion
 /// itself is the start to solve from where it passes the obstacle before the obstacle's closest
 /// approach ([`passes_first`]). (Rounds with every node constrained from the shortest clear
