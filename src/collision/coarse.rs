@@ -23,7 +23,7 @@ use crate::topp::{check_times, FreeSpaceProblem, GridSpec, LoweredLimits, Timing
 use super::clearance::{
     clears_within, keeps_clear, scan_at_rest, ClearanceEvaluator, ShortfallHint,
 };
-use super::displacement::rigid_displacement;
+use super::displacement::part_travel;
 use super::error::CollisionError;
 use super::rounds::{Seed, WaitMoment};
 use super::scene::CollisionScene;
@@ -355,7 +355,7 @@ pub(crate) fn wait_moments(
     start: &StartTiming,
 ) -> Result<Vec<WaitMoment>, CollisionError> {
     let (grid, timing) = (problem.grid(), &start.timing);
-    let Some(pause) = start.pause else {
+    let Some(pause) = start.moved_wait() else {
         return Ok(Vec::new());
     };
     let wait = grid.interval_of(pause.s);
@@ -377,8 +377,7 @@ pub(crate) fn wait_moments(
     ];
     let mut moments = Vec::new();
     for (pair, (p, closest)) in moving.pairs().iter().zip(&at_rest).enumerate() {
-        let part = moving.robot_part(p);
-        let travel = rigid_displacement(part, &poses[0][p.body], &poses[1][p.body]);
+        let travel = part_travel(moving, pair, &poses[0], &poses[1]);
         if closest.min_distance < WAIT_NEAR * p.eps
             && closest.t.is_finite()
             && travel <= SEEDED_TRAVEL * p.eps

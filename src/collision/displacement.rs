@@ -99,6 +99,18 @@ pub(crate) fn rigid_displacement(part: &ConvexPolyhedron, a: &Pose<f64>, b: &Pos
     rotation * radius(part, &Pose::identity()) + (b.translation - a.translation).norm()
 }
 
+/// How far (m) the robot part of pair `pair` of `scene` moves between the body poses `a` and `b`
+/// (per body of the scene, e.g. at the two nodes of a grid interval): [`rigid_displacement`].
+pub(crate) fn part_travel(
+    scene: &CollisionScene,
+    pair: usize,
+    a: &[Pose<f64>],
+    b: &[Pose<f64>],
+) -> f64 {
+    let p = &scene.pairs()[pair];
+    rigid_displacement(scene.robot_part(p), &a[p.body], &b[p.body])
+}
+
 /// Per joint `j` of `model`: the bound `R_j` for a part on body `m` whose vertices are at most
 /// `part_radius` from the body frame's origin.
 fn joint_radii(model: &RobotModel, m: usize, part_radius: f64) -> Vec<f64> {

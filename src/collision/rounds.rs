@@ -11,14 +11,13 @@ use crate::spatial::Pose;
 use crate::topp::{check_times, FreeSpaceProblem, Timing, ToppError};
 
 use super::clearance::{scan_clearance, ClearanceEvaluator, ClearanceScan};
-use super::displacement::rigid_displacement;
 use super::error::CollisionError;
 use super::intervals::{nodes_in_ranges, CriticalRanges};
 use super::scene::CollisionScene;
 use super::settings::CollisionSettings;
 use super::solution::{CollisionStatus, RoundReport};
 use super::tightening::{
-    constraint_key, tighten, time_fraction, ConstraintKey, InteriorConstraint,
+    constraint_key, point_placement, tighten, ConstraintKey, InteriorConstraint,
 };
 use super::transcription::{
     build_collision_nlp, ActiveConstraint, CollisionNlp, CollisionProblemData, InteriorPoint,
@@ -468,20 +467,12 @@ impl<'a> RoundState<'a> {
             } else if theta >= 1.0 - SEED_AT_NODE {
                 self.active[pair][k + 1] = true;
             } else {
-                self.active[pair][k] = true;
-                self.active[pair][k + 1] = true;
-                let poses = evaluator.place_at(s)?.to_vec();
-                self.interior.push(InteriorConstraint {
-                    pair,
-                    interval: k,
-                    point: InteriorPoint {
-                        theta,
-                        ds,
-                        clock: PointClock::Path,
-                    },
-                    poses,
-                    extra_eps: 0.0,
-                });
+                let point = InteriorPoint {
+                    theta,
+                    ds,
+                    clock: PointClock::Path,
+                };
+                self.push_interior(&mut evaluator, (pair, k, point), s, 0.0)?;
             }
         }
         Ok(())
@@ -501,22 +492,38 @@ impl<'a> RoundState<'a> {
             if pair >= self.active.len() || k >= grid.intervals() {
                 continue;
             }
-            self.active[pair][k] = true;
-            self.active[pair][k + 1] = true;
             let ds = grid.step(k);
-            let poses = evaluator.place_at(grid.nodes()[k] + m.theta * ds)?.to_vec();
-            self.interior.push(InteriorConstraint {
-                pair,
-                interval: k,
-                point: InteriorPoint {
-                    theta: m.theta,
-                    ds,
-                    clock: PointClock::Time { phi: m.phi },
-                },
-                poses,
-                extra_eps: m.extra_eps,
-            });
+            let point = InteriorPoint {
+                theta: m.theta,
+                ds,
+                clock: PointClock::Time { phi: m.phi },
+            };
+            let s = grid.nodes()[k] + m.theta * ds;
+            self.push_interior(&mut evaluator, (pair, k, point), s, m.extra_eps)?;
         }
+        Ok(())
+    }
+
+    /// Adds the constraint of pair `pair` at `point` inside interval `k` (both nodes of the
+    /// interval constrained too), the robot placed at path parameter `s` (the point's place),
+    /// asking for `extra_eps` (m) beyond the pair's `ε`.
+    fn push_interior(
+        &mut self,
+        evaluator: &mut ClearanceEvaluator,
+        (pair, k, point): (usize, usize, InteriorPoint),
+        s: f64,
+        extra_eps: f64,
+    ) -> Result<(), CollisionError> {
+        self.active[pair][k] = true;
+        self.active[pair][k + 1] = true;
+        let poses = evaluator.place_at(s)?.to_vec();
+        self.interior.push(InteriorConstraint {
+            pair,
+            interval: k,
+            point,
+            poses,
+            extra_eps,
+        });
         Ok(())
     }
 
@@ -551,55 +558,9 @@ impl<'a> RoundState<'a> {
             ClearanceEvaluator::new(self.problem.model(), self.problem.path(), self.scene);
         for new in tightening.new_interior {
             let s = grid.nodes()[new.interval] + new.point.theta * new.point.ds;
-            let poses = evaluator.place_at(s)?.to_vec();
-            self.interior.push(InteriorConstraint {
-                pair: new.pair,
-                interval: new.interval,
-                point: new.point,
-                poses,
-                extra_eps: new.extra_eps,
-            });
+            let point = (new.pair, new.interval, new.point);
+            self.push_interior(&mut evaluator, point, s, new.extra_eps)?;
         }
         Ok(tightening.changed)
-    }
-}
-
-/// A robot part that moves less than this fraction of its obstacle's travel over an interval
-/// waits there: a shortfall inside it is a moment of the obstacle's motion, and its interior
-/// point goes on the time clock.
-const WAITING: f64 = 0.1;
-
-/// The clock of a shortfall's interior point in interval `k` of pair `pair` at path parameter
-/// `s` along `timing`, with the distance it asks for beyond `ε` (m): on the time clock, at the
-/// shortfall's fraction of the interval's duration, where the robot part moves less than
-/// [`WAITING`] times the obstacle over the interval and at most `ε`, asking for the part's own
-/// travel over the interval more; else on the path clock, asking for nothing more. (A part
-/// that travels more than `ε` while the obstacle passes would ask for more than twice the
-/// clearance: box_conveyor from the paper's colliding start, whose rounds wait 3 cm of the
-/// tube's travel inside one interval, then ended locally infeasible.)
-fn point_placement(
-    scene: &CollisionScene,
-    node_poses: &[Vec<Pose<f64>>],
-    timing: &Timing,
-    (pair, k, s): (usize, usize, f64),
-) -> (PointClock, f64) {
-    let p = &scene.pairs()[pair];
-    let (t_k, t_next) = (timing.t[k], timing.t[k + 1]);
-    let robot = rigid_displacement(
-        scene.robot_part(p),
-        &node_poses[k][p.body],
-        &node_poses[k + 1][p.body],
-    );
-    let motion = scene.obstacles()[p.obstacle].motion();
-    let obstacle = rigid_displacement(
-        scene.obstacle_part(p),
-        &motion.pose_at(t_k),
-        &motion.pose_at(t_next),
-    );
-    if robot < WAITING * obstacle && robot <= p.eps {
-        let phi = time_fraction(timing.time_at_s(s), t_k, t_next);
-        (PointClock::Time { phi }, robot)
-    } else {
-        (PointClock::Path, 0.0)
     }
 }

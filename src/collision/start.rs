@@ -52,12 +52,21 @@ impl StartTiming {
         }
     }
 
+    /// The wait of a coarse grid's motion moved to one fine interval (`super::coarse`'s
+    /// `wait_moved`): its pause, when this start is such a motion.
+    pub fn moved_wait(&self) -> Option<StartPause> {
+        match self.prior {
+            Some(PriorMotion::CoarseGrid(_)) => self.pause,
+            _ => None,
+        }
+    }
+
     /// A short description for reports, e.g. `"1.50x slower"` or `"waits 0.85 s"`.
     pub fn describe(&self) -> String {
         match self.prior {
             Some(PriorMotion::CoarseGrid(intervals)) => {
                 let grid = format!("certified motion of the {intervals}-interval grid");
-                return match self.pause {
+                return match self.moved_wait() {
                     Some(p) => format!("{grid}, its wait moved to s = {:.3}", p.s),
                     None => grid,
                 };

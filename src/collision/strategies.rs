@@ -200,9 +200,9 @@ impl Attempts<'_, '_> {
         let intervals = self.intervals(&start)?;
         let moved_wait;
         let none = Seed::default();
-        let seed = match (start.prior, start.pause) {
-            (Some(PriorMotion::Given), _) => &self.seed,
-            (Some(PriorMotion::CoarseGrid(_)), Some(_)) => {
+        let seed = match start.prior {
+            Some(PriorMotion::Given) => &self.seed,
+            _ if start.moved_wait().is_some() => {
                 moved_wait = Seed {
                     moments: wait_moments(self.problem, self.moving, self.settings, &start)?,
                     ..Seed::default()

@@ -2,9 +2,10 @@
 //! short, constraints are added (nodes, interior points) or asked for more distance.
 
 use crate::spatial::Pose;
-use crate::topp::Grid;
+use crate::topp::{Grid, Timing};
 
 use super::clearance::ClearanceScan;
+use super::displacement::{part_travel, rigid_displacement};
 use super::scene::CollisionScene;
 use super::settings::CollisionSettings;
 use super::transcription::{InteriorPoint, PointClock};
@@ -174,5 +175,41 @@ fn same_point(a: &InteriorPoint, b: &InteriorPoint) -> bool {
     match (a.clock, b.clock) {
         (PointClock::Time { phi: x }, PointClock::Time { phi: y }) => (x - y).abs() < SAME_POINT,
         _ => (a.theta - b.theta).abs() < SAME_POINT,
+    }
+}
+
+/// A robot part that moves less than this fraction of its obstacle's travel over an interval
+/// waits there: a shortfall inside it is a moment of the obstacle's motion, and its interior
+/// point goes on the time clock.
+const WAITING: f64 = 0.1;
+
+/// The clock of a shortfall's interior point in interval `k` of pair `pair` at path parameter
+/// `s` along `timing`, with the distance it asks for beyond `ε` (m): on the time clock, at the
+/// shortfall's fraction of the interval's duration, where the robot part moves less than
+/// [`WAITING`] times the obstacle over the interval and at most `ε`, asking for the part's own
+/// travel over the interval more; else on the path clock, asking for nothing more. (A part
+/// that travels more than `ε` while the obstacle passes would ask for more than twice the
+/// clearance: box_conveyor from the paper's colliding start, whose rounds wait 3 cm of the
+/// tube's travel inside one interval, then ended locally infeasible.)
+pub(crate) fn point_placement(
+    scene: &CollisionScene,
+    node_poses: &[Vec<Pose<f64>>],
+    timing: &Timing,
+    (pair, k, s): (usize, usize, f64),
+) -> (PointClock, f64) {
+    let p = &scene.pairs()[pair];
+    let (t_k, t_next) = (timing.t[k], timing.t[k + 1]);
+    let robot = part_travel(scene, pair, &node_poses[k], &node_poses[k + 1]);
+    let motion = scene.obstacles()[p.obstacle].motion();
+    let obstacle = rigid_displacement(
+        scene.obstacle_part(p),
+        &motion.pose_at(t_k),
+        &motion.pose_at(t_next),
+    );
+    if robot < WAITING * obstacle && robot <= p.eps {
+        let phi = time_fraction(timing.time_at_s(s), t_k, t_next);
+        (PointClock::Time { phi }, robot)
+    } else {
+        (PointClock::Path, 0.0)
     }
 }

@@ -23,8 +23,8 @@
 //! 5000 (24, 25, 19 and 21 `√N`, the first fine round about two thirds of them), 5.6 ms per
 //! iteration at N = 1000 and 53 ms at N = 5000 (the factor outgrows the caches): `25 √N`
 //! iterations at 11 µs per node. Since the waits of fine grids are constrained in time and
-//! moved from the coarse motion (BENCHMARKS.md §18), box_conveyor takes fewer (249 at
-//! N = 1000, 305 at N = 5000), two_robots B about as many (640 at N = 1000): the constants are
+//! moved from the coarse motion (BENCHMARKS.md §18, §19), box_conveyor takes far fewer (112 at
+//! N = 1000, 163 at N = 5000), two_robots B about as many (640 at N = 1000): the constants are
 //! kept.
 //!
 //! With a coarse grid ([`super::CollisionSettings::coarse_grid`]) a fine round that stops at the
