@@ -10,7 +10,7 @@
 //! where AD over the whole block took one pass per Hessian pair and per input beyond 16, each
 //! over every face (measured: BENCHMARKS.md §13).
 
-use std::sync::Arc;
+use std::sync::{Arc, Mutex};
 
 use nalgebra::Vector3;
 use num_dual::HyperDual64;
@@ -35,7 +35,17 @@ pub(crate) struct DualSeparation {
     pub motion: Arc<Motion>,
     /// `None` at a node; inside an interval, where.
     pub interior: Option<InteriorPoint>,
+    /// The face terms at the time inputs they were last computed for.
+    pub face_cache: FaceCache,
 }
+
+/// The face terms of a [`DualSeparation`] at the time inputs of its last Jacobian or Hessian:
+/// an interior-point method evaluates the Jacobian after a step and the Hessian at the start of
+/// the next iteration at the same point, and both need the same terms (one hyper-dual motion
+/// evaluation and a rotation per obstacle face; two fifths of the block's derivative time on
+/// two_robots B before, BENCHMARKS.md §20).
+#[derive(Default)]
+pub(crate) struct FaceCache(Mutex<Option<([u64; 3], FaceTerms)>>);
 
 /// A point inside interval `k`: the robot part placed at `s_k + θ Δs_k`, the obstacle at the
 /// point's time, which follows the variables by its [`PointClock`].
@@ -174,7 +184,6 @@ impl Block for DualSeparation {
     fn jacobian_by_hand(&self, x: &[f64], jac: &mut [f64]) -> bool {
         let (mr, mo) = (self.robot_normals.len(), self.obstacle.num_faces());
         let n_in = x.len();
-        let terms = self.face_terms(&x[mr + mo..]);
         let mu = &x[mr..mr + mo];
         for (i, (n, &b)) in self
             .robot_normals
@@ -186,17 +195,19 @@ impl Block for DualSeparation {
                 jac[o * n_in + i] = v;
             }
         }
-        for (j, c) in terms.value.iter().enumerate() {
+        self.with_face_terms(&x[mr + mo..], |terms| {
+            for (j, c) in terms.value.iter().enumerate() {
+                for o in 0..4 {
+                    jac[o * n_in + mr + j] = c[o];
+                }
+            }
             for o in 0..4 {
-                jac[o * n_in + mr + j] = c[o];
+                let dy_dtau: f64 = mu.iter().zip(&terms.first).map(|(m, c)| m * c[o]).sum();
+                for a in 0..self.time_inputs() {
+                    jac[o * n_in + mr + mo + a] = dy_dtau * terms.time_gradient[a];
+                }
             }
-        }
-        for o in 0..4 {
-            let dy_dtau: f64 = mu.iter().zip(&terms.first).map(|(m, c)| m * c[o]).sum();
-            for a in 0..self.time_inputs() {
-                jac[o * n_in + mr + mo + a] = dy_dtau * terms.time_gradient[a];
-            }
-        }
+        });
         true
     }
 
@@ -209,29 +220,30 @@ impl Block for DualSeparation {
     ) -> bool {
         let (mr, mo) = (self.robot_normals.len(), self.obstacle.num_faces());
         let first_time = mr + mo;
-        let terms = self.face_terms(&x[first_time..]);
         let mu = &x[mr..first_time];
-        // w · c_j' and Σ_j μ_j w · c_j', Σ_j μ_j w · c_j''.
-        let slopes: Vec<f64> = terms.first.iter().map(|c| dot4(weights, c)).collect();
-        let slope: f64 = mu.iter().zip(&slopes).map(|(m, s)| m * s).sum();
-        let curvature: f64 = mu
-            .iter()
-            .zip(&terms.second)
-            .map(|(m, c)| m * dot4(weights, c))
-            .sum();
-        let (g, h) = (&terms.time_gradient, &terms.time_hessian);
-        for (out, &(i, j)) in hess.iter_mut().zip(pairs) {
-            *out = if i < first_time {
-                0.0
-            } else if j >= first_time {
-                let (a, b) = (i - first_time, j - first_time);
-                curvature * g[a] * g[b] + slope * h[a][b]
-            } else if j >= mr {
-                slopes[j - mr] * g[i - first_time]
-            } else {
-                0.0
-            };
-        }
+        self.with_face_terms(&x[first_time..], |terms| {
+            // w · c_j' and Σ_j μ_j w · c_j', Σ_j μ_j w · c_j''.
+            let slope_of = |j: usize| dot4(weights, &terms.first[j]);
+            let slope: f64 = mu.iter().enumerate().map(|(j, m)| m * slope_of(j)).sum();
+            let curvature: f64 = mu
+                .iter()
+                .zip(&terms.second)
+                .map(|(m, c)| m * dot4(weights, c))
+                .sum();
+            let (g, h) = (&terms.time_gradient, &terms.time_hessian);
+            for (out, &(i, j)) in hess.iter_mut().zip(pairs) {
+                *out = if i < first_time {
+                    0.0
+                } else if j >= first_time {
+                    let (a, b) = (i - first_time, j - first_time);
+                    curvature * g[a] * g[b] + slope * h[a][b]
+                } else if j >= mr {
+                    slope_of(j - mr) * g[i - first_time]
+                } else {
+                    0.0
+                };
+            }
+        });
         true
     }
 }
@@ -249,6 +261,27 @@ struct FaceTerms {
 }
 
 impl DualSeparation {
+    /// Runs `f` on the face terms at `time_inputs` (at most 3), computed only when the inputs
+    /// differ from the last ones (bit for bit: the terms are the same numbers either way).
+    fn with_face_terms<R>(&self, time_inputs: &[f64], f: impl FnOnce(&FaceTerms) -> R) -> R {
+        let mut key = [u64::MAX; 3];
+        for (k, v) in key.iter_mut().zip(time_inputs) {
+            *k = v.to_bits();
+        }
+        // A poisoned lock only means another evaluation panicked midway: the terms are
+        // recomputed below when their key is not this one.
+        let mut cache = self.face_cache.0.lock().unwrap_or_else(|e| e.into_inner());
+        match &*cache {
+            Some((cached, terms)) if *cached == key => f(terms),
+            _ => {
+                let terms = self.face_terms(time_inputs);
+                let result = f(&terms);
+                *cache = Some((key, terms));
+                result
+            }
+        }
+    }
+
     // The time's Hessian is filled as the symmetric matrix it is, by index.
     #[allow(clippy::needless_range_loop)]
     fn face_terms(&self, time_inputs: &[f64]) -> FaceTerms {
@@ -333,13 +366,14 @@ mod tests {
             obstacle: Arc::new(obstacle),
             motion: Arc::new(motion),
             interior,
+            face_cache: FaceCache::default(),
         }
     }
 
     /// Hand derivatives equal AD's (to round-off) for a rotating and translating obstacle and
     /// for a recorded one, at nodes and inside intervals.
     #[test]
-    fn hand_derivatives_equal_the_ad_ones() {
+    fn hand_derivatives_equal_the_ad_ones_at_each_point() {
         let rotating = Motion::ConstantVelocity {
             start: Pose::new(Matrix3::identity(), Vector3::new(0.4, -0.1, 0.3)),
             linear: Vector3::new(0.5, 0.1, -0.2),
@@ -380,28 +414,32 @@ mod tests {
                 .map(|i| 0.2 + 0.1 * (i as f64).sin().abs())
                 .collect();
             let time_start = n_in - b.time_inputs();
-            x[time_start] = 0.31;
             let mut scratch = AdScratch::new(n_in, 4);
-            let (mut by_ad, mut by_hand) = (vec![0.0; 4 * n_in], vec![0.0; 4 * n_in]);
-            jacobian(&b, &x, &mut by_ad, &mut scratch);
-            assert!(b.jacobian_by_hand(&x, &mut by_hand));
-            for (h, a) in by_hand.iter().zip(&by_ad) {
-                assert!((h - a).abs() <= 1e-12 * (1.0 + a.abs()), "{h} against {a}");
-            }
-            // every pair, so a pair the pattern leaves out is checked to be zero
-            let pairs: Vec<(usize, usize)> = (0..n_in)
-                .flat_map(|i| (0..=i).map(move |j| (i, j)))
-                .collect();
-            let weights = [0.7, -1.3, 0.4, 2.1];
-            let mut by_ad = vec![0.0; pairs.len()];
-            let mut by_hand = vec![0.0; pairs.len()];
-            weighted_hessian(&b, &x, &weights, &pairs, &mut by_ad, &mut scratch);
-            assert!(b.weighted_hessian_by_hand(&x, &weights, &pairs, &mut by_hand));
-            for ((h, a), p) in by_hand.iter().zip(&by_ad).zip(&pairs) {
-                assert!(
-                    (h - a).abs() <= 1e-12 * (1.0 + a.abs()),
-                    "{p:?}: {h} against {a}"
-                );
+            // Two points and back: the face terms kept from the last point must not serve the
+            // next one.
+            for time in [0.31, 0.47, 0.31] {
+                x[time_start] = time;
+                let (mut by_ad, mut by_hand) = (vec![0.0; 4 * n_in], vec![0.0; 4 * n_in]);
+                jacobian(&b, &x, &mut by_ad, &mut scratch);
+                assert!(b.jacobian_by_hand(&x, &mut by_hand));
+                for (h, a) in by_hand.iter().zip(&by_ad) {
+                    assert!((h - a).abs() <= 1e-12 * (1.0 + a.abs()), "{h} against {a}");
+                }
+                // every pair, so a pair the pattern leaves out is checked to be zero
+                let pairs: Vec<(usize, usize)> = (0..n_in)
+                    .flat_map(|i| (0..=i).map(move |j| (i, j)))
+                    .collect();
+                let weights = [0.7, -1.3, 0.4, 2.1];
+                let mut by_ad = vec![0.0; pairs.len()];
+                let mut by_hand = vec![0.0; pairs.len()];
+                weighted_hessian(&b, &x, &weights, &pairs, &mut by_ad, &mut scratch);
+                assert!(b.weighted_hessian_by_hand(&x, &weights, &pairs, &mut by_hand));
+                for ((h, a), p) in by_hand.iter().zip(&by_ad).zip(&pairs) {
+                    assert!(
+                        (h - a).abs() <= 1e-12 * (1.0 + a.abs()),
+                        "{p:?}: {h} against {a}"
+                    );
+                }
             }
         }
     }

@@ -29,7 +29,7 @@ use crate::scalar::Scalar;
 use crate::topp::{add_limit_rows, Grid, LoweredLimits, PathSamples};
 
 use super::error::CollisionError;
-use super::separation::DualSeparation;
+use super::separation::{DualSeparation, FaceCache};
 pub use super::separation::{InteriorPoint, PointClock};
 
 /// `(t_{k+1} − t_k)(e_k + e_{k+1}) − 2Δs` on inputs `(t_k, t_{k+1}, e_k, e_{k+1})`.
@@ -346,6 +346,7 @@ fn add_separation(
         obstacle: part,
         motion,
         interior: c.interior,
+        face_cache: FaceCache::default(),
     };
     builder.add_constraint_block(
         &format!("separation[{label}]"),
