@@ -50,8 +50,9 @@ pub(crate) struct PriorStart {
     pub seed: Seed,
 }
 
-/// The coarse solve on `settings.coarse_grid` uniform intervals and the start of the fine rounds
-/// from its certified motion; `None` without a coarse grid, for a fine grid of at most twice
+/// The coarse solve on the uniform grid of [`coarse_intervals`] (`settings.coarse_grid`, or the
+/// nearest size nested in the fine grid) and the start of the fine rounds from its certified
+/// motion; `None` without a coarse grid, for a fine grid of at most twice
 /// as many intervals, or when the coarse free-space step fails. `scene` is the whole scene (the
 /// coarse solve splits it again), `moving` its moving pairs, which the start must keep clear of
 /// on the fine time grid of `problem`.
@@ -65,10 +66,7 @@ pub(crate) fn coarse_start(
     settings: &CollisionSettings,
     monitor: &mut dyn SolveMonitor,
 ) -> Result<Option<PriorStart>, CollisionError> {
-    let Some(intervals) = settings
-        .coarse_grid
-        .filter(|_| starts_from_coarse_grid(problem.grid().intervals(), settings.coarse_grid))
-    else {
+    let Some(intervals) = coarse_intervals(problem.grid().nodes(), settings.coarse_grid) else {
         return Ok(None);
     };
     let mut coarse = settings.clone();
@@ -280,6 +278,37 @@ pub(crate) fn starts_from_coarse_grid(intervals: usize, coarse_grid: Option<usiz
     coarse_grid.is_some_and(|c| intervals > 2 * c)
 }
 
+/// The uniform coarse grid (intervals) the fine grid `nodes` starts from, for the configured
+/// `coarse_grid` (`None`: no coarse solve, as [`starts_from_coarse_grid`] decides): the one of
+/// the configured size when every one of its nodes is a fine node, else the nearest size (the
+/// smaller of two as near) from a third of it up to less than half the fine grid's intervals
+/// whose nodes all are, else the configured one. Only on such a nested grid is the coarse
+/// motion the same motion on the fine grid (a wait at a coarse node inside a fine interval is
+/// lost otherwise: N = 120 from 50 answered 1.5674 s in 1384 iterations, from 40 1.556 s;
+/// BENCHMARKS.md §20).
+pub(crate) fn coarse_intervals(nodes: &[f64], coarse_grid: Option<usize>) -> Option<usize> {
+    let intervals = nodes.len().saturating_sub(1);
+    let configured = coarse_grid.filter(|&c| starts_from_coarse_grid(intervals, Some(c)))?;
+    let nested = |d: usize| {
+        (1..d).all(|k| {
+            let s = k as f64 / d as f64;
+            let at = nodes.partition_point(|&v| v < s - NESTED_NODE);
+            nodes.get(at).is_some_and(|&v| (v - s).abs() <= NESTED_NODE)
+        })
+    };
+    if nested(configured) {
+        return Some(configured);
+    }
+    let smallest = configured.div_ceil(3).max(2);
+    let nearest = (smallest..intervals.div_ceil(2))
+        .filter(|&d| starts_from_coarse_grid(intervals, Some(d)) && nested(d))
+        .min_by_key(|&d| (d.abs_diff(configured), d));
+    Some(nearest.unwrap_or(configured))
+}
+
+/// How close a fine node is to a coarse one to be the same node (path parameter).
+const NESTED_NODE: f64 = 1e-12;
+
 /// The start of the rounds from a motion known before the solve (`motion`, a timing of the same
 /// path on any grid: a coarse grid's certified motion or a given one, e.g. the previous plan of
 /// a re-plan), on the grid of `problem`, with whether it keeps every clearance of `moving` on the
@@ -401,3 +430,35 @@ const WAIT_NEAR: f64 = 2.0;
 /// A seeded moment of a wait needs the robot part to move at most this fraction of the pair's
 /// `ε` across its interval.
 const SEEDED_TRAVEL: f64 = 0.5;
+
+#[cfg(test)]
+mod tests {
+    use super::coarse_intervals;
+    use crate::topp::Grid;
+
+    fn uniform(n: usize) -> Vec<f64> {
+        Grid::uniform(n).unwrap().nodes().to_vec()
+    }
+
+    /// The configured coarse grid where the fine grid holds its nodes; else the nearest nested
+    /// size from a third of it to less than half the fine grid (the smaller of two as near);
+    /// else the configured one; none for a fine grid of at most twice it.
+    #[test]
+    fn the_coarse_grid_is_nested_in_the_fine_one_where_a_size_near_the_configured_is() {
+        let at_50 = |n: usize| coarse_intervals(&uniform(n), Some(50));
+        assert_eq!(at_50(100), None);
+        assert_eq!(at_50(1000), Some(50));
+        assert_eq!(at_50(150), Some(50));
+        assert_eq!(at_50(120), Some(40)); // 40 and 60 (not below half of 120)
+        assert_eq!(at_50(110), Some(22)); // 22 and 55 (not below half)
+        assert_eq!(at_50(180), Some(45)); // 45 and 60
+        assert_eq!(at_50(330), Some(55));
+        assert_eq!(at_50(113), Some(50)); // prime: none nested
+        assert_eq!(at_50(106), Some(50)); // 2 and 53: 2 is below a third of 50
+        assert_eq!(coarse_intervals(&uniform(1000), None), None);
+        // Given nodes: the uniform coarse nodes must be among them.
+        let mut nodes = uniform(120);
+        nodes.insert(1, 0.001);
+        assert_eq!(coarse_intervals(&nodes, Some(50)), Some(40));
+    }
+}
