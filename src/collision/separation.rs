@@ -42,8 +42,8 @@ pub(crate) struct DualSeparation {
 /// The face terms of a [`DualSeparation`] at the time inputs of its last Jacobian or Hessian:
 /// an interior-point method evaluates the Jacobian after a step and the Hessian at the start of
 /// the next iteration at the same point, and both need the same terms (one hyper-dual motion
-/// evaluation and a rotation per obstacle face; two fifths of the block's derivative time on
-/// two_robots B before, BENCHMARKS.md §20).
+/// evaluation and a rotation per obstacle face: about a third of the derivative callbacks'
+/// instructions on two_robots B, BENCHMARKS.md §20).
 #[derive(Default)]
 pub(crate) struct FaceCache(Mutex<Option<([u64; 3], FaceTerms)>>);
 
