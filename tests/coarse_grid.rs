@@ -138,9 +138,10 @@ fn a_coarse_grid_of_one_interval_is_refused_by_name() {
 
 /// A fine grid that does not hold the configured coarse grid's nodes starts from the nearest
 /// one whose nodes it holds (N = 120 from 40 instead of 50), whose motion is the same motion on
-/// it, and answers no longer than it. From the 50-interval grid the refined motion lost the
-/// coarse wait at a coarse node inside a fine interval, and N = 120 answered 1.5674 s in 1384
-/// iterations (BENCHMARKS.md §20).
+/// it, and answers no longer than it, and no longer than the 50-interval grid's 1.557235 s.
+/// From the 50-interval grid the refined motion lost the coarse wait at a coarse node inside a
+/// fine interval, and N = 120 answered 1.5674 s in 1384 iterations; from 40 with shortfalls
+/// beside a node on the path clock, 1.5594 s (BENCHMARKS.md §20).
 #[test]
 fn a_grid_that_is_no_multiple_of_the_coarse_one_starts_from_a_nested_one() {
     let fine = row_1(120, Some(50));
@@ -152,5 +153,5 @@ fn a_grid_that_is_no_multiple_of_the_coarse_one_starts_from_a_nested_one() {
         fine.duration,
         fine.strategies[0].duration
     );
-    assert!(fine.duration < 1.56, "N = 120: T = {}", fine.duration);
+    assert!(fine.duration < 1.557, "N = 120: T = {}", fine.duration);
 }

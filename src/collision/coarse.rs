@@ -32,7 +32,7 @@ use super::solution::StartPause;
 use super::solution::StrategyReport;
 use super::solve::solve_collision_prepared;
 use super::start::{capped_at, smallest_clear, PriorMotion, StartTiming};
-use super::tightening::time_fraction;
+use super::tightening::{time_fraction, TIME_CLOCK_TRAVEL};
 use super::transcription::cumulative_time_weight;
 
 /// A motion known before the rounds: what the coarse solve spent (a strategy of the fine solve's
@@ -373,10 +373,9 @@ fn refined(coarse: &Timing, problem: &FreeSpaceProblem) -> Result<Timing, Collis
 /// cold, took 112 iterations. So each pair of `moving` that comes within [`WAIT_NEAR`] times
 /// its `ε` of its obstacle while the robot rests at the far node of the start's wait, over the
 /// wait's times, gets a point in the interval after the wait, at the fraction of the wait's
-/// duration where it comes closest. Only where the robot part moves at most [`SEEDED_TRAVEL`]
-/// of `ε` across that interval: the point asks for that travel more (as tightening's points on
-/// the time clock do), and asking more than 1.5 `ε` sent N = 150 to a longer optimum (1.560274 s
-/// against 1.556474 s).
+/// duration where it comes closest. Only where the robot part moves at most
+/// [`TIME_CLOCK_TRAVEL`] of `ε` across that interval: the point asks for that travel more (as
+/// tightening's points on the time clock do).
 pub(crate) fn wait_moments(
     problem: &FreeSpaceProblem,
     moving: &CollisionScene,
@@ -409,7 +408,7 @@ pub(crate) fn wait_moments(
         let travel = part_travel(moving, pair, &poses[0], &poses[1]);
         if closest.min_distance < WAIT_NEAR * p.eps
             && closest.t.is_finite()
-            && travel <= SEEDED_TRAVEL * p.eps
+            && travel <= TIME_CLOCK_TRAVEL * p.eps
         {
             moments.push(WaitMoment {
                 pair,
@@ -426,10 +425,6 @@ pub(crate) fn wait_moments(
 /// A pair is constrained at a wait's moment when it comes within this many times its `ε` of
 /// its obstacle while the robot rests there.
 const WAIT_NEAR: f64 = 2.0;
-
-/// A seeded moment of a wait needs the robot part to move at most this fraction of the pair's
-/// `ε` across its interval.
-const SEEDED_TRAVEL: f64 = 0.5;
 
 #[cfg(test)]
 mod tests {

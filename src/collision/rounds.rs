@@ -542,8 +542,16 @@ impl<'a> RoundState<'a> {
     fn tighten(&mut self, scan: &ClearanceScan, timing: &Timing) -> Result<bool, CollisionError> {
         let grid = self.problem.grid();
         let (scene, node_poses) = (self.scene, &self.node_poses);
-        let place = |pair: usize, k: usize, s: f64| {
-            point_placement(scene, node_poses, timing, (pair, k, s))
+        let mut evaluator =
+            ClearanceEvaluator::new(self.problem.model(), self.problem.path(), self.scene);
+        let mut place = |pair: usize, k: usize, s: f64| {
+            let at_s = evaluator.place_at(s)?;
+            Ok(point_placement(
+                scene,
+                (node_poses, at_s),
+                timing,
+                (pair, k, s),
+            ))
         };
         let tightening = tighten(
             scan,
@@ -552,10 +560,8 @@ impl<'a> RoundState<'a> {
             grid,
             (&mut self.active, &mut self.extra_eps),
             &mut self.interior,
-            &place,
-        );
-        let mut evaluator =
-            ClearanceEvaluator::new(self.problem.model(), self.problem.path(), self.scene);
+            &mut place,
+        )?;
         for new in tightening.new_interior {
             let s = grid.nodes()[new.interval] + new.point.theta * new.point.ds;
             let point = (new.pair, new.interval, new.point);

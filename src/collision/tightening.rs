@@ -6,6 +6,7 @@ use crate::topp::{Grid, Timing};
 
 use super::clearance::ClearanceScan;
 use super::displacement::{part_travel, rigid_displacement};
+use super::error::CollisionError;
 use super::scene::CollisionScene;
 use super::settings::CollisionSettings;
 use super::transcription::{InteriorPoint, PointClock};
@@ -60,7 +61,8 @@ pub(crate) fn constraint_key(
 /// Where a shortfall inside an interval gets its interior point: the clock of the point and the
 /// distance it asks for beyond `ε` from the start (m), from the pair, the interval and the
 /// shortfall's path parameter `s`.
-pub(crate) type PointPlacement<'a> = &'a dyn Fn(usize, usize, f64) -> (PointClock, f64);
+pub(crate) type PointPlacement<'a> =
+    &'a mut dyn FnMut(usize, usize, f64) -> Result<(PointClock, f64), CollisionError>;
 
 /// The fraction of the interval's duration of a moment `t` inside it, kept off its ends.
 pub(crate) fn time_fraction(t: f64, t_k: f64, t_next: f64) -> f64 {
@@ -99,7 +101,7 @@ pub(crate) fn tighten(
     (active, extra_eps): (&mut [Vec<bool>], &mut [Vec<f64>]),
     interior: &mut [InteriorConstraint],
     place: PointPlacement,
-) -> Tightening {
+) -> Result<Tightening, CollisionError> {
     let nodes = grid.nodes();
     let mut changed = false;
     let mut new_interior: Vec<NewInterior> = Vec::new();
@@ -126,7 +128,7 @@ pub(crate) fn tighten(
             } else {
                 0.5
             };
-            let (clock, extra) = place(i, k, nodes[k] + theta.clamp(0.0, 1.0) * ds);
+            let (clock, extra) = place(i, k, nodes[k] + theta.clamp(0.0, 1.0) * ds)?;
             let on_path = clock == PointClock::Path;
             if on_path && !(AT_NODE..=1.0 - AT_NODE).contains(&theta) {
                 // Short at the node itself (to the solver's tolerance): ask for more there.
@@ -164,10 +166,10 @@ pub(crate) fn tighten(
             }
         }
     }
-    Tightening {
+    Ok(Tightening {
         changed,
         new_interior,
-    }
+    })
 }
 
 /// Two points of one interval and clock are the same within [`SAME_POINT`] of their fraction.
@@ -183,33 +185,56 @@ fn same_point(a: &InteriorPoint, b: &InteriorPoint) -> bool {
 /// point goes on the time clock.
 const WAITING: f64 = 0.1;
 
+/// A time-clock point asks for the robot part's travel more (the distance it can move while
+/// the obstacle passes); where that travel is a part of an interval (the moment of a wait
+/// seeded from the first round, [`super::coarse::wait_moments`]; a shortfall beside a node the
+/// robot crawls into), only up to this fraction of `ε`: asking for more than 1.5 `ε` sent
+/// box_conveyor at N = 150 to a longer optimum (1.560274 s against 1.556474 s).
+pub(crate) const TIME_CLOCK_TRAVEL: f64 = 0.5;
+
 /// The clock of a shortfall's interior point in interval `k` of pair `pair` at path parameter
-/// `s` along `timing`, with the distance it asks for beyond `ε` (m): on the time clock, at the
-/// shortfall's fraction of the interval's duration, where the robot part moves less than
-/// [`WAITING`] times the obstacle over the interval and at most `ε`, asking for the part's own
-/// travel over the interval more; else on the path clock, asking for nothing more. (A part
-/// that travels more than `ε` while the obstacle passes would ask for more than twice the
-/// clearance: box_conveyor from the paper's colliding start, whose rounds wait 3 cm of the
-/// tube's travel inside one interval, then ended locally infeasible.)
+/// `s` along `timing`, with the distance it asks for beyond `ε` (m); `node_poses` are the body
+/// poses at the grid's nodes, `at_s` those at `s`:
+/// - on the time clock, at the shortfall's fraction of the interval's duration, where the robot
+///   part moves less than [`WAITING`] times the obstacle over the interval and at most `ε`,
+///   asking for the part's own travel over the interval more (a part that travels more than `ε`
+///   while the obstacle passes would ask for more than twice the clearance: box_conveyor from
+///   the paper's colliding start, whose rounds wait 3 cm of the tube's travel inside one
+///   interval, then ended locally infeasible);
+/// - on the time clock too where the robot crawls into (or out of) the node nearer in time,
+///   moving less than [`WAITING`] times the obstacle and at most [`TIME_CLOCK_TRAVEL`] `ε`
+///   between the shortfall and that node, asking for that travel more: the robot spends most of
+///   the interval's duration there while the obstacle passes, and a point at a fixed place
+///   of the path slid a little further from the node each round (box_conveyor row 1, the
+///   40-interval grid: eight rounds, θ = 0.998, 0.993, 0.895, … 0.794 in one interval, T up to
+///   1.584 s and back to 1.565 s; now four rounds and 1.557 s; BENCHMARKS.md §20);
+/// - else on the path clock, asking for nothing more.
 pub(crate) fn point_placement(
     scene: &CollisionScene,
-    node_poses: &[Vec<Pose<f64>>],
+    (node_poses, at_s): (&[Vec<Pose<f64>>], &[Pose<f64>]),
     timing: &Timing,
     (pair, k, s): (usize, usize, f64),
 ) -> (PointClock, f64) {
     let p = &scene.pairs()[pair];
     let (t_k, t_next) = (timing.t[k], timing.t[k + 1]);
-    let robot = part_travel(scene, pair, &node_poses[k], &node_poses[k + 1]);
     let motion = scene.obstacles()[p.obstacle].motion();
-    let obstacle = rigid_displacement(
-        scene.obstacle_part(p),
-        &motion.pose_at(t_k),
-        &motion.pose_at(t_next),
-    );
-    if robot < WAITING * obstacle && robot <= p.eps {
-        let phi = time_fraction(timing.time_at_s(s), t_k, t_next);
-        (PointClock::Time { phi }, robot)
-    } else {
-        (PointClock::Path, 0.0)
+    let obstacle_travel = |a: f64, b: f64| {
+        rigid_displacement(
+            scene.obstacle_part(p),
+            &motion.pose_at(a),
+            &motion.pose_at(b),
+        )
+    };
+    let t = timing.time_at_s(s);
+    let phi = time_fraction(t, t_k, t_next);
+    let robot = part_travel(scene, pair, &node_poses[k], &node_poses[k + 1]);
+    if robot < WAITING * obstacle_travel(t_k, t_next) && robot <= p.eps {
+        return (PointClock::Time { phi }, robot);
     }
+    let (node, t_node) = if phi > 0.5 { (k + 1, t_next) } else { (k, t_k) };
+    let crawl = part_travel(scene, pair, at_s, &node_poses[node]);
+    if crawl < WAITING * obstacle_travel(t, t_node) && crawl <= TIME_CLOCK_TRAVEL * p.eps {
+        return (PointClock::Time { phi }, crawl);
+    }
+    (PointClock::Path, 0.0)
 }
