@@ -50,9 +50,9 @@ pub(crate) struct PriorStart {
     pub seed: Seed,
 }
 
-/// The coarse solve on the uniform grid of [`coarse_intervals`] (`settings.coarse_grid`, or the
-/// nearest size nested in the fine grid) and the start of the fine rounds from its certified
-/// motion; `None` without a coarse grid, for a fine grid of at most twice
+/// The coarse solve on the grid of [`coarse_grid_of`] (`settings.coarse_grid` uniform intervals,
+/// or a grid of about as many nested in the fine grid) and the start of the fine rounds from
+/// its certified motion; `None` without a coarse grid, for a fine grid of at most twice
 /// as many intervals, or when the coarse free-space step fails. `scene` is the whole scene (the
 /// coarse solve splits it again), `moving` its moving pairs, which the start must keep clear of
 /// on the fine time grid of `problem`.
@@ -66,11 +66,12 @@ pub(crate) fn coarse_start(
     settings: &CollisionSettings,
     monitor: &mut dyn SolveMonitor,
 ) -> Result<Option<PriorStart>, CollisionError> {
-    let Some(intervals) = coarse_intervals(problem.grid().nodes(), settings.coarse_grid) else {
+    let Some(grid) = coarse_grid_of(problem.grid().nodes(), settings.coarse_grid) else {
         return Ok(None);
     };
+    let intervals = grid.intervals();
     let mut coarse = settings.clone();
-    coarse.free_space.grid = GridSpec::Uniform(intervals);
+    coarse.free_space.grid = grid;
     coarse.coarse_grid = None;
     let coarse_problem = FreeSpaceProblem::new(
         problem.model(),
@@ -278,32 +279,49 @@ pub(crate) fn starts_from_coarse_grid(intervals: usize, coarse_grid: Option<usiz
     coarse_grid.is_some_and(|c| intervals > 2 * c)
 }
 
-/// The uniform coarse grid (intervals) the fine grid `nodes` starts from, for the configured
-/// `coarse_grid` (`None`: no coarse solve, as [`starts_from_coarse_grid`] decides): the one of
-/// the configured size when every one of its nodes is a fine node, else the nearest size (the
-/// smaller of two as near) from a third of it up to less than half the fine grid's intervals
-/// whose nodes all are, else the configured one. Only on such a nested grid is the coarse
-/// motion the same motion on the fine grid (a wait at a coarse node inside a fine interval is
-/// lost otherwise: N = 120 from 50 answered 1.5674 s in 1384 iterations, from 40 1.556 s;
-/// BENCHMARKS.md §20).
-pub(crate) fn coarse_intervals(nodes: &[f64], coarse_grid: Option<usize>) -> Option<usize> {
+/// The coarse grid the fine grid `nodes` starts from, for the configured `coarse_grid` (`None`:
+/// no coarse solve, as [`starts_from_coarse_grid`] decides), every node of it a fine node: the
+/// uniform grid of the configured size when the fine grid holds its nodes; else the uniform
+/// grid of the nearest size (the smaller of two as near) from a third of it up to less than
+/// half the fine grid's intervals whose nodes it holds; else the fine nodes nearest to the
+/// configured uniform grid's. Only on such a nested grid is the coarse motion the same motion
+/// on the fine grid (a wait at a coarse node inside a fine interval is lost otherwise: N = 120
+/// from the uniform 50 answered 1.5674 s in 1384 iterations, from 40 1.5566 s; N = 149 from the
+/// uniform 50 1.5581 s, from its own nodes nearest to them 1.5571 s; BENCHMARKS.md §20).
+pub(crate) fn coarse_grid_of(nodes: &[f64], coarse_grid: Option<usize>) -> Option<GridSpec> {
     let intervals = nodes.len().saturating_sub(1);
     let configured = coarse_grid.filter(|&c| starts_from_coarse_grid(intervals, Some(c)))?;
+    let nearest_node = |s: f64| {
+        let at = nodes.partition_point(|&v| v < s).min(intervals);
+        if at > 0 && s - nodes[at - 1] < nodes[at] - s {
+            at - 1
+        } else {
+            at
+        }
+    };
     let nested = |d: usize| {
         (1..d).all(|k| {
             let s = k as f64 / d as f64;
-            let at = nodes.partition_point(|&v| v < s - NESTED_NODE);
-            nodes.get(at).is_some_and(|&v| (v - s).abs() <= NESTED_NODE)
+            (nodes[nearest_node(s)] - s).abs() <= NESTED_NODE
         })
     };
     if nested(configured) {
-        return Some(configured);
+        return Some(GridSpec::Uniform(configured));
     }
     let smallest = configured.div_ceil(3).max(2);
     let nearest = (smallest..intervals.div_ceil(2))
         .filter(|&d| starts_from_coarse_grid(intervals, Some(d)) && nested(d))
         .min_by_key(|&d| (d.abs_diff(configured), d));
-    Some(nearest.unwrap_or(configured))
+    if let Some(d) = nearest {
+        return Some(GridSpec::Uniform(d));
+    }
+    let mut subset: Vec<usize> = (0..=configured)
+        .map(|j| nearest_node(j as f64 / configured as f64))
+        .collect();
+    subset.dedup();
+    Some(GridSpec::Nodes(
+        subset.into_iter().map(|i| nodes[i]).collect(),
+    ))
 }
 
 /// How close a fine node is to a coarse one to be the same node (path parameter).
@@ -428,32 +446,46 @@ const WAIT_NEAR: f64 = 2.0;
 
 #[cfg(test)]
 mod tests {
-    use super::coarse_intervals;
-    use crate::topp::Grid;
+    use super::coarse_grid_of;
+    use crate::topp::{Grid, GridSpec};
 
     fn uniform(n: usize) -> Vec<f64> {
         Grid::uniform(n).unwrap().nodes().to_vec()
     }
 
     /// The configured coarse grid where the fine grid holds its nodes; else the nearest nested
-    /// size from a third of it to less than half the fine grid (the smaller of two as near);
-    /// else the configured one; none for a fine grid of at most twice it.
+    /// uniform size from a third of it to less than half the fine grid (the smaller of two as
+    /// near); else the fine nodes nearest to the configured grid's; none for a fine grid of at
+    /// most twice it.
     #[test]
-    fn the_coarse_grid_is_nested_in_the_fine_one_where_a_size_near_the_configured_is() {
-        let at_50 = |n: usize| coarse_intervals(&uniform(n), Some(50));
+    fn the_coarse_grid_is_nested_in_the_fine_one() {
+        let at_50 = |n: usize| coarse_grid_of(&uniform(n), Some(50));
+        let uniform_of = |n: usize| Some(GridSpec::Uniform(n));
         assert_eq!(at_50(100), None);
-        assert_eq!(at_50(1000), Some(50));
-        assert_eq!(at_50(150), Some(50));
-        assert_eq!(at_50(120), Some(40)); // 40 and 60 (not below half of 120)
-        assert_eq!(at_50(110), Some(22)); // 22 and 55 (not below half)
-        assert_eq!(at_50(180), Some(45)); // 45 and 60
-        assert_eq!(at_50(330), Some(55));
-        assert_eq!(at_50(113), Some(50)); // prime: none nested
-        assert_eq!(at_50(106), Some(50)); // 2 and 53: 2 is below a third of 50
-        assert_eq!(coarse_intervals(&uniform(1000), None), None);
+        assert_eq!(at_50(1000), uniform_of(50));
+        assert_eq!(at_50(150), uniform_of(50));
+        assert_eq!(at_50(120), uniform_of(40)); // 40 and 60 (not below half of 120)
+        assert_eq!(at_50(110), uniform_of(22)); // 22 and 55 (not below half)
+        assert_eq!(at_50(180), uniform_of(45)); // 45 and 60
+        assert_eq!(at_50(330), uniform_of(55));
+        assert_eq!(coarse_grid_of(&uniform(1000), None), None);
+        // 113 is prime; 106 = 2 · 53, and 2 is below a third of 50: 50 intervals of its nodes
+        for n in [113, 106] {
+            let fine = uniform(n);
+            let Some(GridSpec::Nodes(nodes)) = at_50(n) else {
+                panic!("N = {n}: {:?}", at_50(n));
+            };
+            assert_eq!(nodes.len(), 51, "N = {n}");
+            assert!(nodes.windows(2).all(|w| w[0] < w[1]));
+            for (j, s) in nodes.iter().enumerate() {
+                assert!(fine.contains(s), "N = {n}: {s} is no fine node");
+                let off = (s - j as f64 / 50.0).abs();
+                assert!(off <= 0.5 / n as f64 + 1e-12, "N = {n}: node {j} at {s}");
+            }
+        }
         // Given nodes: the uniform coarse nodes must be among them.
         let mut nodes = uniform(120);
         nodes.insert(1, 0.001);
-        assert_eq!(coarse_intervals(&nodes, Some(50)), Some(40));
+        assert_eq!(coarse_grid_of(&nodes, Some(50)), uniform_of(40));
     }
 }

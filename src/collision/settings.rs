@@ -232,7 +232,8 @@ pub struct CollisionSettings {
     /// Grid independence: on a grid of more than twice this many intervals, Algorithm I first
     /// solves on this many uniform intervals (when the fine grid does not hold their nodes, on
     /// the nearest number from a third of it whose nodes it holds, if there is one: 40 for a
-    /// fine grid of 120) and starts the fine rounds from the certified coarse motion
+    /// fine grid of 120; else on the fine nodes nearest to theirs) and starts the fine rounds
+    /// from the certified coarse motion
     /// (`src/collision/coarse.rs`); `None` solves on the fine grid alone. Default `Some(50)`.
     pub coarse_grid: Option<usize>,
     /// The timing the first collision solve starts from. Default
