@@ -155,3 +155,42 @@ fn a_grid_that_is_no_multiple_of_the_coarse_one_starts_from_a_nested_one() {
     );
     assert!(fine.duration < 1.557, "N = 120: T = {}", fine.duration);
 }
+
+/// The grid N = 101 starts from its own 51 nodes nearest to the 50 uniform intervals' (one
+/// interval of 3/101 in the middle, the others 2/101). With γ_t = 0 on those nodes, the native
+/// method stalled in its first round before Ipopt's watchdog procedure was in it
+/// (src/solvers/interior_point/watchdog.rs): 240 iterations, more than 200 of them steps of
+/// 2⁻⁹ with 3.8e-5 of primal infeasibility left, 287 in both rounds; Ipopt takes 27 (16 + 11)
+/// to the same motion, the native method now 37 (26 + 11).
+#[test]
+fn a_stalled_line_search_is_broken_by_the_watchdog() {
+    let fine = 101;
+    let nodes: Vec<f64> = (0..=50)
+        .map(|j| (j as f64 * fine as f64 / 50.0).round() / fine as f64)
+        .collect();
+    let solve_with = |backend: CollisionBackend| {
+        let mut settings = CollisionSettings {
+            gamma_t: 0.0,
+            coarse_grid: None,
+            backend,
+            ..CollisionSettings::default()
+        };
+        settings.free_space.grid = toppath::topp::GridSpec::Nodes(nodes.clone());
+        solve(&settings).unwrap()
+    };
+    let native = solve_with(CollisionBackend::native());
+    let ipopt = solve_with(CollisionBackend::ipopt());
+    assert!(native.is_certified() && ipopt.is_certified());
+    assert!(
+        (native.duration - ipopt.duration).abs() <= 1e-6 * ipopt.duration,
+        "{} against Ipopt's {}",
+        native.duration,
+        ipopt.duration
+    );
+    assert!(
+        native.iterations <= 60,
+        "{} iterations (Ipopt {})",
+        native.iterations,
+        ipopt.iterations
+    );
+}

@@ -9,10 +9,10 @@ use std::time::Instant;
 
 use super::barrier::{Barrier, Progress};
 use super::kkt::{initial_multipliers, record_kkt, Kkt};
-use super::line_search::{line_search, LineSearchInput};
 use super::restoration::{restore, RestorationStart};
 use super::state::{inf_norm, State, Stop};
 use super::step::{newton_directions, newton_step, NewtonStep};
+use super::watchdog::{Direction, Watchdog};
 use super::{BarrierUpdate, InteriorPointOptions};
 use crate::nlp::{Control, IterationRecord, SolveMonitor, SolveStatus};
 
@@ -42,6 +42,7 @@ pub(super) fn iterate(
     let theta_max = 1e4 * theta0.max(1.0);
     let theta_min = 1e-4 * theta0.max(1.0);
     let mut filter: Vec<(f64, f64)> = Vec::new();
+    let mut watchdog = Watchdog::new();
     let mut hess = vec![0.0; s.nlp.hessian_nnz()];
     let mut record = IterationRecord {
         iteration: 0,
@@ -117,27 +118,28 @@ pub(super) fn iterate(
             }
             _ => newton_step(s, &mut kkt, barrier.mu, &c)?,
         };
-        let mu = barrier.mu;
         let (alpha_max, alpha_z) = step.fraction_to_boundary(s, tau);
-        let NewtonStep {
-            dw,
-            dy,
-            dzl,
-            dzu,
-            grad_phi,
-            rhs_w,
-        } = step;
-        let step = LineSearchInput {
-            dw: &dw,
-            grad_phi: &grad_phi,
-            rhs_w: &rhs_w,
+        let mut direction = Direction {
+            step,
             alpha_max,
+            alpha_z,
             tau,
-            mu,
-            theta_max,
-            theta_min,
+            mu: barrier.mu,
         };
-        let (alpha, trials, accepted) = line_search(s, &mut kkt, &step, &c, &mut filter)?;
+        let (alpha, trials, accepted) = watchdog.search(
+            (s, &mut kkt),
+            (&mut direction, &mut c),
+            &mut filter,
+            (theta_max, theta_min),
+        )?;
+        let Direction {
+            step: NewtonStep {
+                dy, dzl, dzu, dw, ..
+            },
+            alpha_z,
+            mu,
+            ..
+        } = direction;
         let Some(trial) = accepted else {
             // No acceptable step: the feasibility restoration phase, unless the point is
             // feasible already (then it cannot lower the infeasibility; Ipopt fails there too).
@@ -153,6 +155,7 @@ pub(super) fn iterate(
                 theta_max,
             };
             restore(s, &mut kkt, start, options, monitor, log)?;
+            watchdog = Watchdog::new();
             tiny_step = false;
             (record.step_norm, record.alpha_primal, record.alpha_dual) = (0.0, 0.0, 0.0);
             (record.regularization, record.line_search_trials) = (0.0, 0);

@@ -32,6 +32,52 @@ pub(super) struct Trial {
     pub(super) g: Vec<f64>,
     /// The step changed nothing beyond round-off (taken whole, without a test).
     pub(super) tiny: bool,
+    /// The first trial point of the search (the step cut only by the fraction to the
+    /// boundary, or its second-order correction).
+    pub(super) first: bool,
+    /// The filter accepted it (`false` only for the watchdog's tentative steps).
+    pub(super) acceptable: bool,
+}
+
+/// What a trial point is judged against: `(θ, φ_μ)` of a point and the slope `∇φ_μᵀd` of its
+/// direction.
+#[derive(Clone, Copy)]
+pub(super) struct Reference {
+    pub(super) theta: f64,
+    pub(super) phi: f64,
+    pub(super) slope: f64,
+}
+
+impl Reference {
+    /// The reference of the current point with residual `c` and the direction of `step`.
+    pub(super) fn of(s: &State<'_>, step: &LineSearchInput<'_>, c: &[f64]) -> Self {
+        Self {
+            theta: c.iter().map(|v| v.abs()).sum::<f64>(),
+            phi: s.barrier(s.f, &s.w, step.mu).unwrap_or(f64::INFINITY),
+            slope: step.grad_phi.iter().zip(step.dw).map(|(a, b)| a * b).sum(),
+        }
+    }
+}
+
+/// How the line search tries its step sizes.
+#[derive(Clone, Copy)]
+pub(super) enum Search {
+    /// Ipopt's backtracking from the largest step (or from half of it, after a watchdog
+    /// procedure that failed).
+    Backtrack { skip_first: bool },
+    /// A watchdog trial: the largest step only, judged against the point where the procedure
+    /// started (its reference and its largest step size `alpha_test`); the step is returned
+    /// even when the filter rejects it (tentative, `acceptable = false`), `None` only when
+    /// the functions cannot be evaluated there.
+    Watchdog {
+        reference: Reference,
+        alpha_test: f64,
+    },
+}
+
+/// Whether the primal step `dw` changes nothing beyond round-off.
+pub(super) fn is_tiny(s: &State<'_>, dw: &[f64]) -> bool {
+    (0..s.nw()).all(|k| dw[k].abs() <= 1e-15 * (1.0 + s.w[k].abs()))
 }
 
 /// Ipopt's filter line search with one second-order correction; returns the step size, the
@@ -42,11 +88,17 @@ pub(super) fn line_search(
     step: &LineSearchInput<'_>,
     c: &[f64],
     filter: &mut Vec<(f64, f64)>,
+    search: Search,
 ) -> Result<(f64, usize, Option<Trial>), Stop> {
     let (n, m, nw) = (s.n, s.m, s.nw());
-    let theta = c.iter().map(|v| v.abs()).sum::<f64>();
-    let phi = s.barrier(s.f, &s.w, step.mu).unwrap_or(f64::INFINITY);
-    let slope: f64 = step.grad_phi.iter().zip(step.dw).map(|(a, b)| a * b).sum();
+    let (watchdog, reference) = match search {
+        Search::Watchdog {
+            reference,
+            alpha_test,
+        } => (Some(alpha_test), reference),
+        Search::Backtrack { .. } => (None, Reference::of(s, step, c)),
+    };
+    let Reference { theta, phi, slope } = reference;
     let alpha_min = if slope < 0.0 {
         GAMMA_ALPHA
             * GAMMA_THETA
@@ -60,8 +112,11 @@ pub(super) fn line_search(
         GAMMA_ALPHA * GAMMA_THETA
     };
     // A step that changes nothing (converged to round-off) is taken whole.
-    let tiny = (0..nw).all(|k| step.dw[k].abs() <= 1e-15 * (1.0 + s.w[k].abs()));
+    let tiny = watchdog.is_none() && is_tiny(s, step.dw);
     let mut alpha = step.alpha_max;
+    if let Search::Backtrack { skip_first: true } = search {
+        alpha *= 0.5;
+    }
     let mut trials = 0;
     let mut g = vec![0.0; m];
     let mut ct = vec![0.0; m];
@@ -74,9 +129,17 @@ pub(super) fn line_search(
             s.residual_into(&w, &g, &mut ct);
             let theta_t = ct.iter().map(|v| v.abs()).sum::<f64>();
             if let Some(phi_t) = s.barrier(f, &w, step.mu) {
-                let ok =
-                    tiny || acceptable((theta, phi), (theta_t, phi_t), alpha, slope, step, filter);
-                if ok {
+                let alpha_test = watchdog.unwrap_or(alpha);
+                let ok = tiny
+                    || acceptable(
+                        (theta, phi),
+                        (theta_t, phi_t),
+                        alpha_test,
+                        slope,
+                        step,
+                        filter,
+                    );
+                if ok || watchdog.is_some() {
                     return Ok((
                         alpha,
                         trials,
@@ -85,6 +148,8 @@ pub(super) fn line_search(
                             f,
                             g: g.clone(),
                             tiny,
+                            first: trials == 1,
+                            acceptable: ok,
                         }),
                     ));
                 }
@@ -105,6 +170,9 @@ pub(super) fn line_search(
                     }
                 }
             }
+        }
+        if watchdog.is_some() {
+            return Ok((alpha, trials, None));
         }
         alpha *= 0.5;
         if alpha < alpha_min {
@@ -196,6 +264,8 @@ pub(super) fn second_order_correction(
                 f,
                 g,
                 tiny: false,
+                first: true,
+                acceptable: true,
             },
         )));
     }

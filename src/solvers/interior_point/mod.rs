@@ -8,7 +8,8 @@
 //! [`crate::solvers::kkt::KktFactorization`] with Ipopt's inertia correction
 //! (`δ_w`, `δ_c`); the fraction-to-boundary rule; a filter line search (Ipopt's switching
 //! condition, Armijo on the barrier function, the filter on `(θ, φ)`) with one second-order
-//! correction per iteration (when the full step raises the infeasibility); Ipopt's adaptive
+//! correction per iteration (when the full step raises the infeasibility) and Ipopt's watchdog
+//! procedure against runs of shortened steps (`watchdog.rs`); Ipopt's adaptive
 //! barrier update (the quality-function oracle, safeguarded by the objective–constraint filter,
 //! `barrier.rs`); gradient-based scaling of objective and rows as Ipopt's default;
 //! least-squares start multipliers; Ipopt's feasibility restoration phase when the line
@@ -27,6 +28,7 @@
 //! | `barrier.rs` | the barrier parameter: quality function, LOQO, monotone |
 //! | `iterate.rs` | the iterations |
 //! | `line_search.rs` | the filter line search and the second-order correction |
+//! | `watchdog.rs` | the watchdog procedure: full steps after ten shortened ones in a row |
 //! | `restoration.rs` | the feasibility restoration phase |
 
 mod barrier;
@@ -36,6 +38,7 @@ mod line_search;
 mod restoration;
 mod state;
 mod step;
+mod watchdog;
 
 use std::time::Instant;
 
