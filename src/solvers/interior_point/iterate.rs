@@ -16,6 +16,20 @@ use super::watchdog::{Direction, Watchdog};
 use super::{BarrierUpdate, InteriorPointOptions};
 use crate::nlp::{Control, IterationRecord, SolveMonitor, SolveStatus};
 
+/// Ipopt's acceptable level (`acceptable_tol`): an optimality error at most this, in
+/// [`ACCEPTABLE_ITERATIONS`] iterations in a row (Ipopt's `acceptable_iter`), ends the solve as
+/// [`SolveStatus::Acceptable`]. Ipopt's other acceptable tolerances (constraint violation and
+/// complementarity 1e-2, dual infeasibility 1e10) hold there already (the optimality error
+/// bounds them on the scaled problem). Where the last digits do not settle — a degenerate
+/// optimum whose Newton steps need an inertia correction each iteration and, with it, grow to
+/// 1e-3 and back — the iterations stop instead of running on: a two_robots case of the seeded
+/// suite (215) spent 340 of its 398 first-round iterations there, the objective fixed to nine
+/// digits, where Ipopt took 61 (BENCHMARKS.md §21).
+const ACCEPTABLE_TOLERANCE: f64 = 1e-6;
+
+/// See [`ACCEPTABLE_TOLERANCE`].
+const ACCEPTABLE_ITERATIONS: usize = 15;
+
 /// The iterations; `Ok((status, name))` when they end normally.
 pub(super) fn iterate(
     s: &mut State<'_>,
@@ -58,6 +72,8 @@ pub(super) fn iterate(
         restoration: false,
     };
     let (mut lambda, mut sigma) = (Vec::new(), Vec::new());
+    // Iterations in a row at the acceptable level (the restoration phase's not counted).
+    let mut acceptable_run = 0;
     loop {
         // Restoration iterations are iterations too (they are in the log).
         let iteration = log.len();
@@ -75,6 +91,14 @@ pub(super) fn iterate(
         }
         if err <= options.tolerance {
             return Ok((SolveStatus::Optimal, "Solve_Succeeded"));
+        }
+        acceptable_run = if err <= ACCEPTABLE_TOLERANCE.max(options.tolerance) {
+            acceptable_run + 1
+        } else {
+            0
+        };
+        if acceptable_run >= ACCEPTABLE_ITERATIONS {
+            return Ok((SolveStatus::Acceptable, "Solved_To_Acceptable_Level"));
         }
         if let Some(limit) = s.limit_reached(iteration, options) {
             return Ok(limit);
@@ -156,6 +180,7 @@ pub(super) fn iterate(
             };
             restore(s, &mut kkt, start, options, monitor, log)?;
             watchdog = Watchdog::new();
+            acceptable_run = 0;
             tiny_step = false;
             (record.step_norm, record.alpha_primal, record.alpha_dual) = (0.0, 0.0, 0.0);
             (record.regularization, record.line_search_trials) = (0.0, 0);
