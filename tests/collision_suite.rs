@@ -115,3 +115,30 @@ fn fifty_box_conveyor_variants_agree_between_the_backends() {
         "{certified} certified by both ({shorter} shorter natively), {unavoidable} unavoidable"
     );
 }
+
+/// Case 215 (two robots): the first round's optimum is degenerate (each Newton step there
+/// needs an inertia correction and grows to 1e-3 and back), so its last digits never settle
+/// to the tolerance; the native method spent 340 of its 398 iterations there (412 in all,
+/// Ipopt 74) until it stopped at Ipopt's acceptable level (src/solvers/interior_point/
+/// iterate.rs): 249 now, the same motion.
+#[test]
+fn a_degenerate_optimum_stops_at_the_acceptable_level() {
+    let suite = Suite::new();
+    let outcome = suite.run(suite.case(SEED, 215));
+    assert_eq!(
+        outcome.case.kind,
+        avoidance_cases::Kind::TwoRobots,
+        "the case list changed"
+    );
+    assert!(outcome.violations.is_empty(), "{:?}", outcome.violations);
+    assert_eq!(
+        outcome.status,
+        toppath::collision::CollisionStatus::Certified
+    );
+    assert!(
+        (outcome.duration - 1.173828972).abs() < 1e-8,
+        "{}",
+        outcome.duration
+    );
+    assert!(outcome.iterations <= 300, "{}", outcome.iterations);
+}
