@@ -10,6 +10,7 @@ use super::state::{State, Stop};
 use crate::nlp::SolveStatus;
 
 /// A Newton step of the barrier problem at one `μ`.
+#[derive(Clone)]
 pub(super) struct NewtonStep {
     pub(super) dw: Vec<f64>,
     pub(super) dy: Vec<f64>,

@@ -24,6 +24,7 @@ const SHORTENED_TRIGGER: usize = 10;
 const TRIAL_MAX: usize = 3;
 
 /// A Newton step with the step sizes the fraction to the boundary allows.
+#[derive(Clone)]
 pub(super) struct Direction {
     pub(super) step: NewtonStep,
     /// Largest primal step size.
@@ -118,7 +119,7 @@ impl Watchdog {
                 g: s.g.clone(),
                 jac: s.jac.clone(),
                 c: c.clone(),
-                direction: direction.clone_of(),
+                direction: direction.clone(),
                 reference,
                 trials: 0,
             }));
@@ -177,24 +178,6 @@ impl Watchdog {
             s.refresh_aty();
             *c = start.c;
             *direction = start.direction;
-        }
-    }
-}
-
-impl Direction {
-    /// A copy (the procedure keeps the direction of its starting point).
-    fn clone_of(&self) -> Self {
-        let step = &self.step;
-        Self {
-            step: NewtonStep {
-                dw: step.dw.clone(),
-                dy: step.dy.clone(),
-                dzl: step.dzl.clone(),
-                dzu: step.dzu.clone(),
-                grad_phi: step.grad_phi.clone(),
-                rhs_w: step.rhs_w.clone(),
-            },
-            ..*self
         }
     }
 }
