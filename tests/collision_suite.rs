@@ -142,3 +142,26 @@ fn a_degenerate_optimum_stops_at_the_acceptable_level() {
     );
     assert!(outcome.iterations <= 300, "{}", outcome.iterations);
 }
+
+/// Case 164: the fifth round's problem sends the native method into restoration phase after
+/// restoration (each reaches a feasible point, the iterations return to a nearly feasible
+/// stationary point) until all 1000 iterations of the round are spent, before its Ipopt
+/// fallback declares the round locally infeasible in 56; the fifth restoration now ends the
+/// native solve (src/solvers/interior_point/iterate.rs) and the fallback takes over sooner:
+/// 1180 -> 338 iterations, the same certified motion.
+#[test]
+fn repeated_restorations_hand_over_to_the_fallback() {
+    let suite = Suite::new();
+    let outcome = suite.run(suite.case(SEED, 164));
+    assert!(outcome.violations.is_empty(), "{:?}", outcome.violations);
+    assert_eq!(
+        outcome.status,
+        toppath::collision::CollisionStatus::Certified
+    );
+    assert!(
+        (outcome.duration - 1.482529526).abs() < 1e-8,
+        "{}",
+        outcome.duration
+    );
+    assert!(outcome.iterations <= 500, "{}", outcome.iterations);
+}

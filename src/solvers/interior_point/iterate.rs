@@ -30,6 +30,16 @@ const ACCEPTABLE_TOLERANCE: f64 = 1e-6;
 /// See [`ACCEPTABLE_TOLERANCE`].
 const ACCEPTABLE_ITERATIONS: usize = 15;
 
+/// Restoration phases one solve may start: the next ends it as
+/// [`SolveStatus::NumericalFailure`] (`Restoration_Repeated`), for a caller's fallback to take
+/// over. Each restoration of the seeded suite's five-times-and-more solves (3 of its 465 native
+/// solves) reached a feasible point from which the iterations went back to the same nearly
+/// feasible stationary point, and every one of them ended without a solution (locally
+/// infeasible, a failed step, or after all 1000 iterations of a round: case 164, whose fallback
+/// then declares the round infeasible in 56); solves with at most three ended optimal but two
+/// (BENCHMARKS.md §21). Ipopt has no such limit.
+const MAX_RESTORATIONS: usize = 4;
+
 /// The iterations; `Ok((status, name))` when they end normally.
 pub(super) fn iterate(
     s: &mut State<'_>,
@@ -74,6 +84,7 @@ pub(super) fn iterate(
     let (mut lambda, mut sigma) = (Vec::new(), Vec::new());
     // Iterations in a row at the acceptable level (the restoration phase's not counted).
     let mut acceptable_run = 0;
+    let mut restorations = 0;
     loop {
         // Restoration iterations are iterations too (they are in the log).
         let iteration = log.len();
@@ -171,6 +182,13 @@ pub(super) fn iterate(
                 return Err(Stop::Done(
                     SolveStatus::NumericalFailure,
                     "Search_Direction_Becomes_Too_Small",
+                ));
+            }
+            restorations += 1;
+            if restorations > MAX_RESTORATIONS {
+                return Err(Stop::Done(
+                    SolveStatus::NumericalFailure,
+                    "Restoration_Repeated",
                 ));
             }
             let start = RestorationStart {
