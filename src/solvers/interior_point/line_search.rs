@@ -62,9 +62,11 @@ impl Reference {
 /// How the line search tries its step sizes.
 #[derive(Clone, Copy)]
 pub(super) enum Search {
-    /// Ipopt's backtracking from the largest step (or from half of it, after a watchdog
-    /// procedure that failed).
-    Backtrack { skip_first: bool },
+    /// Ipopt's backtracking from the largest step, with its second-order correction; from
+    /// the point where a watchdog procedure started, once it gave up (`restored`), without
+    /// the correction (the factorisation is that of the point it left) and, when it failed
+    /// its trials, from half the largest step (`skip_first`).
+    Backtrack { restored: bool, skip_first: bool },
     /// A watchdog trial: the largest step only, judged against the point where the procedure
     /// started (its reference and its largest step size `alpha_test`); the step is returned
     /// even when the filter rejects it (tentative, `acceptable = false`), `None` only when
@@ -114,8 +116,16 @@ pub(super) fn line_search(
     // A step that changes nothing (converged to round-off) is taken whole.
     let tiny = watchdog.is_none() && is_tiny(s, step.dw);
     let mut alpha = step.alpha_max;
-    if let Search::Backtrack { skip_first: true } = search {
-        alpha *= 0.5;
+    let mut correct = true;
+    if let Search::Backtrack {
+        restored,
+        skip_first,
+    } = search
+    {
+        correct = !restored;
+        if skip_first {
+            alpha *= 0.5;
+        }
     }
     let mut trials = 0;
     let mut g = vec![0.0; m];
@@ -154,7 +164,7 @@ pub(super) fn line_search(
                     ));
                 }
                 // One second-order correction at the first trial when θ grew.
-                if !soc_done && alpha == step.alpha_max && theta_t >= theta {
+                if correct && !soc_done && alpha == step.alpha_max && theta_t >= theta {
                     soc_done = true;
                     let soc = Correction {
                         c,

@@ -104,7 +104,10 @@ impl Watchdog {
         if tiny && self.start.is_some() {
             self.give_up(s, direction, c);
             let input = direction.input(theta_bounds);
-            let search = Search::Backtrack { skip_first: false };
+            let search = Search::Backtrack {
+                restored: true,
+                skip_first: false,
+            };
             return self.counted(line_search(s, kkt, &input, c, filter, search)?);
         }
         if !tiny && self.start.is_none() && self.shortened >= SHORTENED_TRIGGER {
@@ -126,7 +129,10 @@ impl Watchdog {
         }
         let Some(start) = &mut self.start else {
             let input = direction.input(theta_bounds);
-            let search = Search::Backtrack { skip_first: false };
+            let search = Search::Backtrack {
+                restored: false,
+                skip_first: false,
+            };
             return self.counted(line_search(s, kkt, &input, c, filter, search)?);
         };
         let search = Search::Watchdog {
@@ -147,9 +153,12 @@ impl Watchdog {
             _ => {
                 self.give_up(s, direction, c);
                 let input = direction.input(theta_bounds);
-                let search = Search::Backtrack { skip_first: true };
+                let search = Search::Backtrack {
+                    restored: true,
+                    skip_first: true,
+                };
                 let (alpha, more, trial) = line_search(s, kkt, &input, c, filter, search)?;
-                Ok((alpha, trials + more, trial))
+                self.counted((alpha, trials + more, trial))
             }
         }
     }
