@@ -116,6 +116,29 @@ fn fifty_box_conveyor_variants_agree_between_the_backends() {
     );
 }
 
+/// Solves seeded case `index` with the default backend: it meets the suite's criteria and
+/// certifies the motion of `duration` (s, to 1e-8) in at most `iterations`; returns its kind.
+fn certifies_within(index: usize, duration: f64, iterations: usize) -> avoidance_cases::Kind {
+    let suite = Suite::new();
+    let outcome = suite.run(suite.case(SEED, index));
+    assert!(outcome.violations.is_empty(), "{:?}", outcome.violations);
+    assert_eq!(
+        outcome.status,
+        toppath::collision::CollisionStatus::Certified
+    );
+    assert!(
+        (outcome.duration - duration).abs() < 1e-8,
+        "case {index}: T = {}",
+        outcome.duration
+    );
+    assert!(
+        outcome.iterations <= iterations,
+        "case {index}: {} iterations",
+        outcome.iterations
+    );
+    outcome.case.kind
+}
+
 /// Case 215 (two robots): the first round's optimum is degenerate (each Newton step there
 /// needs an inertia correction and grows to 1e-3 and back), so its last digits never settle
 /// to the tolerance; the native method spent 340 of its 398 iterations there (412 in all,
@@ -123,24 +146,12 @@ fn fifty_box_conveyor_variants_agree_between_the_backends() {
 /// iterate.rs): 249 now, the same motion.
 #[test]
 fn a_degenerate_optimum_stops_at_the_acceptable_level() {
-    let suite = Suite::new();
-    let outcome = suite.run(suite.case(SEED, 215));
+    let kind = certifies_within(215, 1.173828972, 300);
     assert_eq!(
-        outcome.case.kind,
+        kind,
         avoidance_cases::Kind::TwoRobots,
         "the case list changed"
     );
-    assert!(outcome.violations.is_empty(), "{:?}", outcome.violations);
-    assert_eq!(
-        outcome.status,
-        toppath::collision::CollisionStatus::Certified
-    );
-    assert!(
-        (outcome.duration - 1.173828972).abs() < 1e-8,
-        "{}",
-        outcome.duration
-    );
-    assert!(outcome.iterations <= 300, "{}", outcome.iterations);
 }
 
 /// Case 164: the fifth round's problem sends the native method into restoration phase after
@@ -151,17 +162,5 @@ fn a_degenerate_optimum_stops_at_the_acceptable_level() {
 /// 1180 -> 338 iterations, the same certified motion.
 #[test]
 fn repeated_restorations_hand_over_to_the_fallback() {
-    let suite = Suite::new();
-    let outcome = suite.run(suite.case(SEED, 164));
-    assert!(outcome.violations.is_empty(), "{:?}", outcome.violations);
-    assert_eq!(
-        outcome.status,
-        toppath::collision::CollisionStatus::Certified
-    );
-    assert!(
-        (outcome.duration - 1.482529526).abs() < 1e-8,
-        "{}",
-        outcome.duration
-    );
-    assert!(outcome.iterations <= 500, "{}", outcome.iterations);
+    certifies_within(164, 1.482529526, 500);
 }
