@@ -65,8 +65,13 @@ pub(super) enum Search {
     /// Ipopt's backtracking from the largest step, with its second-order correction; from
     /// the point where a watchdog procedure started, once it gave up (`restored`), without
     /// the correction (the factorisation is that of the point it left) and, when it failed
-    /// its trials, from half the largest step (`skip_first`).
-    Backtrack { restored: bool, skip_first: bool },
+    /// its trials, from half the largest step (`skip_first`). A `tiny` step ([`is_tiny`] of
+    /// the direction at the point) is taken whole.
+    Backtrack {
+        tiny: bool,
+        restored: bool,
+        skip_first: bool,
+    },
     /// A watchdog trial: the largest step only, judged against the point where the procedure
     /// started (its reference and its largest step size `alpha_test`); the step is returned
     /// even when the filter rejects it (tentative, `acceptable = false`), `None` only when
@@ -113,15 +118,16 @@ pub(super) fn line_search(
     } else {
         GAMMA_ALPHA * GAMMA_THETA
     };
-    // A step that changes nothing (converged to round-off) is taken whole.
-    let tiny = watchdog.is_none() && is_tiny(s, step.dw);
     let mut alpha = step.alpha_max;
-    let mut correct = true;
+    let (mut tiny, mut correct) = (false, true);
     if let Search::Backtrack {
+        tiny: whole,
         restored,
         skip_first,
     } = search
     {
+        // A step that changes nothing (converged to round-off) is taken whole.
+        tiny = whole;
         correct = !restored;
         if skip_first {
             alpha *= 0.5;

@@ -105,6 +105,7 @@ impl Watchdog {
             self.give_up(s, direction, c);
             let input = direction.input(theta_bounds);
             let search = Search::Backtrack {
+                tiny: is_tiny(s, &direction.step.dw),
                 restored: true,
                 skip_first: false,
             };
@@ -130,6 +131,7 @@ impl Watchdog {
         let Some(start) = &mut self.start else {
             let input = direction.input(theta_bounds);
             let search = Search::Backtrack {
+                tiny,
                 restored: false,
                 skip_first: false,
             };
@@ -154,6 +156,7 @@ impl Watchdog {
                 self.give_up(s, direction, c);
                 let input = direction.input(theta_bounds);
                 let search = Search::Backtrack {
+                    tiny: is_tiny(s, &direction.step.dw),
                     restored: true,
                     skip_first: true,
                 };
