@@ -47,8 +47,10 @@ impl<S: Scalar> PathPoint<S> {
     }
 }
 
-/// A geometric path in joint space, parametrised by `s ∈ [0, 1]`.
-pub trait GeometricPath<S: Scalar = f64> {
+/// A geometric path in joint space, parametrised by `s ∈ [0, 1]`. A path is shared between
+/// threads (`Sync`): [`crate::topp::check_trajectory`] measures a long motion in two halves at
+/// once.
+pub trait GeometricPath<S: Scalar = f64>: Sync {
     /// Number of joints `n`.
     fn dof(&self) -> usize;
 

@@ -147,6 +147,18 @@ impl Tracker {
             });
         }
     }
+
+    /// Takes `later`'s worst sample where it is worse than this one's.
+    fn absorb(&mut self, later: Tracker) {
+        if let Some(w) = later.0 {
+            if self
+                .0
+                .is_none_or(|mine| w.relative_excess > mine.relative_excess)
+            {
+                self.0 = Some(w);
+            }
+        }
+    }
 }
 
 /// The checker's sample times: every controller tick from 0 to `T` and `samples_per_interval`
@@ -189,8 +201,15 @@ fn check_samples(timing: &Timing, settings: &CheckSettings) -> Vec<(f64, bool)> 
     }
 }
 
+/// Samples at and above which [`check_trajectory`] measures the two halves of the motion on two
+/// threads: a sample costs about 3 µs (an RNEA pass and the path's evaluation, 7 joints), a
+/// scoped thread about 30 µs to start. box_conveyor's certified motion has 2057 samples.
+const TWO_THREADS_FROM: usize = 256;
+
 /// Samples the motion at every controller tick and at `samples_per_interval` points per grid
-/// interval, and measures every limit of `limits`.
+/// interval, and measures every limit of `limits`. A long motion is measured in two halves on
+/// two threads (this one and a scoped second one); the report is the one a single pass over the
+/// samples gives (the first of equally bad samples is kept).
 pub fn check_trajectory(
     model: &RobotModel,
     path: &dyn GeometricPath,
@@ -206,8 +225,6 @@ pub fn check_trajectory(
     }
     let times = check_samples(timing, settings);
     let tick_count = times.iter().filter(|(_, tick)| *tick).count();
-    let mut ticks = (tick_count <= MAX_KEPT_TICKS).then(|| Vec::with_capacity(tick_count));
-
     let frames: Vec<AttachedFrame> = limits
         .cartesian_speed
         .iter()
@@ -222,63 +239,44 @@ pub fn check_trajectory(
                 })
         })
         .collect::<Result<_, _>>()?;
-
-    let mut evaluator = MotionEvaluator::new(model, path);
-    let mut data = RobotData::new(model);
-    let mut torque = Tracker(None);
-    let mut velocity = Tracker(None);
-    let mut acceleration = Tracker(None);
-    let mut cartesian: Vec<Tracker> = frames.iter().map(|_| Tracker(None)).collect();
-    let mut js = JointState::at(timing.state_at(0.0), model.dof());
-    for &(t, tick) in &times {
-        evaluator.joint_state_into(timing.state_at(t), &mut js)?;
-        if let (true, Some(ticks)) = (tick, ticks.as_mut()) {
-            ticks.push(js.clone());
-        }
-        let (t, s) = (js.path.t, js.path.s);
-        for i in 0..model.dof() {
-            torque.offer(
-                LimitKind::Torque,
-                i,
-                js.tau[i],
-                (limits.torque_lower[i], limits.torque_upper[i]),
-                (t, s),
-            );
-            let v = limits.velocity[i];
-            velocity.offer(LimitKind::Velocity, i, js.qdot[i], (-v, v), (t, s));
-            if let Some((lo, hi)) = &limits.acceleration {
-                acceleration.offer(
-                    LimitKind::Acceleration,
-                    i,
-                    js.qddot[i],
-                    (lo[i], hi[i]),
-                    (t, s),
-                );
-            }
-        }
-        for (k, frame) in frames.iter().enumerate() {
-            let jac = frame_jacobian(model, &mut data, js.q.as_slice(), frame).map_err(|e| {
-                ToppError::Evaluation {
-                    s,
-                    reason: e.to_string(),
-                }
-            })?;
-            let v = (jac.fixed_rows::<3>(0) * &js.qdot).norm();
-            let max = limits.cartesian_speed[k].max_speed;
-            cartesian[k].offer(LimitKind::CartesianSpeed, k, v, (-max, max), (t, s));
-        }
-    }
+    let span = Span {
+        model,
+        path,
+        timing,
+        limits,
+        frames: &frames,
+        keep_ticks: tick_count <= MAX_KEPT_TICKS,
+    };
+    let worst = if times.len() < TWO_THREADS_FROM {
+        span.measure(&times)?
+    } else {
+        let (first, second) = times.split_at(times.len() / 2);
+        std::thread::scope(|scope| {
+            let later = std::thread::Builder::new()
+                .spawn_scoped(scope, || span.measure(second))
+                .ok();
+            let earlier = span.measure(first);
+            let later = match later {
+                Some(handle) => handle
+                    .join()
+                    .unwrap_or_else(|panic| std::panic::resume_unwind(panic)),
+                // No second thread to be had: the second half on this one.
+                None => span.measure(second),
+            };
+            Ok::<_, ToppError>(earlier?.followed_by(later?))
+        })?
+    };
     let some = |t: Tracker| t.0.expect("at least one sample is checked");
     Ok(CheckReport {
         samples: times.len(),
-        torque: some(torque),
-        velocity: some(velocity),
+        torque: some(worst.torque),
+        velocity: some(worst.velocity),
         acceleration: limits
             .acceleration
             .as_ref()
-            .map(|_| acceleration.0.expect("samples")),
-        cartesian_speed: cartesian.into_iter().map(some).collect(),
-        ticks: ticks.map(|states| {
+            .map(|_| worst.acceleration.0.expect("samples")),
+        cartesian_speed: worst.cartesian.into_iter().map(some).collect(),
+        ticks: worst.ticks.map(|states| {
             Arc::new(ControllerTicks {
                 rate_hz: settings.rate_hz,
                 states,
@@ -287,10 +285,152 @@ pub fn check_trajectory(
     })
 }
 
+/// What [`check_trajectory`] measures over a run of samples.
+struct Span<'a> {
+    model: &'a RobotModel,
+    path: &'a dyn GeometricPath,
+    timing: &'a Timing,
+    limits: &'a Limits,
+    frames: &'a [AttachedFrame],
+    /// The joint states at the controller ticks are kept.
+    keep_ticks: bool,
+}
+
+/// The worst sample of each limit over a run of samples, and the joint states at its ticks.
+struct Worst {
+    torque: Tracker,
+    velocity: Tracker,
+    acceleration: Tracker,
+    cartesian: Vec<Tracker>,
+    ticks: Option<Vec<JointState>>,
+}
+
+impl Worst {
+    /// The worst over this run followed by `later`'s: a later sample is kept only where it is
+    /// worse, as one pass over both runs keeps it.
+    fn followed_by(mut self, later: Worst) -> Worst {
+        self.torque.absorb(later.torque);
+        self.velocity.absorb(later.velocity);
+        self.acceleration.absorb(later.acceleration);
+        for (mine, theirs) in self.cartesian.iter_mut().zip(later.cartesian) {
+            mine.absorb(theirs);
+        }
+        if let (Some(ticks), Some(later)) = (self.ticks.as_mut(), later.ticks) {
+            ticks.extend(later);
+        }
+        self
+    }
+}
+
+impl Span<'_> {
+    /// Measures every limit at the samples `times` (time, controller tick or not).
+    fn measure(&self, times: &[(f64, bool)]) -> Result<Worst, ToppError> {
+        let (model, limits) = (self.model, self.limits);
+        let mut worst = Worst {
+            torque: Tracker(None),
+            velocity: Tracker(None),
+            acceleration: Tracker(None),
+            cartesian: self.frames.iter().map(|_| Tracker(None)).collect(),
+            ticks: self
+                .keep_ticks
+                .then(|| Vec::with_capacity(times.iter().filter(|(_, tick)| *tick).count())),
+        };
+        let mut evaluator = MotionEvaluator::new(model, self.path);
+        let mut data = RobotData::new(model);
+        let mut js = JointState::at(self.timing.state_at(0.0), model.dof());
+        for &(t, tick) in times {
+            evaluator.joint_state_into(self.timing.state_at(t), &mut js)?;
+            if let (true, Some(ticks)) = (tick, worst.ticks.as_mut()) {
+                ticks.push(js.clone());
+            }
+            let (t, s) = (js.path.t, js.path.s);
+            for i in 0..model.dof() {
+                worst.torque.offer(
+                    LimitKind::Torque,
+                    i,
+                    js.tau[i],
+                    (limits.torque_lower[i], limits.torque_upper[i]),
+                    (t, s),
+                );
+                let v = limits.velocity[i];
+                worst
+                    .velocity
+                    .offer(LimitKind::Velocity, i, js.qdot[i], (-v, v), (t, s));
+                if let Some((lo, hi)) = &limits.acceleration {
+                    worst.acceleration.offer(
+                        LimitKind::Acceleration,
+                        i,
+                        js.qddot[i],
+                        (lo[i], hi[i]),
+                        (t, s),
+                    );
+                }
+            }
+            for (k, frame) in self.frames.iter().enumerate() {
+                let jac =
+                    frame_jacobian(model, &mut data, js.q.as_slice(), frame).map_err(|e| {
+                        ToppError::Evaluation {
+                            s,
+                            reason: e.to_string(),
+                        }
+                    })?;
+                let v = (jac.fixed_rows::<3>(0) * &js.qdot).norm();
+                let max = limits.cartesian_speed[k].max_speed;
+                worst.cartesian[k].offer(LimitKind::CartesianSpeed, k, v, (-max, max), (t, s));
+            }
+        }
+        Ok(worst)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::topp::Grid;
+    use crate::experiments::box_conveyor;
+    use crate::topp::{CartesianSpeedLimit, Grid};
+
+    /// The check of a long motion (two halves on two threads) reports what one pass over all
+    /// its samples reports: the same worst samples (value, place) and the same controller-tick
+    /// states, with acceleration and frame-speed limits too.
+    #[test]
+    fn the_two_halves_report_what_one_pass_reports() {
+        let model = box_conveyor::robot().unwrap();
+        let path = box_conveyor::path();
+        let mut limits = box_conveyor::limits(&model);
+        let dof = model.dof();
+        limits.acceleration = Some((vec![-3.0; dof], vec![2.0; dof]));
+        let tip = model.tip_frame();
+        limits.cartesian_speed = vec![CartesianSpeedLimit {
+            frame: model.frame(tip).unwrap().name.clone(),
+            max_speed: 0.4,
+        }];
+        let grid = Grid::uniform(20).unwrap();
+        let b: Vec<f64> = (0..=20)
+            .map(|k| 0.4 + 0.3 * ((k as f64) * 0.9).sin())
+            .collect();
+        let timing = Timing::new(&grid, &b).unwrap();
+        let settings = CheckSettings::default();
+        let report = check_trajectory(&model, &path, &timing, &limits, &settings).unwrap();
+        let times = check_samples(&timing, &settings);
+        assert!(report.samples == times.len() && times.len() >= 2 * TWO_THREADS_FROM);
+        let span = Span {
+            model: &model,
+            path: &path,
+            timing: &timing,
+            limits: &limits,
+            frames: &[AttachedFrame::at(tip)],
+            keep_ticks: true,
+        };
+        let one_pass = span.measure(&times).unwrap();
+        assert_eq!(Some(report.torque), one_pass.torque.0);
+        assert_eq!(Some(report.velocity), one_pass.velocity.0);
+        assert_eq!(report.acceleration, one_pass.acceleration.0);
+        assert_eq!(
+            report.cartesian_speed,
+            vec![one_pass.cartesian[0].0.unwrap()]
+        );
+        assert_eq!(report.ticks.unwrap().states, one_pass.ticks.unwrap());
+    }
 
     /// The merge is the stable sort of the ticks followed by the interval samples (what the
     /// checker did before it merged), on grids whose node times are not round numbers.
