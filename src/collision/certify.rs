@@ -4,7 +4,7 @@
 use std::time::Instant;
 
 use crate::topp::{
-    check_times, check_trajectory, CheckReport, FreeSpaceProblem, FreeSpaceSolution, Timing,
+    check_times, check_trajectory, CheckReport, FreeSpaceMotion, FreeSpaceProblem, Timing,
 };
 
 use super::at_rest::AtRestSplit;
@@ -16,15 +16,26 @@ use super::scene::CollisionScene;
 use super::settings::CollisionSettings;
 use super::solution::{CollisionSolution, CollisionStatus, ConstrainedPoint, StartPause};
 
+/// The free-space step as Algorithm I takes it: the motion, and its limit check where the
+/// caller has one (a [`crate::topp::FreeSpaceSolution`]'s); without one, the motion is checked
+/// only where it becomes the answer.
+pub(crate) struct FreeStep<'a> {
+    pub motion: &'a FreeSpaceMotion,
+    pub check: Option<&'a CheckReport>,
+    /// When the collision solve began: before its own free-space step where it ran one (a
+    /// solution's `total_seconds` counts from here).
+    pub started: Instant,
+}
+
 /// What every ending of Algorithm I shares: the problem, the scene and its split, the
-/// free-space solution and the start.
+/// free-space step and the start.
 pub(crate) struct Certifier<'a> {
     pub problem: &'a FreeSpaceProblem<'a>,
     /// The full scene (pairs at rest included).
     pub scene: &'a CollisionScene,
     pub split: &'a AtRestSplit,
     pub settings: &'a CollisionSettings,
-    pub free: &'a FreeSpaceSolution,
+    pub free: &'a FreeStep<'a>,
     pub start_slowdown: f64,
     /// The start's wait at rest at `s = 0` (s).
     pub start_delay: f64,
@@ -74,9 +85,9 @@ impl Certifier<'_> {
             duration: timing.duration(),
             energy: problem.energy_of(&timing),
             timing,
-            free_space_duration: self.free.duration,
+            free_space_duration: self.free.motion.duration,
             iterations: outcome.iterations,
-            free_space_iterations: self.free.iterations,
+            free_space_iterations: self.free.motion.iterations,
             solve_seconds: outcome.solve_seconds,
             total_seconds: self.started.elapsed().as_secs_f64(),
             rounds: outcome.rounds,

@@ -30,7 +30,7 @@ use super::scene::CollisionScene;
 use super::settings::CollisionSettings;
 use super::solution::StartPause;
 use super::solution::StrategyReport;
-use super::solve::solve_collision_prepared;
+use super::solve::solve_collision_from_motion;
 use super::start::{capped_at, smallest_clear, PriorMotion, StartTiming};
 use super::tightening::{time_fraction, TIME_CLOCK_TRAVEL};
 use super::transcription::cumulative_time_weight;
@@ -79,12 +79,12 @@ pub(crate) fn coarse_start(
         problem.limits(),
         &coarse.free_space,
     )?;
-    let free = coarse_problem.solve()?;
+    let free = coarse_problem.solve_motion()?;
     if !free.status.is_success() {
         return Ok(None);
     }
     let solution =
-        solve_collision_prepared(solver, &coarse_problem, &free, scene, &coarse, monitor)?;
+        solve_collision_from_motion(solver, &coarse_problem, &free, scene, &coarse, monitor)?;
     let report = StrategyReport::of(
         format!("coarse solve on {intervals} intervals"),
         false,

@@ -74,6 +74,7 @@ pub use settings::{CollisionBackend, CollisionSettings, CollisionStart};
 pub use solution::{
     CollisionSolution, CollisionStatus, ConstrainedPoint, RoundReport, StartPause, StrategyReport,
 };
+pub(crate) use solve::solve_collision_from_motion;
 pub use solve::{
     solve_collision, solve_collision_prepared, solve_collision_warm, solve_collision_with,
     WarmStart,

@@ -82,7 +82,10 @@ pub struct CollisionSolution {
     pub free_space_iterations: usize,
     /// Wall time of the collision solves of every start tried (s).
     pub solve_seconds: f64,
-    /// Wall time of everything (s).
+    /// Wall time of the whole solve from the call on (s): with [`super::solve_collision`] and
+    /// [`super::solve_collision_with`] the problem's preparation and free-space step included,
+    /// with a prepared problem ([`super::solve_collision_prepared`]) everything after it (the
+    /// free-space solution's own time is its `total_seconds`).
     pub total_seconds: f64,
     /// Per round, from the start of the returned motion.
     pub rounds: Vec<RoundReport>,

@@ -1,7 +1,8 @@
 //! Algorithm I, as the list of its steps. Each step lives in its own file:
 //!
 //! 1. the free-space solution of problem (5) on the collision grid, taken from the caller
-//!    ([`crate::topp::FreeSpaceProblem`], built once per robot);
+//!    ([`crate::topp::FreeSpaceProblem`], built once per robot), or its motion alone, whose limit
+//!    check then runs only where it becomes the answer;
 //! 2. the pairs whose obstacle is at rest, decided once before any NLP ([`super::at_rest`]),
 //!    and the moving obstacles that every motion meets at its start or end
 //!    ([`super::unavoidable`]);
@@ -18,10 +19,13 @@ use std::time::Instant;
 use crate::nlp::{NamedMultipliers, NlpSolver, NoMonitor, SolveMonitor};
 use crate::path::GeometricPath;
 use crate::robot::RobotModel;
-use crate::topp::{check_times, FreeSpaceProblem, FreeSpaceSolution, Limits, Timing};
+use crate::topp::{
+    check_times, check_trajectory, FreeSpaceMotion, FreeSpaceProblem, FreeSpaceSolution, Limits,
+    Timing,
+};
 
 use super::at_rest::{split_at_rest, AtRestSplit};
-use super::certify::Certifier;
+use super::certify::{Certifier, FreeStep};
 use super::coarse::{coarse_start, prior_start, PriorStart};
 use super::error::CollisionError;
 use super::intervals::CriticalRanges;
@@ -60,8 +64,9 @@ pub fn solve_collision(
 }
 
 /// Algorithm I with any NLP solver: builds the discretised problem of `settings.free_space`
-/// once, solves its free-space step with `settings.free_space.backend`, then
-/// [`solve_collision_prepared`].
+/// once, solves its free-space step with `settings.free_space.backend`, then Algorithm I as
+/// [`solve_collision_prepared`] does, from the free-space motion alone: its limit check runs
+/// only where it becomes the answer (no check for a motion that is not handed out).
 ///
 /// # Errors
 /// Invalid settings or scene ([`CollisionError::InvalidSetting`]), infeasible limits
@@ -76,12 +81,19 @@ pub fn solve_collision_with(
     settings: &CollisionSettings,
     monitor: &mut dyn SolveMonitor,
 ) -> Result<CollisionSolution, CollisionError> {
+    let started = Instant::now();
     settings.validate()?;
     scene.check_for(model)?;
     check_work(scene, model, settings)?;
     let problem = FreeSpaceProblem::new(model, path, limits, &settings.free_space)?;
-    let free = problem.solve()?;
+    // The motion alone: it is checked only where it becomes the answer.
+    let free = problem.solve_motion()?;
     check_free_space(&problem, &free)?;
+    let free = FreeStep {
+        motion: &free,
+        check: None,
+        started,
+    };
     algorithm_one(solver, &problem, &free, scene, settings, None, monitor)
 }
 
@@ -99,8 +111,36 @@ pub fn solve_collision_prepared(
     settings: &CollisionSettings,
     monitor: &mut dyn SolveMonitor,
 ) -> Result<CollisionSolution, CollisionError> {
+    let motion = free.motion();
+    check_inputs(problem, &motion, scene, settings)?;
+    let free = FreeStep {
+        motion: &motion,
+        check: Some(&free.check),
+        started: Instant::now(),
+    };
+    algorithm_one(solver, problem, &free, scene, settings, None, monitor)
+}
+
+/// [`solve_collision_prepared`] from the motion of the free-space step alone (checked only
+/// where it becomes the answer).
+///
+/// # Errors
+/// As [`solve_collision_prepared`].
+pub(crate) fn solve_collision_from_motion(
+    solver: &dyn NlpSolver,
+    problem: &FreeSpaceProblem,
+    free: &FreeSpaceMotion,
+    scene: &CollisionScene,
+    settings: &CollisionSettings,
+    monitor: &mut dyn SolveMonitor,
+) -> Result<CollisionSolution, CollisionError> {
     check_inputs(problem, free, scene, settings)?;
-    algorithm_one(solver, problem, free, scene, settings, None, monitor)
+    let free = FreeStep {
+        motion: free,
+        check: None,
+        started: Instant::now(),
+    };
+    algorithm_one(solver, problem, &free, scene, settings, None, monitor)
 }
 
 /// Algorithm I on a prepared problem whose rounds start first from `warm`, a motion of the same
@@ -123,8 +163,14 @@ pub fn solve_collision_warm(
     warm: WarmStart,
     monitor: &mut dyn SolveMonitor,
 ) -> Result<CollisionSolution, CollisionError> {
-    check_inputs(problem, free, scene, settings)?;
-    algorithm_one(solver, problem, free, scene, settings, Some(warm), monitor)
+    let motion = free.motion();
+    check_inputs(problem, &motion, scene, settings)?;
+    let free = FreeStep {
+        motion: &motion,
+        check: Some(&free.check),
+        started: Instant::now(),
+    };
+    algorithm_one(solver, problem, &free, scene, settings, Some(warm), monitor)
 }
 
 /// What [`solve_collision_warm`] starts from: a motion known before the solve, and what its own
@@ -149,13 +195,13 @@ pub struct WarmStart<'w> {
 fn algorithm_one(
     solver: &dyn NlpSolver,
     problem: &FreeSpaceProblem,
-    free: &FreeSpaceSolution,
+    free: &FreeStep,
     scene: &CollisionScene,
     settings: &CollisionSettings,
     warm: Option<WarmStart>,
     monitor: &mut dyn SolveMonitor,
 ) -> Result<CollisionSolution, CollisionError> {
-    let started = Instant::now();
+    let started = free.started;
     // Step 2: pairs whose obstacle is at rest, decided on a fine grid in s, once; they never
     // enter the NLP.
     let split = split_at_rest(problem, scene, settings)?;
@@ -167,18 +213,18 @@ fn algorithm_one(
              eps",
             p.name, c.min_distance, c.s, p.eps
         );
-        return Ok(cannot_be_avoided(free, message, started));
+        return cannot_be_avoided(problem, free, settings, message, started);
     }
     let moving = &split.moving_scene;
     // Step 2b: a moving obstacle that every motion meets at its start or its end.
-    if let Some(proof) = unavoidable_moving_pair(problem, moving, settings, free.duration)? {
+    if let Some(proof) = unavoidable_moving_pair(problem, moving, settings, free.motion.duration)? {
         let i = split.moving[proof.pair];
         let p = &scene.pairs()[i];
         let message = format!(
             "pair {} cannot be avoided: {}; change the path, the obstacle or eps",
             p.name, proof.reason
         );
-        return Ok(cannot_be_avoided(free, message, started));
+        return cannot_be_avoided(problem, free, settings, message, started);
     }
     let certifier = |start: &StartTiming, intervals: Vec<CriticalRanges>| Certifier {
         problem,
@@ -194,9 +240,10 @@ fn algorithm_one(
     };
     // Step 3: the free-space motion's clearances, measured once (the answer when they hold;
     // where they fail, the place of the pause family's start).
-    let free_start = StartTiming::free_space(&free.timing);
-    let times = check_times(&free.timing, &settings.free_space.check);
-    let free_scan = LazyScan::new(problem.model(), problem.path(), &free.timing, moving, times);
+    let timing = &free.motion.timing;
+    let free_start = StartTiming::free_space(timing);
+    let times = check_times(timing, &settings.free_space.check);
+    let free_scan = LazyScan::new(problem.model(), problem.path(), timing, moving, times);
     let free_certifier = certifier(&free_start, unsearched(moving));
     if let Some(answer) = free_space_answer(&free_certifier, &split, &free_scan)? {
         return Ok(answer);
@@ -239,7 +286,7 @@ fn algorithm_one(
         }),
         None => coarse_start(solver, problem, (scene, moving), settings, monitor)?,
     };
-    solve_from_starts(
+    let mut solution = solve_from_starts(
         solver,
         problem,
         moving,
@@ -252,18 +299,21 @@ fn algorithm_one(
                     "the moving obstacles cannot be avoided: {proof}; change the path, the \
                      obstacles or eps"
                 );
-                cannot_be_avoided(free, message, started)
+                cannot_be_avoided(problem, free, settings, message, started)
             },
         },
         monitor,
-    )
+    )?;
+    // The later families' start searches run after a certified answer: all of it counts.
+    solution.total_seconds = started.elapsed().as_secs_f64();
+    Ok(solution)
 }
 
 /// The checks of a prepared solve, once: settings, scene against the robot, the problem built
 /// with these settings, a solved free-space step, and the work estimate.
 fn check_inputs(
     problem: &FreeSpaceProblem,
-    free: &FreeSpaceSolution,
+    free: &FreeSpaceMotion,
     scene: &CollisionScene,
     settings: &CollisionSettings,
 ) -> Result<(), CollisionError> {
@@ -287,7 +337,7 @@ fn check_inputs(
 /// `free` is a solution of `problem`.
 fn check_free_space(
     problem: &FreeSpaceProblem,
-    free: &FreeSpaceSolution,
+    free: &FreeSpaceMotion,
 ) -> Result<(), CollisionError> {
     if !free.status.is_success() || free.timing.b.len() != problem.grid().nodes().len() {
         return Err(CollisionError::FreeSpaceNotSolved {
@@ -340,7 +390,7 @@ fn free_space_answer(
     let outcome = RoundsOutcome {
         status: CollisionStatus::Certified,
         message: String::new(),
-        timing: free.timing.clone(),
+        timing: free.motion.timing.clone(),
         scan: Some(moving_scan.get()?.clone()),
         iterations: 0,
         solve_seconds: 0.0,
@@ -348,7 +398,7 @@ fn free_space_answer(
         constrained: Vec::new(),
         multipliers: None,
     };
-    let candidate = certifier.certify(outcome, Some(&free.check))?;
+    let candidate = certifier.certify(outcome, free.check)?;
     let clear = candidate
         .clearances
         .iter()
@@ -356,13 +406,30 @@ fn free_space_answer(
     Ok((all_at_rest || (clear && candidate.is_certified())).then_some(candidate))
 }
 
-/// The answer with a proof (`message`) that no motion avoids an obstacle.
+/// The answer with a proof (`message`) that no motion avoids an obstacle: the free-space motion
+/// with its limit check.
+///
+/// # Errors
+/// As [`check_trajectory`].
 fn cannot_be_avoided(
-    free: &FreeSpaceSolution,
+    problem: &FreeSpaceProblem,
+    free: &FreeStep,
+    settings: &CollisionSettings,
     message: String,
     started: Instant,
-) -> CollisionSolution {
-    CollisionSolution {
+) -> Result<CollisionSolution, CollisionError> {
+    let check = match free.check {
+        Some(check) => check.clone(),
+        None => check_trajectory(
+            problem.model(),
+            problem.path(),
+            &free.motion.timing,
+            problem.limits(),
+            &settings.free_space.check,
+        )?,
+    };
+    let free = free.motion;
+    Ok(CollisionSolution {
         status: CollisionStatus::CannotBeAvoided,
         message,
         duration: f64::NAN,
@@ -375,7 +442,7 @@ fn cannot_be_avoided(
         total_seconds: started.elapsed().as_secs_f64(),
         rounds: Vec::new(),
         clearances: Vec::new(),
-        check: free.check.clone(),
+        check,
         start_slowdown: f64::NAN,
         start_delay: 0.0,
         start_pause: None,
@@ -383,5 +450,5 @@ fn cannot_be_avoided(
         intervals: Vec::new(),
         constrained: Vec::new(),
         multipliers: None,
-    }
+    })
 }

@@ -28,7 +28,7 @@ pub(crate) struct Answers<'c, 'a> {
     /// The certifier of the rounds from a start, with its collision intervals.
     pub certifier: &'c dyn Fn(&StartTiming, Vec<CriticalRanges>) -> Certifier<'a>,
     /// The `CannotBeAvoided` answer with a proof (a sentence).
-    pub blocked: &'c dyn Fn(String) -> CollisionSolution,
+    pub blocked: &'c dyn Fn(String) -> Result<CollisionSolution, CollisionError>,
 }
 
 /// Solves from the motion known before the rounds first (`prior`: a given motion, or the
@@ -113,7 +113,7 @@ pub(crate) fn solve_from_starts<'a>(
         // No family clears: a proof that none can, or a slow timing for the solver to try.
         let horizon = BARRIER_HORIZON * free.duration();
         if let Some(proof) = blocking_barrier(problem, moving, settings, horizon)? {
-            return Ok((answers.blocked)(proof));
+            return (answers.blocked)(proof);
         }
         let slowed =
             StartFamily::Slowed.start(problem, moving, free_scan, settings, f64::INFINITY)?;

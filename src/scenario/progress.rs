@@ -5,7 +5,7 @@ use crate::collision::{
     CollisionScene, CollisionSolution, CollisionStatus, CriticalRanges, PairSpec,
 };
 use crate::nlp::IterationRecord;
-use crate::topp::FreeSpaceSolution;
+use crate::topp::{FreeSpaceMotion, FreeSpaceSolution};
 
 use super::result::RobotResult;
 
@@ -64,6 +64,15 @@ pub enum ProgressEvent {
         /// Ipopt's iteration record.
         record: IterationRecord,
     },
+}
+
+/// One line on a free-space motion that Algorithm I starts from: its limits are checked with
+/// the answer, where it is the answer.
+pub(super) fn free_space_motion_summary(free: &FreeSpaceMotion) -> String {
+    format!(
+        "T = {:.4} s, {} iterations, {:?}",
+        free.duration, free.iterations, free.status
+    )
 }
 
 pub(super) fn free_space_summary(free: &FreeSpaceSolution) -> String {

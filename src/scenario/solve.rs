@@ -1,19 +1,24 @@
 //! Solving a scenario, one way per robot in priority order: the prepared problem (built once,
 //! [`FreeSpaceProblem`]), its free-space solve (once), then the answer: the free-space motion
-//! for a robot without pairs, Algorithm I ([`solve_collision_prepared`]) for the others.
+//! for a robot without pairs (checked), Algorithm I for the others (from the free-space motion,
+//! which it checks only where it is the answer; see `crate::collision::solve_collision_prepared`).
 
 use std::sync::Arc;
 use std::time::Instant;
 
 use super::error::ScenarioError;
-use super::progress::{certification_summary, collision_solve_summary, free_space_summary};
+use super::progress::{
+    certification_summary, collision_solve_summary, free_space_motion_summary, free_space_summary,
+};
 use super::progress::{Phase, ProgressEvent};
 use super::resolve::ObstacleSource;
 use super::result::{RobotResult, RobotStatus, ScenarioResult};
 use super::Scenario;
-use crate::collision::{solve_collision_prepared, CollisionScene, CollisionStatus};
+use crate::collision::{solve_collision_from_motion, CollisionScene, CollisionStatus};
 use crate::nlp::{Control, IterationRecord};
-use crate::topp::{FreeSpaceProblem, FreeSpaceSolution, Timing};
+use crate::topp::{
+    CheckReport, FreeSpaceMotion, FreeSpaceProblem, FreeSpaceSolution, Timing, ToppError,
+};
 
 type R<T> = Result<T, ScenarioError>;
 
@@ -55,23 +60,51 @@ impl Scenario {
             .collect()
     }
 
-    /// The free-space solve of robot `r`'s `problem`, between its progress events.
+    /// The free-space solve of robot `r`'s `problem` (its motion checked), between its progress
+    /// events.
     pub(super) fn free_space_phase(
         &self,
         r: usize,
         problem: &FreeSpaceProblem,
         progress: &mut dyn FnMut(&ProgressEvent),
     ) -> R<FreeSpaceSolution> {
+        self.free_space_events(r, progress, || problem.solve(), free_space_summary)
+    }
+
+    /// The free-space solve of robot `r`'s `problem` as Algorithm I starts from it (the motion
+    /// alone), between its progress events.
+    fn free_space_motion_phase(
+        &self,
+        r: usize,
+        problem: &FreeSpaceProblem,
+        progress: &mut dyn FnMut(&ProgressEvent),
+    ) -> R<FreeSpaceMotion> {
+        self.free_space_events(
+            r,
+            progress,
+            || problem.solve_motion(),
+            free_space_motion_summary,
+        )
+    }
+
+    /// `solve` between robot `r`'s free-space progress events, with the `summary` of its result.
+    fn free_space_events<T>(
+        &self,
+        r: usize,
+        progress: &mut dyn FnMut(&ProgressEvent),
+        solve: impl FnOnce() -> Result<T, ToppError>,
+        summary: fn(&T) -> String,
+    ) -> R<T> {
         let robot = &self.robots[r].name;
         progress(&ProgressEvent::Started {
             robot: robot.clone(),
             phase: Phase::FreeSpace,
         });
-        let free = problem.solve().map_err(|e| self.topp_error(r, e))?;
+        let free = solve().map_err(|e| self.topp_error(r, e))?;
         progress(&ProgressEvent::Finished {
             robot: robot.clone(),
             phase: Phase::FreeSpace,
-            summary: free_space_summary(&free),
+            summary: summary(&free),
         });
         Ok(free)
     }
@@ -121,18 +154,22 @@ impl Scenario {
         progress: &mut dyn FnMut(&ProgressEvent),
     ) -> R<RobotResult> {
         let started = Instant::now();
-        let free = self.free_space_phase(r, problem, progress)?;
         let mut result = if let Some(message) = self.blocked(r, timings) {
+            let free = self.free_space_phase(r, problem, progress)?;
             let scene = CollisionScene::new(self.robots[r].bodies.clone(), Vec::new(), Vec::new())
                 .map_err(|e| self.collision_error(r, e))?;
-            self.free_space_result(r, problem, &free, scene, RobotStatus::Skipped, message)
+            let (motion, check) = (free.motion(), free.check);
+            let status = (RobotStatus::Skipped, message);
+            self.free_space_result((r, problem), (&motion, check), scene, status)
         } else {
             let scene = self.scene_for(r, timings)?;
             if scene.pairs().is_empty() {
+                let free = self.free_space_phase(r, problem, progress)?;
                 self.certification_phase(r, progress, |s| {
                     s.free_space_answer(r, problem, &free, scene)
                 })
             } else {
+                let free = self.free_space_motion_phase(r, problem, progress)?;
                 self.collision_phase(r, problem, &free, scene, progress)?
             }
         };
@@ -162,15 +199,14 @@ impl Scenario {
         })
     }
 
-    /// The result of robot `r` with the free-space motion, before anything else is known.
+    /// The result of robot `r` with the free-space motion, before anything else is known, with
+    /// the limit check `check` of the motion it reports.
     fn free_space_result(
         &self,
-        r: usize,
-        problem: &FreeSpaceProblem,
-        free: &FreeSpaceSolution,
+        (r, problem): (usize, &FreeSpaceProblem),
+        (free, check): (&FreeSpaceMotion, CheckReport),
         scene: CollisionScene,
-        status: RobotStatus,
-        message: String,
+        (status, message): (RobotStatus, String),
     ) -> RobotResult {
         let robot = &self.robots[r];
         RobotResult {
@@ -190,7 +226,7 @@ impl Scenario {
             start_delay: free.timing.start_delay(),
             clearances: Vec::new(),
             limits: problem.limits().clone(),
-            check: free.check.clone(),
+            check,
             timing: free.timing.clone(),
             free_space_timing: free.timing.clone(),
             model: robot.model.clone(),
@@ -223,7 +259,9 @@ impl Scenario {
                 format!("{} ended with {:?}", free.backend, free.status),
             )
         };
-        let mut result = self.free_space_result(r, problem, free, scene, status, message);
+        let (motion, check) = (free.motion(), free.check.clone());
+        let mut result =
+            self.free_space_result((r, problem), (&motion, check), scene, (status, message));
         result.duration = free.duration;
         result.energy = problem.energy_of(&free.timing);
         result.iterations = free.iterations;
@@ -251,12 +289,12 @@ impl Scenario {
         result
     }
 
-    /// Algorithm I for robot `r` on its prepared `problem` and free-space solution.
+    /// Algorithm I for robot `r` on its prepared `problem` and free-space motion.
     fn collision_phase(
         &self,
         r: usize,
         problem: &FreeSpaceProblem,
-        free: &FreeSpaceSolution,
+        free: &FreeSpaceMotion,
         scene: CollisionScene,
         progress: &mut dyn FnMut(&ProgressEvent),
     ) -> R<RobotResult> {
@@ -282,7 +320,7 @@ impl Scenario {
             });
             Control::Continue
         };
-        let solution = solve_collision_prepared(
+        let solution = solve_collision_from_motion(
             solver.as_ref(),
             problem,
             free,
@@ -303,8 +341,9 @@ impl Scenario {
             CollisionStatus::SolverFailed(s) => RobotStatus::SolverFailed(s),
         };
         Ok(self.certification_phase(r, progress, |s| {
+            let status = (status, solution.message.clone());
             let mut result =
-                s.free_space_result(r, problem, free, scene, status, solution.message.clone());
+                s.free_space_result((r, problem), (free, solution.check), scene, status);
             result.collision_problem = true;
             result.duration = solution.duration;
             result.energy = solution.energy;
@@ -314,7 +353,6 @@ impl Scenario {
             result.strategies = solution.strategies;
             result.start_delay = solution.timing.start_delay();
             result.clearances = solution.clearances;
-            result.check = solution.check;
             result.timing = solution.timing;
             result
         }))

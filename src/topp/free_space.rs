@@ -2,8 +2,9 @@
 //! ([`FreeSpaceBackend`]), the NLP path (Ipopt or any [`NlpSolver`]) and the Ipopt warm start.
 //!
 //! Every backend starts from the same [`FreeSpaceProblem`] (sampling, lowering and the
-//! admissibility checks, done once) and ends in [`FreeSpaceSolution::from_node_values`] (timing,
-//! midpoint torques, the independent check).
+//! admissibility checks, done once) and ends in its node values, which
+//! [`FreeSpaceSolution::from_node_values`] makes the solution (timing, midpoint torques, the
+//! independent check) or, for Algorithm I, `FreeSpaceMotion::from_node_values` the motion alone.
 
 use std::time::Instant;
 
@@ -12,12 +13,12 @@ use super::feasibility::start_profile;
 use super::limits::Limits;
 use super::problem::FreeSpaceProblem;
 use super::reachability::{
-    greedy_profile, reachability_profile, reachability_solution, solve_by_reachability,
+    greedy_profile, reachability_node_values, reachability_profile, solve_by_reachability,
     GreedyOptimality,
 };
 use super::settings::{FreeSpaceBackend, FreeSpaceSettings};
 use super::socp::solve_by_socp;
-use super::solution::{BackendOutcome, FreeSpaceSolution};
+use super::solution::{BackendOutcome, FreeSpaceMotion, FreeSpaceSolution, NodeValues};
 use super::transcription::{build_free_space_nlp, FreeSpaceNlp};
 use crate::nlp::{NlpSolution, NlpSolver, NoMonitor, SolveMonitor, StartPoint};
 use crate::path::GeometricPath;
@@ -75,10 +76,24 @@ impl FreeSpaceProblem<'_> {
     /// motion (found by the reachability analysis before any solve), [`ToppError::Solver`] when
     /// the solver cannot run, [`ToppError::NotSolved`] when it ends without a checkable motion.
     pub fn solve(&self) -> Result<FreeSpaceSolution, ToppError> {
+        FreeSpaceSolution::from_node_values(self, self.node_values()?)
+    }
+
+    /// As [`FreeSpaceProblem::solve`], the motion alone: Algorithm I checks the motion it
+    /// returns, and this one only where it is the answer.
+    ///
+    /// # Errors
+    /// As [`FreeSpaceProblem::solve`].
+    pub(crate) fn solve_motion(&self) -> Result<FreeSpaceMotion, ToppError> {
+        FreeSpaceMotion::from_node_values(self, self.node_values()?)
+    }
+
+    /// The node values of the backend of the settings.
+    fn node_values(&self) -> Result<NodeValues, ToppError> {
         match &self.settings().backend {
             FreeSpaceBackend::Ipopt(options) => {
                 let solver = IpoptSolver::new(options.clone())?;
-                self.solve_with(&solver, &mut NoMonitor)
+                self.node_values_with(&solver, &mut NoMonitor)
             }
             FreeSpaceBackend::Clarabel(options) => solve_by_socp(self, options),
             FreeSpaceBackend::Reachability => solve_by_reachability(self),
@@ -86,10 +101,10 @@ impl FreeSpaceProblem<'_> {
                 // Decided on the profile, before its check: Ipopt's solution is checked instead.
                 let (profile, started) = greedy_profile(self)?;
                 if profile.optimality == GreedyOptimality::Certified {
-                    return reachability_solution(self, profile, started);
+                    return Ok(reachability_node_values(profile, started));
                 }
                 let solver = IpoptSolver::new(options.clone())?;
-                self.solve_with(&solver, &mut NoMonitor)
+                self.node_values_with(&solver, &mut NoMonitor)
             }
         }
     }
@@ -107,6 +122,15 @@ impl FreeSpaceProblem<'_> {
         solver: &dyn NlpSolver,
         monitor: &mut dyn SolveMonitor,
     ) -> Result<FreeSpaceSolution, ToppError> {
+        FreeSpaceSolution::from_node_values(self, self.node_values_with(solver, monitor)?)
+    }
+
+    /// The node values of [`FreeSpaceProblem::solve_with`].
+    fn node_values_with(
+        &self,
+        solver: &dyn NlpSolver,
+        monitor: &mut dyn SolveMonitor,
+    ) -> Result<NodeValues, ToppError> {
         let started = Instant::now();
         let (grid, lowered) = (self.grid(), self.lowered());
         let (start_speed, end_speed) = (self.start_speed(), self.end_speed());
@@ -115,7 +139,11 @@ impl FreeSpaceProblem<'_> {
         let problem = build_free_space_nlp(grid, lowered, start_speed, end_speed, &b_start)?;
         let solution = solver.solve_monitored(&problem.nlp, &StartPoint::default(), monitor)?;
         let (b, outcome) = node_values(solver, &problem, solution);
-        FreeSpaceSolution::from_node_values(self, &b, outcome, started)
+        Ok(NodeValues {
+            b,
+            outcome,
+            started,
+        })
     }
 }
 
@@ -176,7 +204,14 @@ pub fn solve_free_space_warm(
     };
     let solution = solver.solve_monitored(&nlp.nlp, &start, &mut NoMonitor)?;
     let (b, outcome) = node_values(&solver, &nlp, solution);
-    FreeSpaceSolution::from_node_values(&problem, &b, outcome, started)
+    FreeSpaceSolution::from_node_values(
+        &problem,
+        NodeValues {
+            b,
+            outcome,
+            started,
+        },
+    )
 }
 
 /// The node values `b` of an NLP solution of problem (5) and what the solver reports.

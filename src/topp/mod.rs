@@ -64,6 +64,7 @@ pub use samples::{PathSamples, PointSample};
 pub use sampling::sample_path;
 pub use settings::{FreeSpaceBackend, FreeSpaceSettings, GridSpec};
 pub use socp::build_free_space_socp;
+pub(crate) use solution::FreeSpaceMotion;
 pub use solution::FreeSpaceSolution;
 pub use trajectory::{
     controller_times, write_csv, write_csv_states, CsvWriteError, JointState, MotionEvaluator,

@@ -73,7 +73,7 @@ use super::error::ToppError;
 use super::grid::Grid;
 use super::problem::FreeSpaceProblem;
 use super::rows::LoweredLimits;
-use super::solution::{BackendOutcome, FreeSpaceSolution};
+use super::solution::{BackendOutcome, NodeValues};
 use crate::nlp::{Multipliers, SolveStatus, SolveTiming};
 
 /// Relative tolerance of the geometric tests (a vertex within it of a half-plane is inside).
@@ -387,11 +387,9 @@ pub fn reachability_profile(
 /// certified (see the module documentation), `iterations = 0` (two passes, not an iterative
 /// method), `solve_timing` holding the time of the two passes (as `backend_seconds`; there are no
 /// callbacks) and empty `multipliers`.
-pub(crate) fn solve_by_reachability(
-    problem: &FreeSpaceProblem,
-) -> Result<FreeSpaceSolution, ToppError> {
+pub(crate) fn solve_by_reachability(problem: &FreeSpaceProblem) -> Result<NodeValues, ToppError> {
     let (profile, started) = greedy_profile(problem)?;
-    reachability_solution(problem, profile, started)
+    Ok(reachability_node_values(profile, started))
 }
 
 /// The reachability profile of `problem` ([`reachability_profile`]) and when its passes started.
@@ -408,13 +406,12 @@ pub(crate) fn greedy_profile(
     Ok((profile, started))
 }
 
-/// The solution of `problem` by its reachability `profile`, whose passes began at `started`
-/// (as [`solve_by_reachability`] describes it; the independent check runs here).
-pub(crate) fn reachability_solution(
-    problem: &FreeSpaceProblem,
+/// The node values of a reachability `profile`, whose passes began at `started`, as
+/// [`solve_by_reachability`] describes them.
+pub(crate) fn reachability_node_values(
     profile: ReachabilityProfile,
     started: Instant,
-) -> Result<FreeSpaceSolution, ToppError> {
+) -> NodeValues {
     let seconds = started.elapsed().as_secs_f64();
     let status = match profile.optimality {
         GreedyOptimality::Certified => SolveStatus::Optimal,
@@ -431,7 +428,11 @@ pub(crate) fn reachability_solution(
         },
         multipliers: Multipliers::default(),
     };
-    FreeSpaceSolution::from_node_values(problem, &profile.b, outcome, started)
+    NodeValues {
+        b: profile.b,
+        outcome,
+        started,
+    }
 }
 
 #[cfg(test)]

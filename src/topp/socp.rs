@@ -26,7 +26,7 @@ use super::grid::Grid;
 use super::problem::FreeSpaceProblem;
 use super::reachability::reachability_profile;
 use super::rows::LoweredLimits;
-use super::solution::{BackendOutcome, FreeSpaceSolution};
+use super::solution::{BackendOutcome, NodeValues};
 use crate::nlp::{Multipliers, SolveStatus, SolveTiming};
 use crate::solvers::clarabel::{solve_conic, ClarabelOptions, Cone, ConicProblem, ConicSolution};
 
@@ -234,7 +234,7 @@ pub fn build_free_space_socp(
 pub(crate) fn solve_by_socp(
     problem: &FreeSpaceProblem,
     options: &ClarabelOptions,
-) -> Result<FreeSpaceSolution, ToppError> {
+) -> Result<NodeValues, ToppError> {
     let started = Instant::now();
     let (grid, lowered) = (problem.grid(), problem.lowered());
     let (start_speed, end_speed) = (problem.start_speed(), problem.end_speed());
@@ -266,5 +266,9 @@ pub(crate) fn solve_by_socp(
         },
         multipliers: Multipliers::default(),
     };
-    FreeSpaceSolution::from_node_values(problem, &b, outcome, started)
+    Ok(NodeValues {
+        b,
+        outcome,
+        started,
+    })
 }

@@ -44,6 +44,18 @@ impl FreeSpaceSolution {
     pub fn is_certified(&self) -> bool {
         self.status.is_success() && self.check.holds(self.tolerance)
     }
+
+    /// The motion of the solution (without its torques and check).
+    pub(crate) fn motion(&self) -> FreeSpaceMotion {
+        FreeSpaceMotion {
+            status: self.status,
+            backend: self.backend,
+            duration: self.duration,
+            timing: self.timing.clone(),
+            iterations: self.iterations,
+            solve_timing: self.solve_timing,
+        }
+    }
 }
 
 /// What a backend reports besides the node values `b`.
@@ -60,41 +72,100 @@ pub(crate) struct BackendOutcome {
 /// [`ToppError::NotSolved`] instead of being sampled at the controller rate.
 const FAILED_SAMPLE_BUDGET: f64 = 1e6;
 
-impl FreeSpaceSolution {
-    /// The timing of the node values `b` of `problem`'s grid, the midpoint torques and the
-    /// independent check, as a solution; `started` is when the backend started.
+/// What a backend found for problem (5): the node values `b` on the problem's grid, what it
+/// reports besides, and when it started. [`FreeSpaceSolution::from_node_values`] makes the
+/// solution of it (checked), [`FreeSpaceMotion::from_node_values`] only the motion.
+pub(crate) struct NodeValues {
+    pub b: Vec<f64>,
+    pub outcome: BackendOutcome,
+    pub started: Instant,
+}
+
+/// The motion of problem (5) as Algorithm I starts from it: the timing and how it was solved,
+/// without the midpoint torques and the independent check. The collision solve checks the
+/// motion it returns, which is this one only where it already keeps every clearance; checking
+/// it beforehand is work the answer does not need (box_conveyor: about 1 ms of the certified
+/// pipeline's 15 to 23 ms, BENCHMARKS.md §22).
+#[derive(Debug, Clone)]
+pub(crate) struct FreeSpaceMotion {
+    pub status: SolveStatus,
+    pub backend: &'static str,
+    /// Motion time `T` (s).
+    pub duration: f64,
+    pub timing: Timing,
+    pub iterations: usize,
+    /// Time of the solver call and of our callbacks (s).
+    pub solve_timing: SolveTiming,
+}
+
+impl FreeSpaceMotion {
+    /// The motion of `values` on `problem`'s grid (see [`motion_timing`]).
     pub(crate) fn from_node_values(
         problem: &FreeSpaceProblem,
-        b: &[f64],
-        outcome: BackendOutcome,
-        started: Instant,
-    ) -> Result<FreeSpaceSolution, ToppError> {
+        values: NodeValues,
+    ) -> Result<FreeSpaceMotion, ToppError> {
         crate::work_counts::count_free_space_solve();
-        let settings = problem.settings();
-        let timing = match Timing::new(problem.grid(), b) {
-            Ok(t) => t,
-            Err(e) if !outcome.status.is_success() => {
-                return Err(ToppError::NotSolved {
-                    backend: outcome.backend,
-                    status: outcome.status,
-                    reason: format!("its node values are not a timing ({e})"),
-                })
-            }
-            Err(e) => return Err(e),
-        };
-        // NaN-safe: a NaN duration is not checkable either.
-        let checkable = timing.duration() * settings.check.rate_hz <= FAILED_SAMPLE_BUDGET;
-        if !outcome.status.is_success() && !checkable {
+        let timing = motion_timing(problem, &values.b, &values.outcome)?;
+        Ok(FreeSpaceMotion {
+            status: values.outcome.status,
+            backend: values.outcome.backend,
+            duration: timing.duration(),
+            timing,
+            iterations: values.outcome.iterations,
+            solve_timing: values.outcome.timing,
+        })
+    }
+}
+
+/// The timing of the node values `b` of `problem`'s grid: a failed solve whose values are no
+/// timing, or one too long to check at the controller rate, is [`ToppError::NotSolved`].
+fn motion_timing(
+    problem: &FreeSpaceProblem,
+    b: &[f64],
+    outcome: &BackendOutcome,
+) -> Result<Timing, ToppError> {
+    let rate_hz = problem.settings().check.rate_hz;
+    let timing = match Timing::new(problem.grid(), b) {
+        Ok(t) => t,
+        Err(e) if !outcome.status.is_success() => {
             return Err(ToppError::NotSolved {
                 backend: outcome.backend,
                 status: outcome.status,
-                reason: format!(
-                    "its iterate lasts T = {:.4e} s, not checked at {} Hz",
-                    timing.duration(),
-                    settings.check.rate_hz
-                ),
-            });
+                reason: format!("its node values are not a timing ({e})"),
+            })
         }
+        Err(e) => return Err(e),
+    };
+    // NaN-safe: a NaN duration is not checkable either.
+    let checkable = timing.duration() * rate_hz <= FAILED_SAMPLE_BUDGET;
+    if !outcome.status.is_success() && !checkable {
+        return Err(ToppError::NotSolved {
+            backend: outcome.backend,
+            status: outcome.status,
+            reason: format!(
+                "its iterate lasts T = {:.4e} s, not checked at {rate_hz} Hz",
+                timing.duration(),
+            ),
+        });
+    }
+    Ok(timing)
+}
+
+impl FreeSpaceSolution {
+    /// The timing of the node values of `values` on `problem`'s grid, the midpoint torques and
+    /// the independent check, as a solution.
+    pub(crate) fn from_node_values(
+        problem: &FreeSpaceProblem,
+        values: NodeValues,
+    ) -> Result<FreeSpaceSolution, ToppError> {
+        crate::work_counts::count_free_space_solve();
+        let settings = problem.settings();
+        let NodeValues {
+            b,
+            outcome,
+            started,
+        } = values;
+        let timing = motion_timing(problem, &b, &outcome)?;
         let dof = problem.model().dof();
         let midpoint_torques = problem
             .samples()
