@@ -6,7 +6,10 @@
 //! intervals). Per case and linear solver: rounds, Ipopt iterations, the collision NLP time, its
 //! time per iteration split into the Newton systems' factorisations and solves (measured for
 //! toppath's LDLᵀ; inside "rest" for MUMPS), our callbacks and the rest of Ipopt, the whole
-//! certified pipeline, T and whether it is certified. Medians over the repeats.
+//! certified pipeline (the wall time of the `solve_collision` call: the problem's preparation,
+//! free space, start, intervals, rounds and certification, and the call's own teardown), T and
+//! whether it is certified. Medians over the repeats. two_robots B is the follower's
+//! `solve_collision` on the scene of the leader's motion (the leader solved once before).
 //!
 //! With `--scaling`, then box_conveyor row 1 at N = 50, 100, 200, 500 and 1000 (one run each);
 //! with `--large`, at N = 5000 with the default backend (native, then Ipopt; about 90 s) and
@@ -90,9 +93,9 @@ fn run() -> Result<ExitCode, String> {
                 },
                 solver,
             );
-            let runs: Vec<CollisionSolution> = (0..repeats)
+            let runs: Vec<Timed> = (0..repeats)
                 .map(|_| {
-                    solve_collision(&model, &path, &limits, &scene, &settings)
+                    timed(|| solve_collision(&model, &path, &limits, &scene, &settings))
                         .map_err(|e| format!("{name}, {label}: {e}"))
                 })
                 .collect::<Result<_, _>>()?;
@@ -103,12 +106,16 @@ fn run() -> Result<ExitCode, String> {
         priority: two_robots::Robot::A,
         use_intervals: true,
     };
+    let outcome = two_robots::solve_variant(variant, &two_robots::collision_settings(&variant))
+        .map_err(|e| format!("two_robots: {e}"))?;
+    let follower = variant.follower();
+    let (b_model, b_path) = (&outcome.follower_model, two_robots::path(follower));
+    let b_limits = two_robots::limits(b_model);
     for (label, solver) in solvers {
         let settings = with_solver(two_robots::collision_settings(&variant), solver);
-        let runs: Vec<CollisionSolution> = (0..repeats)
+        let runs: Vec<Timed> = (0..repeats)
             .map(|_| {
-                two_robots::solve_variant(variant, &settings)
-                    .map(|outcome| outcome.solution)
+                timed(|| solve_collision(b_model, &b_path, &b_limits, &outcome.scene, &settings))
                     .map_err(|e| format!("two_robots, {label}: {e}"))
             })
             .collect::<Result<_, _>>()?;
@@ -128,7 +135,7 @@ fn run() -> Result<ExitCode, String> {
         for n in [50, 100, 200, 500, 1000] {
             for (label, solver) in solvers {
                 let settings = row_one(n, solver);
-                let run = solve_collision(&model, &path, &limits, &scene, &settings)
+                let run = timed(|| solve_collision(&model, &path, &limits, &scene, &settings))
                     .map_err(|e| format!("N = {n}, {label}: {e}"))?;
                 row(&format!("box_conveyor row 1, N = {n}"), label, &[run]);
             }
@@ -142,7 +149,7 @@ fn run() -> Result<ExitCode, String> {
             .filter(|(_, solver)| !matches!(solver, Solver::Native));
         for &(label, solver) in large {
             let settings = row_one(n, solver);
-            match solve_collision(&model, &path, &limits, &scene, &settings) {
+            match timed(|| solve_collision(&model, &path, &limits, &scene, &settings)) {
                 Ok(run) => row(&format!("box_conveyor row 1, N = {n}"), label, &[run]),
                 Err(CollisionError::TooMuchWork(refused)) => {
                     println!("box_conveyor row 1, N = {n}, {label}: refused: {refused}")
@@ -212,8 +219,21 @@ fn threads(repeats: usize) -> Result<(), String> {
     Ok(())
 }
 
-fn row(case: &str, solver: &str, runs: &[CollisionSolution]) {
-    let first = &runs[0];
+/// A solution and the wall time of the call that produced it (s).
+type Timed = (CollisionSolution, f64);
+
+/// `solve` and its wall time.
+fn timed(
+    solve: impl FnOnce() -> Result<CollisionSolution, CollisionError>,
+) -> Result<Timed, CollisionError> {
+    let started = std::time::Instant::now();
+    let solution = solve()?;
+    Ok((solution, started.elapsed().as_secs_f64()))
+}
+
+fn row(case: &str, solver: &str, timed_runs: &[Timed]) {
+    let runs: Vec<&CollisionSolution> = timed_runs.iter().map(|(r, _)| r).collect();
+    let first = runs[0];
     let per_iteration = |f: fn(&toppath::collision::RoundReport) -> f64| {
         median(
             runs.iter()
@@ -222,7 +242,7 @@ fn row(case: &str, solver: &str, runs: &[CollisionSolution]) {
         ) * 1e3
     };
     let solve = median(runs.iter().map(|r| r.solve_seconds).collect());
-    let pipeline = median(runs.iter().map(|r| r.total_seconds).collect());
+    let pipeline = median(timed_runs.iter().map(|(_, wall)| *wall).collect());
     let (total, kkt, callbacks) = (
         per_iteration(|r| r.solve_seconds),
         per_iteration(|r| r.linear_solver_seconds),
