@@ -96,6 +96,85 @@ impl Block for IntervalEnergy {
         }
         out[0] = sum * (x[3] - x[2]) * self.weight;
     }
+    // Linear in t_k, t_{k+1}: no second derivative among them.
+    fn hessian_pairs(&self) -> Option<Vec<(usize, usize)>> {
+        Some(vec![(0, 0), (1, 0), (1, 1), (2, 0), (2, 1), (3, 0), (3, 1)])
+    }
+    // E = w D S with D = t_{k+1} − t_k, S = Σ τ_i², τ_i linear in (b_k, b_{k+1}): its
+    // derivatives are a few sums over the joints, where AD carries a hyper-dual number through
+    // every joint for every input pair (the energy's Hessian was two thirds of box_conveyor row
+    // 5's Hessian callbacks; BENCHMARKS.md §22).
+    fn jacobian_by_hand(&self, x: &[f64], jac: &mut [f64]) -> bool {
+        let sums = self.sums(x);
+        let (w, d) = (self.weight, x[3] - x[2]);
+        jac[0] = 2.0 * w * d * sums.tau_alpha;
+        jac[1] = 2.0 * w * d * sums.tau_beta;
+        jac[2] = -w * sums.tau_tau;
+        jac[3] = w * sums.tau_tau;
+        true
+    }
+    fn weighted_hessian_by_hand(
+        &self,
+        x: &[f64],
+        weights: &[f64],
+        pairs: &[(usize, usize)],
+        hess: &mut [f64],
+    ) -> bool {
+        let sums = self.sums(x);
+        let (w, d) = (weights[0] * self.weight, x[3] - x[2]);
+        for (h, &pair) in hess.iter_mut().zip(pairs) {
+            *h = match pair {
+                (0, 0) => 2.0 * w * d * sums.alpha_alpha,
+                (1, 0) => 2.0 * w * d * sums.alpha_beta,
+                (1, 1) => 2.0 * w * d * sums.beta_beta,
+                (2, 0) => -2.0 * w * sums.tau_alpha,
+                (2, 1) => -2.0 * w * sums.tau_beta,
+                (3, 0) => 2.0 * w * sums.tau_alpha,
+                (3, 1) => 2.0 * w * sums.tau_beta,
+                _ => 0.0,
+            };
+        }
+        true
+    }
+}
+
+/// The sums over the joints that [`IntervalEnergy`]'s derivatives are made of, with
+/// `τ_i = α_i b_k + β_i b_{k+1} + g_i` (`α_i = c_i/2 − m_i/(2Δs)`, `β_i = c_i/2 + m_i/(2Δs)`).
+struct EnergySums {
+    tau_tau: f64,
+    tau_alpha: f64,
+    tau_beta: f64,
+    alpha_alpha: f64,
+    alpha_beta: f64,
+    beta_beta: f64,
+}
+
+impl IntervalEnergy {
+    fn sums(&self, x: &[f64]) -> EnergySums {
+        let half_over_ds = 0.5 / self.ds;
+        let a = (x[1] - x[0]) * half_over_ds;
+        let b_mid = (x[0] + x[1]) * 0.5;
+        let mut sums = EnergySums {
+            tau_tau: 0.0,
+            tau_alpha: 0.0,
+            tau_beta: 0.0,
+            alpha_alpha: 0.0,
+            alpha_beta: 0.0,
+            beta_beta: 0.0,
+        };
+        for &(m, c, g) in &self.coefficients {
+            // τ as `eval` computes it.
+            let tau = a * m + b_mid * c + g;
+            let (alpha, beta) = (0.5 * c - m * half_over_ds, 0.5 * c + m * half_over_ds);
+            sums.tau_tau += tau * tau;
+            sums.tau_alpha += tau * alpha;
+            sums.tau_beta += tau * beta;
+            sums.alpha_alpha += alpha * alpha;
+            sums.alpha_beta += alpha * beta;
+            sums.beta_beta += beta * beta;
+        }
+        sums
+    }
 }
 
 /// `‖w‖²` on inputs `w` (3), `w = A_rᵀλ`.
@@ -382,6 +461,7 @@ mod tests {
     use super::*;
     use crate::algorithm::RobotData;
     use crate::experiments::box_conveyor;
+    use crate::nlp::ad::{jacobian, weighted_hessian, AdScratch};
     use crate::nlp::check_derivatives;
     use crate::path::{GeometricPath, PathPoint};
     use crate::topp::{lower_limits, sample_path};
@@ -467,5 +547,36 @@ mod tests {
             "AD and finite differences disagree: {report:?}"
         );
         assert!(report.hessian.is_some() && report.jacobian.is_some());
+    }
+
+    /// The energy block's derivatives by hand are AD's (every input pair, so the pairs its
+    /// pattern leaves out are checked to be zero), at rest (b_k = 0) and moving.
+    #[test]
+    fn the_energy_derivatives_by_hand_are_those_of_ad() {
+        let block = IntervalEnergy {
+            weight: 1e-4,
+            ds: 0.02,
+            coefficients: vec![(0.8, -0.3, 0.4), (-1.2, 0.05, -0.7), (0.1, 0.9, 0.0)],
+        };
+        let pairs: Vec<(usize, usize)> =
+            (0..4).flat_map(|i| (0..=i).map(move |j| (i, j))).collect();
+        let mut scratch = AdScratch::new(4, 1);
+        for x in [[0.0, 0.31, 0.2, 0.45], [0.27, 0.12, 1.1, 1.16]] {
+            let (mut by_ad, mut by_hand) = ([0.0; 4], [0.0; 4]);
+            jacobian(&block, &x, &mut by_ad, &mut scratch);
+            assert!(block.jacobian_by_hand(&x, &mut by_hand));
+            for (h, a) in by_hand.iter().zip(&by_ad) {
+                assert!((h - a).abs() <= 1e-12 * (1.0 + a.abs()), "{h} against {a}");
+            }
+            let (mut by_ad, mut by_hand) = (vec![0.0; pairs.len()], vec![0.0; pairs.len()]);
+            weighted_hessian(&block, &x, &[1.7], &pairs, &mut by_ad, &mut scratch);
+            assert!(block.weighted_hessian_by_hand(&x, &[1.7], &pairs, &mut by_hand));
+            for ((h, a), p) in by_hand.iter().zip(&by_ad).zip(&pairs) {
+                assert!(
+                    (h - a).abs() <= 1e-12 * (1.0 + a.abs()),
+                    "{p:?}: {h} against {a}"
+                );
+            }
+        }
     }
 }
