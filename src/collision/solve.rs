@@ -111,6 +111,20 @@ pub fn solve_collision_prepared(
     settings: &CollisionSettings,
     monitor: &mut dyn SolveMonitor,
 ) -> Result<CollisionSolution, CollisionError> {
+    solve_prepared(solver, problem, free, scene, settings, None, monitor)
+}
+
+/// [`solve_collision_prepared`] and [`solve_collision_warm`]: the inputs checked, then
+/// Algorithm I with the free-space solution's own limit check.
+fn solve_prepared(
+    solver: &dyn NlpSolver,
+    problem: &FreeSpaceProblem,
+    free: &FreeSpaceSolution,
+    scene: &CollisionScene,
+    settings: &CollisionSettings,
+    warm: Option<WarmStart>,
+    monitor: &mut dyn SolveMonitor,
+) -> Result<CollisionSolution, CollisionError> {
     let motion = free.motion();
     check_inputs(problem, &motion, scene, settings)?;
     let free = FreeStep {
@@ -118,7 +132,7 @@ pub fn solve_collision_prepared(
         check: Some(&free.check),
         started: Instant::now(),
     };
-    algorithm_one(solver, problem, &free, scene, settings, None, monitor)
+    algorithm_one(solver, problem, &free, scene, settings, warm, monitor)
 }
 
 /// [`solve_collision_prepared`] from the motion of the free-space step alone (checked only
@@ -163,14 +177,7 @@ pub fn solve_collision_warm(
     warm: WarmStart,
     monitor: &mut dyn SolveMonitor,
 ) -> Result<CollisionSolution, CollisionError> {
-    let motion = free.motion();
-    check_inputs(problem, &motion, scene, settings)?;
-    let free = FreeStep {
-        motion: &motion,
-        check: Some(&free.check),
-        started: Instant::now(),
-    };
-    algorithm_one(solver, problem, &free, scene, settings, Some(warm), monitor)
+    solve_prepared(solver, problem, free, scene, settings, Some(warm), monitor)
 }
 
 /// What [`solve_collision_warm`] starts from: a motion known before the solve, and what its own
