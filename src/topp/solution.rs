@@ -84,8 +84,8 @@ pub(crate) struct NodeValues {
 /// The motion of problem (5) as Algorithm I starts from it: the timing and how it was solved,
 /// without the midpoint torques and the independent check. The collision solve checks the
 /// motion it returns, which is this one only where it already keeps every clearance; checking
-/// it beforehand is work the answer does not need (box_conveyor: about 1 ms of the certified
-/// pipeline's 15 to 23 ms, BENCHMARKS.md §22).
+/// it beforehand is work the answer does not need (box_conveyor: 1.2 ms of a certified
+/// pipeline of 16 to 27 ms, BENCHMARKS.md §22).
 #[derive(Debug, Clone)]
 pub(crate) struct FreeSpaceMotion {
     pub status: SolveStatus,
