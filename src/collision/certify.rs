@@ -27,6 +27,29 @@ pub(crate) struct FreeStep<'a> {
     pub started: Instant,
 }
 
+/// The limit check of `timing` on the fine grid of `settings`: `known` where the caller has it
+/// (the free-space solution's own), else measured.
+///
+/// # Errors
+/// As [`check_trajectory`].
+pub(crate) fn limit_check(
+    problem: &FreeSpaceProblem,
+    settings: &CollisionSettings,
+    timing: &Timing,
+    known: Option<&CheckReport>,
+) -> Result<CheckReport, CollisionError> {
+    Ok(match known {
+        Some(check) => check.clone(),
+        None => check_trajectory(
+            problem.model(),
+            problem.path(),
+            timing,
+            problem.limits(),
+            &settings.free_space.check,
+        )?,
+    })
+}
+
 /// What every ending of Algorithm I shares: the problem, the scene and its split, the
 /// free-space step and the start.
 pub(crate) struct Certifier<'a> {
@@ -60,16 +83,7 @@ impl Certifier<'_> {
         let problem = self.problem;
         let timing = outcome.timing;
         let clearances = self.clearances(&timing, outcome.scan)?;
-        let check = match check {
-            Some(check) => check.clone(),
-            None => check_trajectory(
-                problem.model(),
-                problem.path(),
-                &timing,
-                problem.limits(),
-                &self.settings.free_space.check,
-            )?,
-        };
+        let check = limit_check(problem, self.settings, &timing, check)?;
         let (status, message) = self.judge(outcome.status, outcome.message, &check, &clearances);
         let constrained = outcome
             .constrained

@@ -20,12 +20,11 @@ use crate::nlp::{NamedMultipliers, NlpSolver, NoMonitor, SolveMonitor};
 use crate::path::GeometricPath;
 use crate::robot::RobotModel;
 use crate::topp::{
-    check_times, check_trajectory, FreeSpaceMotion, FreeSpaceProblem, FreeSpaceSolution, Limits,
-    Timing,
+    check_times, FreeSpaceMotion, FreeSpaceProblem, FreeSpaceSolution, Limits, Timing,
 };
 
 use super::at_rest::{split_at_rest, AtRestSplit};
-use super::certify::{Certifier, FreeStep};
+use super::certify::{limit_check, Certifier, FreeStep};
 use super::coarse::{coarse_start, prior_start, PriorStart};
 use super::error::CollisionError;
 use super::intervals::CriticalRanges;
@@ -417,7 +416,7 @@ fn free_space_answer(
 /// with its limit check.
 ///
 /// # Errors
-/// As [`check_trajectory`].
+/// As [`limit_check`].
 fn cannot_be_avoided(
     problem: &FreeSpaceProblem,
     free: &FreeStep,
@@ -425,16 +424,7 @@ fn cannot_be_avoided(
     message: String,
     started: Instant,
 ) -> Result<CollisionSolution, CollisionError> {
-    let check = match free.check {
-        Some(check) => check.clone(),
-        None => check_trajectory(
-            problem.model(),
-            problem.path(),
-            &free.motion.timing,
-            problem.limits(),
-            &settings.free_space.check,
-        )?,
-    };
+    let check = limit_check(problem, settings, &free.motion.timing, free.check)?;
     let free = free.motion;
     Ok(CollisionSolution {
         status: CollisionStatus::CannotBeAvoided,

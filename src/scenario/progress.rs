@@ -4,7 +4,7 @@
 use crate::collision::{
     CollisionScene, CollisionSolution, CollisionStatus, CriticalRanges, PairSpec,
 };
-use crate::nlp::IterationRecord;
+use crate::nlp::{IterationRecord, SolveStatus};
 use crate::topp::{FreeSpaceMotion, FreeSpaceSolution};
 
 use super::result::RobotResult;
@@ -69,24 +69,24 @@ pub enum ProgressEvent {
 /// One line on a free-space motion that Algorithm I starts from: its limits are checked with
 /// the answer, where it is the answer.
 pub(super) fn free_space_motion_summary(free: &FreeSpaceMotion) -> String {
-    format!(
-        "T = {:.4} s, {} iterations, {:?}",
-        free.duration, free.iterations, free.status
-    )
+    solve_line(free.duration, free.iterations, free.status)
 }
 
+/// One line on a checked free-space solution: the solve and the limits' verdict.
 pub(super) fn free_space_summary(free: &FreeSpaceSolution) -> String {
     format!(
-        "T = {:.4} s, {} iterations, {:?}{}",
-        free.duration,
-        free.iterations,
-        free.status,
+        "{}{}",
+        solve_line(free.duration, free.iterations, free.status),
         if free.is_certified() {
             ", limits certified"
         } else {
             ", limits NOT certified"
         }
     )
+}
+
+fn solve_line(duration: f64, iterations: usize, status: SolveStatus) -> String {
+    format!("T = {duration:.4} s, {iterations} iterations, {status:?}")
 }
 
 /// One line on the collision solve of `solution` for `scene`'s pairs.

@@ -85,7 +85,7 @@ impl FreeSpaceProblem<'_> {
     /// # Errors
     /// As [`FreeSpaceProblem::solve`].
     pub(crate) fn solve_motion(&self) -> Result<FreeSpaceMotion, ToppError> {
-        FreeSpaceMotion::from_node_values(self, self.node_values()?)
+        FreeSpaceMotion::from_node_values(self, &self.node_values()?)
     }
 
     /// The node values of the backend of the settings.

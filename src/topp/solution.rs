@@ -99,20 +99,22 @@ pub(crate) struct FreeSpaceMotion {
 }
 
 impl FreeSpaceMotion {
-    /// The motion of `values` on `problem`'s grid (see [`motion_timing`]).
+    /// The motion of `values` on `problem`'s grid (see [`motion_timing`]); every free-space
+    /// solve, checked or not, is counted here.
     pub(crate) fn from_node_values(
         problem: &FreeSpaceProblem,
-        values: NodeValues,
+        values: &NodeValues,
     ) -> Result<FreeSpaceMotion, ToppError> {
         crate::work_counts::count_free_space_solve();
-        let timing = motion_timing(problem, &values.b, &values.outcome)?;
+        let outcome = &values.outcome;
+        let timing = motion_timing(problem, &values.b, outcome)?;
         Ok(FreeSpaceMotion {
-            status: values.outcome.status,
-            backend: values.outcome.backend,
+            status: outcome.status,
+            backend: outcome.backend,
             duration: timing.duration(),
             timing,
-            iterations: values.outcome.iterations,
-            solve_timing: values.outcome.timing,
+            iterations: outcome.iterations,
+            solve_timing: outcome.timing,
         })
     }
 }
@@ -158,14 +160,15 @@ impl FreeSpaceSolution {
         problem: &FreeSpaceProblem,
         values: NodeValues,
     ) -> Result<FreeSpaceSolution, ToppError> {
-        crate::work_counts::count_free_space_solve();
         let settings = problem.settings();
-        let NodeValues {
-            b,
-            outcome,
-            started,
-        } = values;
-        let timing = motion_timing(problem, &b, &outcome)?;
+        let FreeSpaceMotion {
+            status,
+            backend,
+            duration,
+            timing,
+            iterations,
+            solve_timing,
+        } = FreeSpaceMotion::from_node_values(problem, &values)?;
         let dof = problem.model().dof();
         let midpoint_torques = problem
             .samples()
@@ -187,15 +190,15 @@ impl FreeSpaceSolution {
             &settings.check,
         )?;
         Ok(FreeSpaceSolution {
-            status: outcome.status,
-            backend: outcome.backend,
-            duration: timing.duration(),
+            status,
+            backend,
+            duration,
             timing,
             midpoint_torques,
-            iterations: outcome.iterations,
-            solve_timing: outcome.timing,
-            total_seconds: problem.prepare_seconds() + started.elapsed().as_secs_f64(),
-            multipliers: outcome.multipliers,
+            iterations,
+            solve_timing,
+            total_seconds: problem.prepare_seconds() + values.started.elapsed().as_secs_f64(),
+            multipliers: values.outcome.multipliers,
             check,
             tolerance: settings.tolerance,
         })
