@@ -3,10 +3,9 @@
 //! signs of `D` (Sylvester's law of inertia), symbolic analysis once per sparsity pattern and a
 //! numeric refactorisation per iteration, iterative refinement in the solve.
 //!
-//! The symbolic work is `clarabel::qdldl`'s (QDLDL, already a dependency for the conic backend:
-//! AMD's order and the pattern of `L` of its logical factorisation); the numeric refactorisations
-//! and the solves run on a schedule laid out once per pattern (`src/solvers/ldl.rs`), without
-//! pivoting. Without pivoting, the elimination order must not meet a
+//! The symbolic work is AMD's order (the `amd` crate) and the pattern of `L` from the
+//! elimination tree, laid out with the schedule of the numeric refactorisations and the solves
+//! once per pattern (`src/solvers/ldl.rs`); no pivoting. Without pivoting, the elimination order must not meet a
 //! zero pivot: KKT matrices have rows with a zero diagonal (the constraint rows when Ipopt adds
 //! no regularisation), and a fill-reducing order (AMD) may eliminate such a row before any of
 //! its variables. The order used here is AMD's with each zero-diagonal row moved to just after
@@ -23,7 +22,6 @@
 //! factors again). A regularised row (`a_kk = −δ_c`, however small) keeps its pivot.
 
 use clarabel::algebra::CscMatrix;
-use clarabel::qdldl::{QDLDLFactorisation, QDLDLSettingsBuilder};
 
 use super::ldl::Ldl;
 use crate::nlp::pattern::sorted_slots;
@@ -252,18 +250,9 @@ impl KktFactorization {
     fn refactor(&mut self) -> Result<Inertia, KktError> {
         if self.factor.is_none() {
             let order = self.order();
-            let logical = QDLDLSettingsBuilder::default()
-                .perm(order)
-                .logical(true)
-                .regularize_enable(false)
-                .build()
-                .map_err(|_| KktError::Singular)?;
-            let symbolic = QDLDLFactorisation::new(&self.upper, Some(logical))
-                .map_err(|_| KktError::Singular)?;
-            self.factor = Some(Ldl::new(
+            self.factor = Some(Ldl::analyse(
                 (&self.upper.colptr, &self.upper.rowval),
-                symbolic.perm,
-                (symbolic.L.colptr, symbolic.L.rowval),
+                order,
             ));
         }
         let factor = self.factor.as_mut().unwrap_or_else(|| unreachable!());
@@ -279,8 +268,7 @@ impl KktFactorization {
     /// AMD's order of the pattern, each zero-diagonal row moved to just after its last
     /// eliminated neighbour with a nonzero diagonal.
     fn order(&self) -> Vec<usize> {
-        // AMD's order with its default controls, as QDLDL computes it (without QDLDL's
-        // logical factorisation in that order, which `refactor` does once in the final order).
+        // AMD's order with its default controls.
         let upper = &self.upper;
         let amd = amd::order(
             self.n,

@@ -3,7 +3,7 @@
 //!
 //! An interior-point method factors matrices of one pattern dozens of times (once or twice per
 //! iteration). The symbolic work, the elimination order and the pattern of `L`, is done once
-//! (QDLDL's logical factorisation gives the pattern); what each numeric factorisation does is
+//! ([`Ldl::analyse`] finds the pattern); what each numeric factorisation does is
 //! then fixed too, and is laid out here as a schedule: for each column `j` of `L`, the columns
 //! `k < j` with `L_jk ≠ 0` and where `L_jk` is stored. The factorisation is left-looking: column
 //! `j` of the permuted matrix is scattered into a dense work vector, the columns of its row
@@ -44,15 +44,25 @@ pub(crate) struct Ldl {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct SingularPivot;
 
+/// No parent or ancestor yet (a root of the elimination forest so far).
+const NONE: usize = usize::MAX;
+
 impl Ldl {
-    /// The schedule of the matrix whose upper triangle has the CSC pattern `(colptr, rowval)`
-    /// (every diagonal entry present), eliminated in the order `perm`, with `L`'s pattern
-    /// `(l_colptr, l_rowval)` for that order (rows increasing within each column).
-    pub fn new(
-        (colptr, rowval): (&[usize], &[usize]),
-        perm: Vec<usize>,
-        (l_colptr, l_rowval): (Vec<usize>, Vec<usize>),
-    ) -> Self {
+    /// The symbolic analysis of the matrix whose upper triangle has the CSC pattern
+    /// `(colptr, rowval)` (every diagonal entry present), eliminated in the order `perm`
+    /// (position `i` is row `perm[i]`): the pattern of `L` and the factorisation's schedule.
+    ///
+    /// The pattern is the one of the logical factorisation (no numerical cancellation):
+    /// row `j` of `L` holds the columns of the row subtree of `j` in the elimination tree, the
+    /// nodes met on the tree paths from the columns of row `j` of the permuted lower triangle
+    /// up to `j` (Liu 1986; Davis, *Direct Methods for Sparse Linear Systems*, §4.2). Written
+    /// here because it is a few loops over the arrays the schedule needs anyway, where QDLDL's
+    /// logical factorisation, used before, permutes and copies the matrix, keeps its own
+    /// factor arrays and runs its up-looking loop once, all to be copied again: on two_robots
+    /// B's Newton systems (n = 3522, 23 499 nonzeros in `L`) the analysis after AMD's order
+    /// took 1.2 ms per round that way and 0.9 ms this way, most of it the first writes to its
+    /// fresh arrays (BENCHMARKS.md §23).
+    pub fn analyse((colptr, rowval): (&[usize], &[usize]), perm: Vec<usize>) -> Self {
         let n = perm.len();
         let mut position = vec![0; n];
         for (i, &row) in perm.iter().enumerate() {
@@ -63,46 +73,90 @@ impl Ldl {
             let (a, b) = (position[rowval[slot]], position[c]);
             (a.max(b), a.min(b))
         };
-        let mut count = vec![0usize; n + 1];
+        // The permuted lower triangle by columns (for the numeric scatter) and by rows (row
+        // `r`: the columns `c < r` of its entries, increasing, for the elimination tree).
+        let (mut a_colptr, mut a_rowptr) = (vec![0usize; n + 1], vec![0usize; n + 1]);
         for c in 0..n {
             for slot in colptr[c]..colptr[c + 1] {
-                count[permuted(slot, c).1 + 1] += 1;
+                let (row, col) = permuted(slot, c);
+                a_colptr[col + 1] += 1;
+                if row != col {
+                    a_rowptr[row + 1] += 1;
+                }
             }
         }
-        let mut a_colptr = count;
         for j in 0..n {
             a_colptr[j + 1] += a_colptr[j];
+            a_rowptr[j + 1] += a_rowptr[j];
         }
-        let mut next = a_colptr.clone();
         let nnz = a_colptr[n];
         let (mut a_rowval, mut a_slot) = (vec![0; nnz], vec![0; nnz]);
+        let mut a_colind = vec![0; a_rowptr[n]];
+        let (mut next_col, mut next_row) = (a_colptr.clone(), a_rowptr.clone());
         for c in 0..n {
             let slots = colptr[c]..colptr[c + 1];
             for (slot, place) in slots.clone().zip(&mut a_slot[slots]) {
                 let (row, col) = permuted(slot, c);
-                a_rowval[next[col]] = row;
-                *place = next[col];
-                next[col] += 1;
+                a_rowval[next_col[col]] = row;
+                *place = next_col[col];
+                next_col[col] += 1;
+                if row != col {
+                    a_colind[next_row[row]] = col;
+                    next_row[row] += 1;
+                }
             }
         }
-        // The row pattern of L from its columns (column order gives increasing k per row).
-        let mut row_count = vec![0usize; n + 1];
-        for &r in &l_rowval {
-            row_count[r + 1] += 1;
-        }
-        let mut row_ptr = row_count;
-        for j in 0..n {
-            row_ptr[j + 1] += row_ptr[j];
-        }
-        let mut next = row_ptr.clone();
-        let nnz_l = l_rowval.len();
-        let (mut row_col, mut row_pos) = (vec![0; nnz_l], vec![0; nnz_l]);
+        // The elimination tree (Liu's algorithm with path compression).
+        let (mut parent, mut ancestor) = (vec![NONE; n], vec![NONE; n]);
         for k in 0..n {
-            let column = l_colptr[k]..l_colptr[k + 1];
-            for (p, &r) in column.clone().zip(&l_rowval[column]) {
-                row_col[next[r]] = k;
-                row_pos[next[r]] = p;
-                next[r] += 1;
+            for &i in &a_colind[a_rowptr[k]..a_rowptr[k + 1]] {
+                let mut r = i;
+                while ancestor[r] != NONE && ancestor[r] != k {
+                    let up = ancestor[r];
+                    ancestor[r] = k;
+                    r = up;
+                }
+                if ancestor[r] == NONE {
+                    ancestor[r] = k;
+                    parent[r] = k;
+                }
+            }
+        }
+        // The row patterns of L (each row's columns increasing, the order in which the
+        // numeric factorisation subtracts them) and the column counts.
+        let (mut row_ptr, mut row_col) = (Vec::with_capacity(n + 1), Vec::new());
+        row_ptr.push(0);
+        let mut mark = vec![NONE; n];
+        let mut l_colptr = vec![0usize; n + 1];
+        for k in 0..n {
+            mark[k] = k;
+            let start = row_col.len();
+            for &i in &a_colind[a_rowptr[k]..a_rowptr[k + 1]] {
+                let mut j = i;
+                while mark[j] != k {
+                    mark[j] = k;
+                    row_col.push(j);
+                    l_colptr[j + 1] += 1;
+                    j = parent[j];
+                }
+            }
+            row_col[start..].sort_unstable();
+            row_ptr.push(row_col.len());
+        }
+        for j in 0..n {
+            l_colptr[j + 1] += l_colptr[j];
+        }
+        // The columns of L (rows increasing: the rows are visited in order) and where each
+        // row-pattern entry is stored.
+        let nnz_l = row_col.len();
+        let (mut l_rowval, mut row_pos) = (vec![0; nnz_l], vec![0; nnz_l]);
+        let mut next = l_colptr.clone();
+        for k in 0..n {
+            for q in row_ptr[k]..row_ptr[k + 1] {
+                let j = row_col[q];
+                l_rowval[next[j]] = k;
+                row_pos[q] = next[j];
+                next[j] += 1;
             }
         }
         let ldl = Self {
@@ -128,8 +182,7 @@ impl Ldl {
     /// Checks what the unchecked loops of [`Ldl::factor`] rely on: `L`'s columns are nested
     /// ranges of its arrays with every row below `n` and below the diagonal, and each entry
     /// of the row pattern names a column `k < j` and a place inside that column. The
-    /// structure comes from QDLDL's logical factorisation; a failure is a bug here, not bad
-    /// input.
+    /// structure comes from [`Ldl::analyse`]; a failure is a bug there, not bad input.
     fn check(&self) {
         let n = self.n;
         let (colptr, rowval) = (&self.l_colptr, &self.l_rowval);
@@ -282,6 +335,99 @@ impl Ldl {
         for (x_i, &row) in x.iter_mut().zip(perm.iter()) {
             b[row] = *x_i;
             *x_i = 0.0;
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Ldl;
+    use clarabel::algebra::CscMatrix;
+    use clarabel::qdldl::{QDLDLFactorisation, QDLDLSettingsBuilder};
+
+    /// A reproducible xorshift stream.
+    fn next(state: &mut u64) -> u64 {
+        *state ^= *state << 13;
+        *state ^= *state >> 7;
+        *state ^= *state << 17;
+        *state
+    }
+
+    /// The pattern of `L` from the elimination tree is QDLDL's logical factorisation's, entry
+    /// for entry and in the same order within each column, on random symmetric patterns
+    /// (banded stage-like couplings and long-range entries) in random orders; and a
+    /// factorisation on it solves the system.
+    #[test]
+    fn the_symbolic_pattern_is_the_logical_factorisations() {
+        let mut state = 0x2013_u64;
+        for case in 0..60 {
+            let n = 5 + (next(&mut state) % 120) as usize;
+            // The upper triangle by columns, every diagonal present, rows increasing.
+            let mut columns: Vec<Vec<usize>> = (0..n).map(|j| vec![j]).collect();
+            for (j, column) in columns.iter_mut().enumerate() {
+                for i in j.saturating_sub(4)..j {
+                    if next(&mut state) % 3 == 0 {
+                        column.push(i);
+                    }
+                }
+                if next(&mut state) % 4 == 0 {
+                    column.push((next(&mut state) % (j as u64 + 1)) as usize);
+                }
+                column.sort_unstable();
+                column.dedup();
+            }
+            let mut colptr = vec![0];
+            let mut rowval = Vec::new();
+            for column in &columns {
+                rowval.extend_from_slice(column);
+                colptr.push(rowval.len());
+            }
+            // A random order (Fisher–Yates).
+            let mut perm: Vec<usize> = (0..n).collect();
+            for k in (1..n).rev() {
+                perm.swap(k, (next(&mut state) % (k as u64 + 1)) as usize);
+            }
+            let ldl = Ldl::analyse((&colptr, &rowval), perm.clone());
+            // Diagonally dominant values: QDLDL factors them without a zero pivot.
+            let mut values = vec![0.0; rowval.len()];
+            for j in 0..n {
+                for p in colptr[j]..colptr[j + 1] {
+                    values[p] = if rowval[p] == j { 4.0 * n as f64 } else { -1.0 };
+                }
+            }
+            let matrix = CscMatrix::new(n, n, colptr.clone(), rowval.clone(), values.clone());
+            let logical = QDLDLSettingsBuilder::default()
+                .perm(perm)
+                .logical(true)
+                .build()
+                .unwrap();
+            let reference = QDLDLFactorisation::new(&matrix, Some(logical)).unwrap();
+            assert_eq!(
+                ldl.l_colptr, reference.L.colptr,
+                "case {case}: column counts"
+            );
+            assert_eq!(ldl.l_rowval, reference.L.rowval, "case {case}: rows");
+            let mut ldl = ldl;
+            assert_eq!(ldl.factor(&values, 1e-15), Ok(n), "case {case}");
+            let b: Vec<f64> = (0..n).map(|i| 1.0 + i as f64).collect();
+            let mut x = b.clone();
+            ldl.solve(&mut x);
+            // the residual of the symmetric matrix from its upper triangle
+            let mut r = b.clone();
+            for j in 0..n {
+                for p in colptr[j]..colptr[j + 1] {
+                    let i = rowval[p];
+                    r[i] -= values[p] * x[j];
+                    if i != j {
+                        r[j] -= values[p] * x[i];
+                    }
+                }
+            }
+            let norm = r.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            assert!(
+                norm < 1e-12 * n as f64 * 4.0,
+                "case {case}: residual {norm}"
+            );
         }
     }
 }
