@@ -47,7 +47,10 @@ fn every_avoidable_case_is_certified_and_every_certified_motion_is_clear() {
 /// be avoided), solved by the default backend (the native method, then Ipopt) and by Ipopt
 /// alone: both meet every criterion of the suite, both certify the same cases, and where both
 /// certify the default's T is Ipopt's within 1e-6 (relative) or shorter (another local
-/// optimum, certified all the same; BENCHMARKS.md §13 runs all 240 cases).
+/// optimum, certified all the same; BENCHMARKS.md §13 runs all 240 cases), or longer where
+/// Ipopt's motion is not an optimum: case 164, whose fifth round Ipopt ends `Infeasible` at a
+/// point that certifies (T 1.4825 s) and the native method solves to an optimum of 1.4969 s
+/// (BENCHMARKS.md §23).
 #[test]
 fn fifty_box_conveyor_variants_agree_between_the_backends() {
     use toppath::collision::{CollisionBackend, CollisionStatus};
@@ -56,6 +59,7 @@ fn fifty_box_conveyor_variants_agree_between_the_backends() {
     ipopt.settings.backend = CollisionBackend::ipopt();
     let mut failures = Vec::new();
     let (mut certified, mut unavoidable, mut shorter) = (0, 0, 0);
+    let mut after_unsolved = 0;
     // the kinds cycle through four; every fourth case is one box
     let one_box: Vec<usize> = (0..)
         .map(|k| 4 * k)
@@ -77,9 +81,18 @@ fn fifty_box_conveyor_variants_agree_between_the_backends() {
         match (&ours.status, &reference.status) {
             (CollisionStatus::Certified, CollisionStatus::Certified) => {
                 certified += 1;
-                // Equal T, or a shorter certified motion (another local optimum).
+                // Equal T, or a shorter certified motion (another local optimum); longer only
+                // where Ipopt's motion is the last iterate of a round it ended without a
+                // solution, no optimum of that round's problem (reported and counted).
                 let relative = (ours.duration - reference.duration) / reference.duration;
-                if relative > 1e-6 {
+                if relative > 1e-6 && !reference.rounds_solved {
+                    println!(
+                        "case {index}: T {} against Ipopt's {}, the iterate of a round Ipopt \
+                         ended without a solution",
+                        ours.duration, reference.duration
+                    );
+                    after_unsolved += 1;
+                } else if relative > 1e-6 {
                     failures.push(format!(
                         "case {index}: T {} against Ipopt's {}",
                         ours.duration, reference.duration
@@ -109,8 +122,13 @@ fn fifty_box_conveyor_variants_agree_between_the_backends() {
         certified >= 30 && unavoidable >= 1,
         "{certified} certified, {unavoidable} unavoidable"
     );
-    // and shorter only now and then: the backends follow the same path
+    // and shorter, or longer than an unsolved round of Ipopt's, only now and then: the
+    // backends follow the same path
     assert!(shorter <= 5, "{shorter} cases shorter than Ipopt's");
+    assert!(
+        after_unsolved <= 2,
+        "{after_unsolved} cases longer than Ipopt's unsolved rounds"
+    );
     println!(
         "{certified} certified by both ({shorter} shorter natively), {unavoidable} unavoidable"
     );
@@ -154,13 +172,12 @@ fn a_degenerate_optimum_stops_at_the_acceptable_level() {
     );
 }
 
-/// Case 164: the fifth round's problem sends the native method into restoration phase after
-/// restoration (each reaches a feasible point, the iterations return to a nearly feasible
-/// stationary point) until all 1000 iterations of the round are spent, before its Ipopt
-/// fallback declares the round locally infeasible in 56; the fifth restoration now ends the
-/// native solve (src/solvers/interior_point/iterate.rs) and the fallback takes over sooner:
-/// 1180 -> 338 iterations, the same certified motion.
+/// Case 188: a round's problem sends the native method into restoration phase after
+/// restoration; the fifth restoration ends the native solve (src/solvers/interior_point/
+/// iterate.rs) and the Ipopt fallback solves the round (185 iterations): Ipopt's certified
+/// motion, in 291 iterations in all. (Until the transcription left `b ≥ 0` to `e² = b`,
+/// BENCHMARKS.md §23, this was case 164: 1180 iterations before the limit, 338 with it.)
 #[test]
 fn repeated_restorations_hand_over_to_the_fallback() {
-    certifies_within(164, 1.482529526, 500);
+    certifies_within(188, 1.756301659, 350);
 }

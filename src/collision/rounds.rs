@@ -168,7 +168,7 @@ fn rounds(
             break;
         }
         let constraints = state.constraints(&outcome.timing);
-        let nlp = state.build(&outcome.timing, &constraints)?;
+        let mut nlp = state.build(&outcome.timing, &constraints, false)?;
         // The first round starts from a neighbouring problem's multipliers when there are any
         // (a backend uses them where its warm-start option is on); later rounds start cold:
         // their constraints differ from the last round's, and the last round's multipliers sent
@@ -180,7 +180,15 @@ fn rounds(
                 .then(|| initial.map(|m| m.for_nlp(&nlp.nlp)))
                 .flatten(),
         };
-        let solution = solver.solve_monitored(&nlp.nlp, &start, monitor)?;
+        let mut solution = solver.solve_monitored(&nlp.nlp, &start, monitor)?;
+        if !solution.status.is_success() && !monitor.stop_requested() {
+            // Once more with `b ≥ 0` as a bound (the formulation's note, `add_timing`).
+            outcome.iterations += solution.iterations;
+            outcome.solve_seconds += solution.timing.total_seconds;
+            // (The same variables and rows: the start applies as it is.)
+            nlp = state.build(&outcome.timing, &constraints, true)?;
+            solution = solver.solve_monitored(&nlp.nlp, &start, monitor)?;
+        }
         outcome.iterations += solution.iterations;
         outcome.solve_seconds += solution.timing.total_seconds;
         let mut report = RoundReport {
@@ -394,11 +402,13 @@ impl<'a> RoundState<'a> {
         constraints
     }
 
-    /// Problem (13) with `constraints`, started at `current`.
+    /// Problem (13) with `constraints`, started at `current`; `b_bounded_below` as
+    /// [`CollisionProblemData::b_bounded_below`].
     fn build(
         &self,
         current: &Timing,
         constraints: &[ActiveConstraint],
+        b_bounded_below: bool,
     ) -> Result<CollisionNlp, CollisionError> {
         let (problem, settings, scene) = (self.problem, self.settings, self.scene);
         let data = CollisionProblemData {
@@ -411,6 +421,7 @@ impl<'a> RoundState<'a> {
             gamma_t: settings.gamma_t,
             gamma_e: settings.gamma_e,
             start_delay: self.start_delay,
+            b_bounded_below,
         };
         let obstacle_of = |pair: usize| {
             let obstacle = &scene.obstacles()[scene.pairs()[pair].obstacle];

@@ -237,6 +237,20 @@ pub struct CollisionProblemData<'a> {
     /// The robot may wait at rest at `s_0` before it moves: `t_0 ≥ 0` is a variable (the start
     /// delay) instead of `t_0 = 0`. Only for a start from rest (`sdot_start = 0`).
     pub start_delay: bool,
+    /// `b ≥ 0` stated as a bound too, not only implied by `e ≥ 0` and `e² = b`: the formulation
+    /// a round falls back to when its solve fails. Without it `b` has its upper bound (the speed cap) only. As a bound, `b ≥ 0` makes each
+    /// node where the robot stops (`b = e = 0`) degenerate: there the bound's gradient and the
+    /// row `e² − b`'s are parallel, the multipliers are not unique, and the bound's and the
+    /// row's grew without bound (to 400 and more in the last iterations of box_conveyor row 1)
+    /// while Ipopt and the native method crawled through a dozen iterations of linear
+    /// convergence, the dual infeasibility stuck near 1e-3. Without the bound: Table I row 1
+    /// 66 → 44 iterations natively (Ipopt 66 → 29), the same `T`; two_robots B 74 → 59; the
+    /// seeded suite 19 820 → 14 607 (BENCHMARKS.md §23). Iterates may have `b < 0` where
+    /// `e² = b` is not yet met; the motion is read from `e`. From one cold re-plan start of
+    /// box_conveyor (at half of `T`) the iterates without the bound reached a locally
+    /// infeasible point (`b < 0`, `e = 0` over an interval) where with it they certify: a
+    /// round whose solve fails is solved again with the bound (`src/collision/rounds.rs`).
+    pub b_bounded_below: bool,
 }
 
 /// The NLP of problem (13) and where its variables are.
@@ -290,7 +304,8 @@ pub fn build_collision_nlp(
     })
 }
 
-/// The timing variables with their bounds and start, the interval-time rows and `e² = b`.
+/// The timing variables with their bounds and start (`b ≥ 0` a bound only with
+/// [`CollisionProblemData::b_bounded_below`]), the interval-time rows and `e² = b`.
 fn add_timing(
     builder: &mut NlpBuilder,
     data: &CollisionProblemData<'_>,
@@ -300,12 +315,13 @@ fn add_timing(
     let grid = data.grid;
     let n = grid.intervals();
     let inf = f64::INFINITY;
-    let b = builder.add_variables("b", n + 1, 0.0, inf, 0.0)?;
+    let b = builder.add_variables("b", n + 1, -inf, inf, 0.0)?;
     let e = builder.add_variables("e", n + 1, 0.0, inf, 0.0)?;
     let t = builder.add_variables("t", n + 1, 0.0, inf, 0.0)?;
+    let b_lower = if data.b_bounded_below { 0.0 } else { -inf };
     for k in 0..=n {
         let cap = data.lowered.b_max[k];
-        builder.set_variable_bounds(b.at(k), 0.0, cap)?;
+        builder.set_variable_bounds(b.at(k), b_lower, cap)?;
         builder.set_variable_bounds(e.at(k), 0.0, cap.sqrt())?;
         let b0 = b_start[k].clamp(0.0, cap);
         builder.set_initial_value(b.at(k), b0)?;
@@ -489,6 +505,7 @@ mod tests {
             gamma_t: 0.7,
             start_delay: false,
             gamma_e: 0.3,
+            b_bounded_below: false,
         };
         let pair = &scene.pairs()[0];
         let mut robot_data = RobotData::new(&model);

@@ -73,6 +73,9 @@ pub struct Outcome {
     pub clearance_1khz: f64,
     /// What the case violates of the suite's criteria (empty: none).
     pub violations: Vec<String>,
+    /// Every round of the answer's strategy was solved (optimal or acceptable): its motion is
+    /// an optimum of the last round, not the last iterate of a failed solve.
+    pub rounds_solved: bool,
 }
 
 /// xorshift64*: a small seeded generator (the suite must be reproducible, not random-grade).
@@ -307,6 +310,7 @@ impl Suite {
                     clear_start,
                     clearance_1khz: f64::NAN,
                     violations: vec![format!("error: {e}")],
+                    rounds_solved: false,
                 };
             }
         };
@@ -342,6 +346,7 @@ impl Suite {
             clear_start,
             clearance_1khz,
             violations,
+            rounds_solved: solution.rounds.iter().all(|r| r.status.is_success()),
         }
     }
 }
