@@ -85,8 +85,8 @@ fn the_coarse_wait_is_moved_to_the_fine_grid() {
         coarse.duration
     );
     // One round: the wait's moment is constrained from the first (src/collision/coarse.rs
-    // wait_moments); 127 iterations with the coarse solve's 66 (260 in two rounds without the
-    // moment, 408 from the coarse motion itself).
+    // wait_moments); 83 iterations with the coarse solve's 44 (127 with 66 while problem (13)
+    // bounded b below; 260 in two rounds without the moment, 408 from the coarse motion itself).
     assert_eq!(moved.rounds, 1, "{moved:?}");
     assert!(fine.iterations <= 160, "{} iterations", fine.iterations);
     // With γ_t = 0 the place of the wait does not change T: the coarse motion is the start.
@@ -104,7 +104,7 @@ fn the_coarse_wait_is_moved_to_the_fine_grid() {
 }
 
 /// Issue 13's grid independence: N = 1000 certifies its own optimum in one fine round, in at
-/// most twice the iterations of N = 50 (66 there; 112 here, 66 of them the coarse solve's).
+/// most twice the iterations of N = 50 (44 there; 84 here, 44 of them the coarse solve's).
 #[test]
 fn a_thousand_intervals_take_at_most_twice_the_iterations_of_fifty() {
     let coarse = row_1(50, Some(50));

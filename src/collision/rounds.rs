@@ -182,7 +182,7 @@ fn rounds(
         };
         let mut solution = solver.solve_monitored(&nlp.nlp, &start, monitor)?;
         if !solution.status.is_success() && !monitor.stop_requested() {
-            // Once more with `b ≥ 0` as a bound (the formulation's note, `add_timing`).
+            // Once more with `b ≥ 0` as a bound (`CollisionProblemData::b_bounded_below`).
             outcome.iterations += solution.iterations;
             outcome.solve_seconds += solution.timing.total_seconds;
             // (The same variables and rows: the start applies as it is.)

@@ -157,7 +157,7 @@ impl CollisionBackend {
         }
     }
 
-    /// Ipopt options for problem (13): `tol = 1e-8`, `bound_relax_factor = 0` (b, e ≥ 0 kept
+    /// Ipopt options for problem (13): `tol = 1e-8`, `bound_relax_factor = 0` (e ≥ 0 kept
     /// exactly; DESIGN.md §4), adaptive barrier, 1000 iterations at most, and MUMPS without
     /// its own scaling or unneeded refinement ([`IpoptOptions::with_lean_mumps`]), but with its
     /// deterministic ordering: SCOTCH's ([`IpoptOptions::with_nested_dissection`]) would be
@@ -241,9 +241,10 @@ pub struct CollisionSettings {
     pub start: CollisionStart,
     /// The solver of the collision solves. Default [`CollisionBackend::native_then_ipopt`]: the
     /// native interior-point method, measured faster than Ipopt on every benchmark case with
-    /// the same iterations and `T` to 1e-6 (box_conveyor Table I row 1: 27 against 48 ms for the
-    /// whole pipeline, two_robots B: 121 against 160 ms; the seeded suite: the same 195 of 240
-    /// cases certified; BENCHMARKS.md §13), and Ipopt from the same start for any solve it
+    /// the same `T` to 1e-6 (box_conveyor Table I row 1: 21 against 38 ms for the whole
+    /// `solve_collision` call with Ipopt on toppath's LDLᵀ, two_robots B: 67 against 127 ms;
+    /// the seeded suite: the same 195 of 240 cases certified; BENCHMARKS.md §23), and Ipopt
+    /// from the same start for any solve it
     /// ends without a solution (a different implementation of the same algorithm: where the
     /// native method's restoration fails, Ipopt's may not).
     pub backend: CollisionBackend,

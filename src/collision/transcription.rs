@@ -238,18 +238,18 @@ pub struct CollisionProblemData<'a> {
     /// delay) instead of `t_0 = 0`. Only for a start from rest (`sdot_start = 0`).
     pub start_delay: bool,
     /// `b ≥ 0` stated as a bound too, not only implied by `e ≥ 0` and `e² = b`: the formulation
-    /// a round falls back to when its solve fails. Without it `b` has its upper bound (the speed cap) only. As a bound, `b ≥ 0` makes each
-    /// node where the robot stops (`b = e = 0`) degenerate: there the bound's gradient and the
-    /// row `e² − b`'s are parallel, the multipliers are not unique, and the bound's and the
-    /// row's grew without bound (to 400 and more in the last iterations of box_conveyor row 1)
-    /// while Ipopt and the native method crawled through a dozen iterations of linear
-    /// convergence, the dual infeasibility stuck near 1e-3. Without the bound: Table I row 1
-    /// 66 → 44 iterations natively (Ipopt 66 → 29), the same `T`; two_robots B 74 → 59; the
-    /// seeded suite 19 820 → 14 607 (BENCHMARKS.md §23). Iterates may have `b < 0` where
-    /// `e² = b` is not yet met; the motion is read from `e`. From one cold re-plan start of
-    /// box_conveyor (at half of `T`) the iterates without the bound reached a locally
-    /// infeasible point (`b < 0`, `e = 0` over an interval) where with it they certify: a
-    /// round whose solve fails is solved again with the bound (`src/collision/rounds.rs`).
+    /// a round falls back to when its solve fails. Without it `b` has its upper bound (the
+    /// speed cap) only. As a bound, `b ≥ 0` makes each node where the robot stops (`b = e = 0`)
+    /// degenerate: there the bound's gradient and the row `e² − b`'s are parallel, the
+    /// multipliers are not unique, and the bound's and the row's grew without bound while Ipopt
+    /// and the native method crawled through a dozen iterations of linear convergence, the dual
+    /// infeasibility stuck near 1e-3. Without the bound: Table I row 1 66 → 44 iterations
+    /// natively (Ipopt 66 → 29), the same `T`; two_robots B 74 → 59; the seeded suite 19 820 →
+    /// 14 607 (BENCHMARKS.md §23). Iterates may have `b < 0` where `e² = b` is not yet met; the
+    /// motion is read from `e`. From one cold re-plan start of box_conveyor (at half of `T`)
+    /// the iterates without the bound reached a locally infeasible point (`b < 0`, `e = 0` over
+    /// an interval) where with it they certify: a round whose solve fails is solved again with
+    /// the bound (`src/collision/rounds.rs`).
     pub b_bounded_below: bool,
 }
 
