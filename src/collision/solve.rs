@@ -20,7 +20,7 @@ use crate::nlp::{NamedMultipliers, NlpSolver, NoMonitor, SolveMonitor};
 use crate::path::GeometricPath;
 use crate::robot::RobotModel;
 use crate::topp::{
-    check_times, FreeSpaceMotion, FreeSpaceProblem, FreeSpaceSolution, Limits, Timing,
+    check_times, CheckReport, FreeSpaceMotion, FreeSpaceProblem, FreeSpaceSolution, Limits, Timing,
 };
 
 use super::at_rest::{split_at_rest, AtRestSplit};
@@ -110,25 +110,26 @@ pub fn solve_collision_prepared(
     settings: &CollisionSettings,
     monitor: &mut dyn SolveMonitor,
 ) -> Result<CollisionSolution, CollisionError> {
-    solve_prepared(solver, problem, free, scene, settings, None, monitor)
+    let step = (&free.motion(), Some(&free.check));
+    solve_prepared(solver, problem, step, scene, settings, None, monitor)
 }
 
-/// [`solve_collision_prepared`] and [`solve_collision_warm`]: the inputs checked, then
-/// Algorithm I with the free-space solution's own limit check.
+/// Every prepared entry ([`solve_collision_prepared`], [`solve_collision_warm`],
+/// [`solve_collision_from_motion`]): the inputs checked, then Algorithm I from the free-space
+/// `motion` with its limit `check` where the caller has one.
 fn solve_prepared(
     solver: &dyn NlpSolver,
     problem: &FreeSpaceProblem,
-    free: &FreeSpaceSolution,
+    (motion, check): (&FreeSpaceMotion, Option<&CheckReport>),
     scene: &CollisionScene,
     settings: &CollisionSettings,
     warm: Option<WarmStart>,
     monitor: &mut dyn SolveMonitor,
 ) -> Result<CollisionSolution, CollisionError> {
-    let motion = free.motion();
-    check_inputs(problem, &motion, scene, settings)?;
+    check_inputs(problem, motion, scene, settings)?;
     let free = FreeStep {
-        motion: &motion,
-        check: Some(&free.check),
+        motion,
+        check,
         started: Instant::now(),
     };
     algorithm_one(solver, problem, &free, scene, settings, warm, monitor)
@@ -147,13 +148,15 @@ pub(crate) fn solve_collision_from_motion(
     settings: &CollisionSettings,
     monitor: &mut dyn SolveMonitor,
 ) -> Result<CollisionSolution, CollisionError> {
-    check_inputs(problem, free, scene, settings)?;
-    let free = FreeStep {
-        motion: free,
-        check: None,
-        started: Instant::now(),
-    };
-    algorithm_one(solver, problem, &free, scene, settings, None, monitor)
+    solve_prepared(
+        solver,
+        problem,
+        (free, None),
+        scene,
+        settings,
+        None,
+        monitor,
+    )
 }
 
 /// Algorithm I on a prepared problem whose rounds start first from `warm`, a motion of the same
@@ -176,7 +179,8 @@ pub fn solve_collision_warm(
     warm: WarmStart,
     monitor: &mut dyn SolveMonitor,
 ) -> Result<CollisionSolution, CollisionError> {
-    solve_prepared(solver, problem, free, scene, settings, Some(warm), monitor)
+    let step = (&free.motion(), Some(&free.check));
+    solve_prepared(solver, problem, step, scene, settings, Some(warm), monitor)
 }
 
 /// What [`solve_collision_warm`] starts from: a motion known before the solve, and what its own

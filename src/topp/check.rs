@@ -203,7 +203,8 @@ fn check_samples(timing: &Timing, settings: &CheckSettings) -> Vec<(f64, bool)> 
 
 /// Samples at and above which [`check_trajectory`] measures the two halves of the motion on two
 /// threads: a sample costs about 3 µs (an RNEA pass and the path's evaluation, 7 joints), a
-/// scoped thread about 30 µs to start. box_conveyor's certified motion has 2057 samples.
+/// scoped thread 50–60 µs to start and join (BENCHMARKS.md §22). box_conveyor's certified
+/// motion has 2059 samples.
 const TWO_THREADS_FROM: usize = 256;
 
 /// Samples the motion at every controller tick and at `samples_per_interval` points per grid
